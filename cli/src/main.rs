@@ -1,0 +1,35 @@
+//! `objsearch`: the command-line program. Each subcommand lives in its own module.
+
+mod map;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// objsearch: object search for mobile robots, offline tools.
+#[derive(Parser)]
+#[command(name = "objsearch", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Inspect map_server maps (YAML + PGM).
+    #[command(subcommand)]
+    Map(map::MapCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Map(cmd) => map::run(cmd),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("objsearch: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
