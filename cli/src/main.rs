@@ -1,6 +1,7 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
 mod map;
+mod problog;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -18,12 +19,18 @@ enum Command {
     /// Inspect map_server maps (YAML + PGM).
     #[command(subcommand)]
     Map(map::MapCommand),
+    /// Exact ProbLog 2 inference: prints what `problog FILE.pl` prints.
+    Problog {
+        /// The ProbLog program.
+        file: std::path::PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
+        Command::Problog { file } => problog::run(&file),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,444 @@
+//! The inference engine: a loaded program, its queries and evidence, and per-component compiled
+//! results that are recomputed only where evidence changed.
+//!
+//! Components are the connected components of the random choice groups that the query and
+//! evidence atoms depend on (union-find over groups). Each component is compiled on its own;
+//! `P(q | e) = WMC(q ∧ e_C) / WMC(e_C)` with `e_C` the evidence of q's component `C`, since the
+//! other components' evidence factors cancel. Adding or retracting evidence grounds only the new
+//! atom (tables persist), merges components if needed, and marks one component for recompilation.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::bdd::FALSE;
+use crate::compile::{compile, support};
+use crate::ground::{AtomId, Grounder};
+use crate::num::Ext;
+use crate::parser::parse_program;
+use crate::program::Program;
+use crate::term::{Show, Term};
+use crate::Error;
+
+/// Handle of one query answer (an index into [`Engine::queries`]).
+pub type QueryId = usize;
+
+/// One query answer: a ground atom and its text as ProbLog prints it.
+#[derive(Clone, Debug)]
+pub struct QueryAtom {
+    /// The atom.
+    pub term: Term,
+    /// `str(atom)` as ProbLog 2.3.0 prints it.
+    pub text: String,
+    /// Its ground atom.
+    pub atom: AtomId,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+enum CompKey {
+    /// Keyed by the union-find representative group.
+    Group(u32),
+    /// An atom that depends on no random choice.
+    Constant(AtomId),
+}
+
+#[derive(Default)]
+struct Component {
+    roots: Vec<AtomId>,
+    dirty: bool,
+    prob: HashMap<AtomId, f64>,
+    evidence_ln: f64,
+}
+
+/// A loaded ProbLog program with incremental evidence.
+pub struct Engine {
+    grounder: Grounder,
+    queries: Vec<QueryAtom>,
+    query_index: HashMap<AtomId, QueryId>,
+    evidence: HashMap<AtomId, bool>,
+    evidence_order: Vec<AtomId>,
+    uf: Vec<u32>,
+    root_key: HashMap<AtomId, CompKey>,
+    comps: HashMap<CompKey, Component>,
+    results: Vec<f64>,
+    results_dirty: bool,
+}
+
+/// Parses one atom written as ProbLog text (without the final period), e.g. `seen(coke,table,10,5)`.
+pub fn parse_atom(text: &str) -> Result<(Term, u32), Error> {
+    let mut cs = parse_program(&format!("{text} ."))?;
+    if cs.len() != 1 {
+        return Err(Error::Grounding(format!("expected one atom, got: {text}")));
+    }
+    let c = cs.pop().expect("one clause");
+    match c.term {
+        Term::Atom(_) | Term::App(_) => Ok((c.term, c.nvars)),
+        _ => Err(Error::Grounding(format!("not an atom: {text}"))),
+    }
+}
+
+impl Engine {
+    /// Parses and grounds a program's queries and evidence.
+    pub fn from_source(src: &str) -> Result<Engine, Error> {
+        Engine::new(Program::from_source(src)?)
+    }
+
+    /// Grounds a parsed program's queries and evidence.
+    pub fn new(program: Program) -> Result<Engine, Error> {
+        let prog = Rc::new(program);
+        let mut e = Engine {
+            grounder: Grounder::new(prog.clone()),
+            queries: Vec::new(),
+            query_index: HashMap::new(),
+            evidence: HashMap::new(),
+            evidence_order: Vec::new(),
+            uf: Vec::new(),
+            root_key: HashMap::new(),
+            comps: HashMap::new(),
+            results: Vec::new(),
+            results_dirty: true,
+        };
+        for (d, value) in &prog.evidence {
+            e.add_evidence(&d.atom, *value)
+                .map_err(|err| locate(err, d.loc))?;
+        }
+        for q in &prog.queries {
+            let nvars = max_var(&q.atom);
+            e.add_query_template(&q.atom, nvars)
+                .map_err(|err| locate(err, q.loc))?;
+        }
+        Ok(e)
+    }
+
+    /// The query answers, in the order they were found.
+    pub fn queries(&self) -> &[QueryAtom] {
+        &self.queries
+    }
+
+    /// Adds `query(atom)`; a non-ground atom adds one query per answer. Returns their ids.
+    pub fn add_query(&mut self, atom: &Term) -> Result<Vec<QueryId>, Error> {
+        let nvars = max_var(atom);
+        self.add_query_template(atom, nvars)
+    }
+
+    fn add_query_template(&mut self, atom: &Term, nvars: u32) -> Result<Vec<QueryId>, Error> {
+        let answers = self.grounder.ground_atom(atom, nvars)?;
+        let mut ids = Vec::new();
+        let answers = if answers.is_empty() && atom.is_ground() {
+            // A ground query with no proof has probability 0 (ProbLog prints it).
+            vec![(atom.clone(), self.atom_for_unprovable(atom))]
+        } else {
+            answers
+        };
+        for (term, id) in answers {
+            if !term.is_ground() {
+                return Err(Error::Grounding(format!(
+                    "not supported: non-ground query answer {}",
+                    Show(&term)
+                )));
+            }
+            if let Some(&q) = self.query_index.get(&id) {
+                ids.push(q);
+                continue;
+            }
+            let q = self.queries.len();
+            self.queries.push(QueryAtom {
+                text: Show(&term).to_string(),
+                term,
+                atom: id,
+            });
+            self.query_index.insert(id, q);
+            self.attach_root(id);
+            ids.push(q);
+        }
+        self.results_dirty = true;
+        Ok(ids)
+    }
+
+    fn atom_for_unprovable(&mut self, atom: &Term) -> AtomId {
+        let gp = &mut self.grounder.gp;
+        if let Some(&id) = gp.atom_ids.get(atom) {
+            return id;
+        }
+        let id = gp.atoms.len() as AtomId;
+        gp.atoms.push(atom.clone());
+        gp.atom_ids.insert(atom.clone(), id);
+        gp.rules.push(Vec::new());
+        gp.certain.push(false);
+        id
+    }
+
+    /// Sets evidence `atom = value` (replacing earlier evidence on the same atom). The atom must
+    /// be ground; it is grounded now if it was never needed before.
+    pub fn add_evidence(&mut self, atom: &Term, value: bool) -> Result<(), Error> {
+        if !atom.is_ground() {
+            return Err(Error::Grounding(format!(
+                "not supported: non-ground evidence {}",
+                Show(atom)
+            )));
+        }
+        let answers = self.grounder.ground_atom(atom, 0)?;
+        let id = match answers.first() {
+            Some(&(_, id)) => id,
+            None => self.atom_for_unprovable(atom),
+        };
+        if self.evidence.insert(id, value).is_none() {
+            self.evidence_order.push(id);
+        }
+        self.attach_root(id);
+        self.mark_dirty(id);
+        Ok(())
+    }
+
+    /// Removes evidence on `atom`; returns whether there was any.
+    pub fn retract_evidence(&mut self, atom: &Term) -> Result<bool, Error> {
+        let Some(&id) = self.grounder.gp.atom_ids.get(atom) else {
+            return Ok(false);
+        };
+        if self.evidence.remove(&id).is_none() {
+            return Ok(false);
+        }
+        self.evidence_order.retain(|&a| a != id);
+        self.mark_dirty(id);
+        Ok(true)
+    }
+
+    /// Adds evidence written as text, e.g. `add_evidence_text("seen(coke,table,10,5)", true)`.
+    pub fn add_evidence_text(&mut self, atom: &str, value: bool) -> Result<(), Error> {
+        let (t, _) = parse_atom(atom)?;
+        self.add_evidence(&t, value)
+    }
+
+    fn find(&mut self, g: u32) -> u32 {
+        let mut r = g;
+        while self.uf[r as usize] != r {
+            r = self.uf[r as usize];
+        }
+        let mut c = g;
+        while self.uf[c as usize] != r {
+            let n = self.uf[c as usize];
+            self.uf[c as usize] = r;
+            c = n;
+        }
+        r
+    }
+
+    fn key_of(&mut self, root: AtomId) -> CompKey {
+        match self.root_key[&root] {
+            CompKey::Group(g) => CompKey::Group(self.find(g)),
+            k => k,
+        }
+    }
+
+    fn mark_dirty(&mut self, root: AtomId) {
+        let k = self.key_of(root);
+        if let Some(c) = self.comps.get_mut(&k) {
+            c.dirty = true;
+        }
+        self.results_dirty = true;
+    }
+
+    /// Puts a root atom (query or evidence) into its component, merging components as needed.
+    fn attach_root(&mut self, root: AtomId) {
+        if self.root_key.contains_key(&root) {
+            return;
+        }
+        let groups = support(&self.grounder.gp, &[root]);
+        while self.uf.len() < self.grounder.gp.groups.len() {
+            let n = self.uf.len() as u32;
+            self.uf.push(n);
+        }
+        let key = if groups.is_empty() {
+            CompKey::Constant(root)
+        } else {
+            let first = self.find(groups[0].0);
+            let mut rep = first;
+            let mut merged: Vec<CompKey> = Vec::new();
+            for &(g, _) in &groups[1..] {
+                let r = self.find(g);
+                if r != rep {
+                    merged.push(CompKey::Group(r));
+                    self.uf[r as usize] = rep;
+                }
+            }
+            rep = self.find(rep);
+            // Move the roots of merged components into the surviving one.
+            let mut roots = Vec::new();
+            for k in merged
+                .into_iter()
+                .chain(std::iter::once(CompKey::Group(first)))
+            {
+                if let Some(c) = self.comps.remove(&k) {
+                    roots.extend(c.roots);
+                }
+            }
+            let comp = self.comps.entry(CompKey::Group(rep)).or_default();
+            comp.roots.extend(roots);
+            CompKey::Group(rep)
+        };
+        self.root_key.insert(root, key);
+        let comp = self.comps.entry(key).or_default();
+        comp.roots.push(root);
+        comp.dirty = true;
+        self.results_dirty = true;
+    }
+
+    fn recompute(&mut self, key: CompKey) -> Result<(), Error> {
+        let comp = self.comps.get(&key).expect("component");
+        let mut ev: Vec<(AtomId, bool)> = comp
+            .roots
+            .iter()
+            .filter_map(|r| self.evidence.get(r).map(|&v| (*r, v)))
+            .collect();
+        ev.sort_unstable();
+        ev.dedup();
+        let mut qs: Vec<AtomId> = comp
+            .roots
+            .iter()
+            .copied()
+            .filter(|r| self.query_index.contains_key(r))
+            .collect();
+        qs.sort_unstable();
+        qs.dedup();
+        let mut roots: Vec<AtomId> = ev.iter().map(|e| e.0).collect();
+        roots.extend(qs.iter().copied());
+        let mut c = compile(&self.grounder.gp, &roots)?;
+        let mut e = crate::bdd::TRUE;
+        for &(a, v) in &ev {
+            let n = c.roots[&a];
+            let l = if v { n } else { c.bdd.not(n)? };
+            e = c.bdd.and(e, l)?;
+        }
+        let mut memo = HashMap::new();
+        let pe = c.bdd.wmc(e, &c.weights, &mut memo);
+        if e == FALSE || pe.is_zero() {
+            let names: Vec<String> = ev
+                .iter()
+                .map(|(a, v)| {
+                    format!(
+                        "evidence({},{})",
+                        Show(&self.grounder.gp.atoms[*a as usize]),
+                        v
+                    )
+                })
+                .collect();
+            return Err(Error::InconsistentEvidence(format!(
+                "the evidence has probability 0: {}",
+                names.join(", ")
+            )));
+        }
+        let mut prob = HashMap::new();
+        for &q in &qs {
+            let n = c.roots[&q];
+            let qe = c.bdd.and(n, e)?;
+            let pq = if qe == e {
+                Ext::ONE.times(pe)
+            } else {
+                c.bdd.wmc(qe, &c.weights, &mut memo)
+            };
+            prob.insert(q, pq.ratio(pe).clamp(0.0, 1.0));
+        }
+        let comp = self.comps.get_mut(&key).expect("component");
+        comp.prob = prob;
+        comp.evidence_ln = pe.ln();
+        comp.dirty = false;
+        Ok(())
+    }
+
+    fn refresh(&mut self) -> Result<(), Error> {
+        if !self.results_dirty {
+            return Ok(());
+        }
+        let mut dirty: Vec<CompKey> = self
+            .comps
+            .iter()
+            .filter(|(_, c)| c.dirty)
+            .map(|(k, _)| *k)
+            .collect();
+        dirty.sort_by_key(|k| match k {
+            CompKey::Group(g) => (0, *g),
+            CompKey::Constant(a) => (1, *a),
+        });
+        for k in dirty {
+            self.recompute(k)?;
+        }
+        self.results.resize(self.queries.len(), 0.0);
+        for i in 0..self.queries.len() {
+            let a = self.queries[i].atom;
+            let k = self.key_of(a);
+            self.results[i] = self.comps[&k].prob[&a];
+        }
+        self.results_dirty = false;
+        Ok(())
+    }
+
+    /// `P(query | evidence)` for every query, indexed like [`Engine::queries`]. Only components
+    /// whose evidence changed since the last call are recompiled.
+    pub fn probabilities(&mut self) -> Result<&[f64], Error> {
+        self.refresh()?;
+        Ok(&self.results)
+    }
+
+    /// `P(query | evidence)` for one query.
+    pub fn probability(&mut self, q: QueryId) -> Result<f64, Error> {
+        self.refresh()?;
+        Ok(self.results[q])
+    }
+
+    /// Every query answer with its probability, as `(text, probability)`.
+    pub fn query_all(&mut self) -> Result<Vec<(String, f64)>, Error> {
+        self.refresh()?;
+        Ok(self
+            .queries
+            .iter()
+            .map(|q| q.text.clone())
+            .zip(self.results.iter().copied())
+            .collect())
+    }
+
+    /// Natural log of the probability of all evidence (sum over components).
+    pub fn evidence_log_probability(&mut self) -> Result<f64, Error> {
+        self.refresh()?;
+        let mut keys: Vec<CompKey> = Vec::new();
+        for &a in &self.evidence_order.clone() {
+            let k = self.key_of(a);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+        Ok(keys.iter().map(|k| self.comps[k].evidence_ln).sum())
+    }
+
+    /// Number of independently compiled components.
+    pub fn component_count(&self) -> usize {
+        self.comps.len()
+    }
+
+    /// The grounder (tables and ground program), for inspection.
+    pub fn grounder(&self) -> &Grounder {
+        &self.grounder
+    }
+}
+
+fn max_var(t: &Term) -> u32 {
+    let mut m = 0;
+    let mut stack = vec![t];
+    while let Some(x) = stack.pop() {
+        match x {
+            Term::Var(v) => m = m.max(v + 1),
+            Term::App(a) => stack.extend(a.args.iter()),
+            _ => {}
+        }
+    }
+    m
+}
+
+fn locate(err: Error, loc: crate::Loc) -> Error {
+    match err {
+        Error::Grounding(m)
+            if !m.contains(':') || m.starts_with("unknown") || m.starts_with("not supported") =>
+        {
+            Error::Grounding(format!("{loc}: {m}"))
+        }
+        e => e,
+    }
+}

@@ -1,0 +1,63 @@
+//! ProbLog 2 compatible exact inference in pure Rust.
+//!
+//! The pipeline mirrors ProbLog 2, each stage usable on its own:
+//! [`parser`] (text → clause terms) → [`program`] (clause database) → [`ground`] (tabled,
+//! relevance-driven grounding into a ground program) → [`compile`] (independent components, each
+//! compiled to a BDD with positive cycles resolved by least-fixpoint iteration) → weighted model
+//! counting in extended-exponent arithmetic ([`num`]), so that evidence of probability far below
+//! 1e-308 still gives exact posteriors. [`Engine`] ties them together with incremental evidence.
+
+pub mod bdd;
+pub mod builtins;
+pub mod compile;
+pub mod engine;
+pub mod ground;
+pub mod num;
+pub mod output;
+pub mod parser;
+pub mod program;
+pub mod term;
+
+pub use engine::{Engine, QueryId};
+pub use parser::Loc;
+pub use term::{Show, Term};
+
+/// Everything that can go wrong, each with a message naming the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The text is not valid ProbLog syntax.
+    #[error("{loc}: {msg}")]
+    Syntax {
+        /// Where.
+        loc: Loc,
+        /// What.
+        msg: String,
+    },
+    /// A clause is syntactically fine but not a valid (or supported) ProbLog clause.
+    #[error("{loc}: {msg}")]
+    Clause {
+        /// Where the clause starts.
+        loc: Loc,
+        /// What.
+        msg: String,
+    },
+    /// Grounding failed (unknown predicate, instantiation or type error, arithmetic error…).
+    #[error("{0}")]
+    Grounding(String),
+    /// A probability outside [0, 1], or annotated-disjunction probabilities summing above 1.
+    #[error("invalid probability: {0}")]
+    Probability(String),
+    /// The evidence has probability zero.
+    #[error("inconsistent evidence: {0}")]
+    InconsistentEvidence(String),
+    /// A resource limit was hit (recursion depth, term size, decision-diagram size).
+    #[error("limit exceeded: {0}")]
+    Limit(String),
+}
+
+/// Parses, grounds and evaluates a program's queries, returning ProbLog's `problog FILE` output text.
+pub fn run_source(src: &str) -> Result<String, Error> {
+    let mut engine = Engine::from_source(src)?;
+    let results = engine.query_all()?;
+    Ok(output::format_results(&results))
+}

@@ -1,0 +1,476 @@
+//! The clause database: parsed clauses turned into rules, probabilistic clauses, annotated
+//! disjunctions, queries and evidence, with first-argument indexing.
+
+use std::collections::HashMap;
+
+use crate::builtins::Builtin;
+use crate::parser::{parse_program, Loc, ParsedClause};
+use crate::term::{Sym, Term};
+use crate::Error;
+
+/// A body goal, compiled from the clause body term. Terms use clause-local variables.
+#[derive(Clone, Debug)]
+pub enum Goal {
+    /// `true`.
+    True,
+    /// `fail` / `false`.
+    Fail,
+    /// `A, B, …`.
+    Conj(Vec<Goal>),
+    /// `A ; B ; …`.
+    Disj(Vec<Goal>),
+    /// `\+ G` or `not(G)`.
+    Not(Box<Goal>),
+    /// A call to a user predicate.
+    Call {
+        /// The goal term.
+        term: Term,
+        /// Index of the predicate in [`Program::preds`].
+        pred: usize,
+        /// Where the clause containing the call starts.
+        loc: Loc,
+    },
+    /// A call to a built-in predicate.
+    Builtin {
+        /// Which.
+        builtin: Builtin,
+        /// The goal's arguments.
+        args: Vec<Term>,
+        /// Where the clause containing the call starts.
+        loc: Loc,
+    },
+}
+
+/// One head of a clause: `prob::head` (or just `head` for a deterministic clause).
+#[derive(Clone, Debug)]
+pub struct Head {
+    /// The probability expression, if annotated.
+    pub prob: Option<Term>,
+    /// The head atom.
+    pub atom: Term,
+}
+
+/// A clause: one head (rule, fact, probabilistic clause) or several (annotated disjunction).
+#[derive(Clone, Debug)]
+pub struct Clause {
+    /// The heads; more than one only for annotated disjunctions.
+    pub heads: Vec<Head>,
+    /// The body.
+    pub body: Goal,
+    /// Number of clause-local variables.
+    pub nvars: u32,
+    /// Where the clause starts in the source.
+    pub loc: Loc,
+}
+
+impl Clause {
+    /// Whether this clause introduces a random choice.
+    pub fn is_probabilistic(&self) -> bool {
+        self.heads[0].prob.is_some()
+    }
+}
+
+/// First-argument index key.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub enum IndexKey {
+    /// An atom, string or functor name with arity.
+    Name(Sym, usize),
+    /// An integer.
+    Int(i64),
+    /// A float, by bits.
+    Float(u64),
+    /// A string.
+    Str(Sym),
+}
+
+impl IndexKey {
+    /// The key of a (dereferenced) first argument, or `None` for a variable.
+    pub fn of(t: &Term) -> Option<IndexKey> {
+        Some(match t {
+            Term::Var(_) => return None,
+            Term::Atom(s) => IndexKey::Name(*s, 0),
+            Term::Int(i) => IndexKey::Int(*i),
+            Term::Float(x) => IndexKey::Float(x.to_bits()),
+            Term::Str(s) => IndexKey::Str(*s),
+            Term::App(a) => IndexKey::Name(a.name, a.args.len()),
+        })
+    }
+}
+
+/// A user predicate and the clause heads defining it.
+#[derive(Clone, Debug, Default)]
+pub struct Pred {
+    /// Name.
+    pub name: Option<Sym>,
+    /// Arity.
+    pub arity: usize,
+    /// All (clause, head index) pairs, in source order.
+    pub heads: Vec<(u32, u32)>,
+    /// Heads by first-argument key.
+    pub index: HashMap<IndexKey, Vec<(u32, u32)>>,
+    /// Heads whose first argument is a variable.
+    pub var_heads: Vec<(u32, u32)>,
+    /// Whether any clause defines the predicate (false when only called).
+    pub defined: bool,
+}
+
+/// A query or evidence directive.
+#[derive(Clone, Debug)]
+pub struct Directive {
+    /// The atom (clause-local variables allowed for queries).
+    pub atom: Term,
+    /// Where.
+    pub loc: Loc,
+}
+
+/// A parsed, checked ProbLog program.
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    /// All clauses.
+    pub clauses: Vec<Clause>,
+    /// User predicates.
+    pub preds: Vec<Pred>,
+    /// Predicate index by name and arity.
+    pub pred_ids: HashMap<(Sym, usize), usize>,
+    /// `query(…)` directives in source order.
+    pub queries: Vec<Directive>,
+    /// `evidence(…)` directives with their value, in source order.
+    pub evidence: Vec<(Directive, bool)>,
+}
+
+/// ProbLog's `library(lists)` predicates, written out in Prolog (our own definitions).
+const LISTS_LIBRARY: &str = r#"
+append([], L, L).
+append([X|L1], L2, [X|L3]) :- append(L1, L2, L3).
+member(X, [X|_]).
+member(X, [_|T]) :- member(X, T).
+reverse(L, R) :- lists_reverse_acc(L, [], R).
+lists_reverse_acc([], A, A).
+lists_reverse_acc([X|T], A, R) :- lists_reverse_acc(T, [X|A], R).
+nth0(I, L, E) :- lists_nth(L, 0, I, E).
+nth1(I, L, E) :- lists_nth(L, 1, I, E).
+lists_nth([X|_], B, B, X).
+lists_nth([_|T], B, I, E) :- B1 is B + 1, lists_nth(T, B1, I, E).
+last([X], X).
+last([_|T], X) :- last(T, X).
+select(X, [X|T], T).
+select(X, [H|T], [H|R]) :- select(X, T, R).
+sum_list(L, S) :- lists_sum(L, 0, S).
+lists_sum([], S, S).
+lists_sum([X|T], A, S) :- A1 is A + X, lists_sum(T, A1, S).
+max_list([X|T], M) :- lists_max(T, X, M).
+lists_max([], M, M).
+lists_max([X|T], A, M) :- A1 is max(A, X), lists_max(T, A1, M).
+min_list([X|T], M) :- lists_min(T, X, M).
+lists_min([], M, M).
+lists_min([X|T], A, M) :- A1 is min(A, X), lists_min(T, A1, M).
+numlist(L, H, []) :- L > H.
+numlist(L, H, [L|T]) :- L =< H, L1 is L + 1, numlist(L1, H, T).
+permutation([], []).
+permutation(L, [X|P]) :- select(X, L, R), permutation(R, P).
+"#;
+
+struct Builder {
+    prog: Program,
+    lists_loaded: bool,
+}
+
+fn err(loc: Loc, msg: impl Into<String>) -> Error {
+    Error::Clause {
+        loc,
+        msg: msg.into(),
+    }
+}
+
+fn is_callable(t: &Term) -> bool {
+    matches!(t, Term::Atom(_) | Term::App(_))
+}
+
+impl Builder {
+    fn pred_id(&mut self, name: Sym, arity: usize) -> usize {
+        if let Some(&id) = self.prog.pred_ids.get(&(name, arity)) {
+            return id;
+        }
+        let id = self.prog.preds.len();
+        self.prog.preds.push(Pred {
+            name: Some(name),
+            arity,
+            ..Pred::default()
+        });
+        self.prog.pred_ids.insert((name, arity), id);
+        id
+    }
+
+    fn add(&mut self, pc: ParsedClause) -> Result<(), Error> {
+        let loc = pc.loc;
+        let t = &pc.term;
+        if let Some((name, 1)) = t.functor() {
+            if name.as_str() == ":-" {
+                return self.directive(&t.args()[0], loc);
+            }
+            if name.as_str() == "query" {
+                self.prog.queries.push(Directive {
+                    atom: check_atom(&t.args()[0], loc, "query")?,
+                    loc,
+                });
+                return Ok(());
+            }
+            if name.as_str() == "evidence" {
+                self.evidence(&t.args()[0], true, loc)?;
+                return Ok(());
+            }
+        }
+        if let Some((name, 2)) = t.functor() {
+            if name.as_str() == "evidence" {
+                let value = match &t.args()[1] {
+                    v if v.is_atom("true") => true,
+                    v if v.is_atom("false") => false,
+                    _ => return Err(err(loc, "evidence value must be true or false")),
+                };
+                return self.evidence(&t.args()[0], value, loc);
+            }
+        }
+        let (head, body) = match t.functor() {
+            Some((n, 2)) if n.as_str() == ":-" => (&t.args()[0], Some(&t.args()[1])),
+            _ => (t, None),
+        };
+        let heads = self.heads(head, loc)?;
+        let body = match body {
+            Some(b) => self.goal(b, loc)?,
+            None => Goal::True,
+        };
+        let cid = self.prog.clauses.len() as u32;
+        for (hi, h) in heads.iter().enumerate() {
+            let (name, arity) = h.atom.functor().expect("checked callable");
+            if crate::builtins::lookup(name.as_str(), arity).is_some()
+                || matches!(name.as_str(), "," | ";" | "\\+" | "not" | ":-")
+            {
+                return Err(err(
+                    loc,
+                    format!("cannot redefine built-in predicate {name}/{arity}"),
+                ));
+            }
+            let pid = self.pred_id(name, arity);
+            let pred = &mut self.prog.preds[pid];
+            pred.defined = true;
+            let entry = (cid, hi as u32);
+            pred.heads.push(entry);
+            match h.atom.args().first().and_then(IndexKey::of) {
+                Some(k) => pred.index.entry(k).or_default().push(entry),
+                None => {
+                    if arity == 0 {
+                        pred.index
+                            .entry(IndexKey::Name(name, 0))
+                            .or_default()
+                            .push(entry);
+                    } else {
+                        pred.var_heads.push(entry)
+                    }
+                }
+            }
+        }
+        self.prog.clauses.push(Clause {
+            heads,
+            body,
+            nvars: pc.nvars,
+            loc,
+        });
+        Ok(())
+    }
+
+    fn evidence(&mut self, atom: &Term, value: bool, loc: Loc) -> Result<(), Error> {
+        let atom = check_atom(atom, loc, "evidence")?;
+        if !atom.is_ground() {
+            return Err(err(loc, "not supported: non-ground evidence"));
+        }
+        self.prog.evidence.push((Directive { atom, loc }, value));
+        Ok(())
+    }
+
+    fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
+        if let Some((n, 1)) = d.functor() {
+            if n.as_str() == "use_module" {
+                let arg = &d.args()[0];
+                if let Some((l, 1)) = arg.functor() {
+                    if l.as_str() == "library" && arg.args()[0].is_atom("lists") {
+                        if !self.lists_loaded {
+                            self.lists_loaded = true;
+                            for pc in parse_program(LISTS_LIBRARY).expect("lists library parses") {
+                                self.add(pc)?;
+                            }
+                        }
+                        return Ok(());
+                    }
+                }
+                return Err(err(
+                    loc,
+                    format!("not supported: module {}", crate::term::Show(arg)),
+                ));
+            }
+        }
+        Err(err(
+            loc,
+            format!("not supported: directive :- {}", crate::term::Show(d)),
+        ))
+    }
+
+    fn heads(&mut self, head: &Term, loc: Loc) -> Result<Vec<Head>, Error> {
+        let mut parts = Vec::new();
+        let mut cur = head;
+        while let Some((n, 2)) = cur.functor() {
+            if n.as_str() != ";" {
+                break;
+            }
+            parts.push(&cur.args()[0]);
+            cur = &cur.args()[1];
+        }
+        parts.push(cur);
+        let mut heads = Vec::new();
+        for p in parts {
+            let h = match p.functor() {
+                Some((n, 2)) if n.as_str() == "::" => Head {
+                    prob: Some(p.args()[0].clone()),
+                    atom: p.args()[1].clone(),
+                },
+                _ => Head {
+                    prob: None,
+                    atom: p.clone(),
+                },
+            };
+            if !is_callable(&h.atom) {
+                return Err(err(
+                    loc,
+                    format!("clause head is not an atom: {}", crate::term::Show(&h.atom)),
+                ));
+            }
+            if let Some(Term::Atom(s)) = h.prob.as_ref() {
+                return Err(err(
+                    loc,
+                    format!("not supported: probability annotation {s}"),
+                ));
+            }
+            heads.push(h);
+        }
+        if heads.len() > 1 && heads.iter().any(|h| h.prob.is_none()) {
+            return Err(err(
+                loc,
+                "every head of an annotated disjunction needs a probability",
+            ));
+        }
+        Ok(heads)
+    }
+
+    fn goal(&mut self, t: &Term, loc: Loc) -> Result<Goal, Error> {
+        // Flatten conjunctions and disjunctions iteratively (long bodies are common).
+        let flatten = |t: &Term, op: &str| -> Vec<Term> {
+            let mut out = Vec::new();
+            let mut cur = t.clone();
+            loop {
+                match cur.functor() {
+                    Some((n, 2)) if n.as_str() == op => {
+                        out.push(cur.args()[0].clone());
+                        let next = cur.args()[1].clone();
+                        cur = next;
+                    }
+                    _ => {
+                        out.push(cur);
+                        return out;
+                    }
+                }
+            }
+        };
+        match t {
+            Term::Var(_) => Err(err(loc, "not supported: variable goals (meta-calls)")),
+            Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
+                loc,
+                format!("goal is not callable: {}", crate::term::Show(t)),
+            )),
+            Term::Atom(_) | Term::App(_) => {
+                let (name, arity) = t.functor().expect("callable");
+                match (name.as_str(), arity) {
+                    ("true", 0) => Ok(Goal::True),
+                    ("fail", 0) | ("false", 0) => Ok(Goal::Fail),
+                    (",", 2) => Ok(Goal::Conj(
+                        flatten(t, ",")
+                            .iter()
+                            .map(|g| self.goal(g, loc))
+                            .collect::<Result<_, _>>()?,
+                    )),
+                    (";", 2) => {
+                        let alts = flatten(t, ";");
+                        if alts
+                            .iter()
+                            .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
+                        {
+                            return Err(err(loc, "not supported: if-then-else (->)"));
+                        }
+                        Ok(Goal::Disj(
+                            alts.iter()
+                                .map(|g| self.goal(g, loc))
+                                .collect::<Result<_, _>>()?,
+                        ))
+                    }
+                    ("\\+", 1) | ("not", 1) => {
+                        Ok(Goal::Not(Box::new(self.goal(&t.args()[0], loc)?)))
+                    }
+                    ("->", 2) | ("*->", 2) => Err(err(loc, "not supported: if-then-else (->)")),
+                    ("!", 0) => Err(err(loc, "not supported: cut (!)")),
+                    ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
+                    _ => {
+                        if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
+                            return Ok(Goal::Builtin {
+                                builtin: b,
+                                args: t.args().to_vec(),
+                                loc,
+                            });
+                        }
+                        if crate::builtins::is_unsupported(name.as_str(), arity) {
+                            return Err(err(
+                                loc,
+                                format!("not supported: built-in {name}/{arity}"),
+                            ));
+                        }
+                        let pred = self.pred_id(name, arity);
+                        Ok(Goal::Call {
+                            term: t.clone(),
+                            pred,
+                            loc,
+                        })
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn check_atom(t: &Term, loc: Loc, what: &str) -> Result<Term, Error> {
+    if is_callable(t) {
+        Ok(t.clone())
+    } else {
+        Err(err(
+            loc,
+            format!("{what} argument is not an atom: {}", crate::term::Show(t)),
+        ))
+    }
+}
+
+impl Program {
+    /// Parses and checks a program.
+    pub fn from_source(src: &str) -> Result<Program, Error> {
+        let clauses = parse_program(src)?;
+        let mut b = Builder {
+            prog: Program::default(),
+            lists_loaded: false,
+        };
+        for pc in clauses {
+            b.add(pc)?;
+        }
+        Ok(b.prog)
+    }
+
+    /// The predicate index for a callable term, if any clause or call mentions it.
+    pub fn pred_of(&self, t: &Term) -> Option<usize> {
+        let (n, a) = t.functor()?;
+        self.pred_ids.get(&(n, a)).copied()
+    }
+}
