@@ -97,14 +97,44 @@ impl Engine {
             results: Vec::new(),
             results_dirty: true,
         };
+        let mut given: HashMap<&Term, bool> = HashMap::new();
         for (d, value) in &prog.evidence {
+            if given.insert(&d.atom, *value).is_some_and(|v| v != *value) {
+                return Err(Error::InconsistentEvidence(format!(
+                    "{}: {} is given as both true and false",
+                    d.loc,
+                    Show(&d.atom)
+                )));
+            }
             e.add_evidence(&d.atom, *value)
                 .map_err(|err| locate(err, d.loc))?;
         }
+        let ev: Vec<(AtomId, bool)> = e
+            .evidence_order
+            .iter()
+            .map(|a| (*a, e.evidence[a]))
+            .collect();
+        let mut propagated = None;
         for q in &prog.queries {
             let nvars = max_var(&q.atom);
-            e.add_query_template(&q.atom, nvars)
+            if nvars == 0 {
+                e.add_query_template(&q.atom, 0)
+                    .map_err(|err| locate(err, q.loc))?;
+                continue;
+            }
+            // Like `problog FILE`, leave out answers of non-ground queries that the evidence
+            // makes certainly false.
+            let answers = e
+                .grounder
+                .ground_atom(&q.atom, nvars)
                 .map_err(|err| locate(err, q.loc))?;
+            let p = propagated
+                .get_or_insert_with(|| crate::propagate::Propagated::new(&e.grounder.gp, &ev));
+            for (term, id) in answers {
+                if !p.is_false(&e.grounder.gp, id) {
+                    e.add_query(&term).map_err(|err| locate(err, q.loc))?;
+                }
+            }
         }
         Ok(e)
     }

@@ -125,7 +125,7 @@ pub struct Grounder {
     members: Vec<u32>,
     epoch: u64,
     answers_added: u64,
-    incomplete_hits: u64,
+    min_hit: usize,
     group_ids: HashMap<(u32, Term), GroupId>,
     aux_ids: HashMap<(usize, Term), AtomId>,
     /// Limit on nested tabled calls.
@@ -150,7 +150,7 @@ impl Grounder {
             members: Vec::new(),
             epoch: 0,
             answers_added: 0,
-            incomplete_hits: 0,
+            min_hit: usize::MAX,
             group_ids: HashMap::new(),
             aux_ids: HashMap::new(),
             max_depth: MAX_CALL_DEPTH,
@@ -360,7 +360,7 @@ impl Grounder {
             t.low = t.low.min(low);
             t.loop_dep = true;
         }
-        self.incomplete_hits += 1;
+        self.min_hit = self.min_hit.min(low);
     }
 
     fn call(&mut self, pred: usize, t: &Term) -> Result<u32, Error> {
@@ -696,7 +696,8 @@ impl Grounder {
     /// Evaluates `\+ g`: `None` if it certainly fails, `Some(None)` if it certainly succeeds,
     /// `Some(Some(lit))` if it holds exactly when `lit` does.
     fn negation(&mut self, g: &Goal, base: u32) -> Result<Option<Option<Lit>>, Error> {
-        let hits = self.incomplete_hits;
+        let outer_hit = std::mem::replace(&mut self.min_hit, usize::MAX);
+        let depth = self.stack.len();
         let mut bodies: Vec<Vec<Lit>> = Vec::new();
         let mut certain = false;
         {
@@ -715,7 +716,9 @@ impl Grounder {
             self.undo(m);
             r?;
         }
-        if self.incomplete_hits != hits {
+        let hit = self.min_hit;
+        self.min_hit = outer_hit.min(hit);
+        if hit < depth {
             return Err(gerr(
                 "not supported: negation (\\+) on a goal that depends on itself (negative cycle)",
             ));

@@ -16,6 +16,7 @@ pub mod num;
 pub mod output;
 pub mod parser;
 pub mod program;
+pub mod propagate;
 pub mod term;
 
 pub use engine::{Engine, QueryId};

@@ -1,0 +1,189 @@
+//! Shared helpers for the differential tests: locating and driving the ProbLog 2.3.0 oracle,
+//! and comparing its answers with ours.
+
+#![allow(dead_code)]
+
+pub mod random;
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// Environment variable naming the oracle: the `problog` executable of a venv with problog==2.3.0.
+pub const ORACLE_VAR: &str = "OBJSEARCH_PROBLOG";
+
+/// The venv's python next to the `problog` executable named by [`ORACLE_VAR`], or `None` (with a
+/// SKIP line) when the variable is unset.
+pub fn oracle_python(test: &str) -> Option<PathBuf> {
+    match std::env::var_os(ORACLE_VAR) {
+        None => {
+            println!("SKIP {test}: {ORACLE_VAR} is not set (run `make test` to create the ProbLog 2.3.0 venv)");
+            None
+        }
+        Some(p) => {
+            let p = PathBuf::from(p);
+            let dir = p.parent().expect("oracle path has a directory");
+            let py = dir.join("python3");
+            assert!(
+                py.exists(),
+                "{ORACLE_VAR}={} but {} does not exist",
+                p.display(),
+                py.display()
+            );
+            Some(py)
+        }
+    }
+}
+
+/// One oracle answer.
+#[derive(Debug, Clone)]
+pub enum Answer {
+    /// Probabilities by atom text, and the exact text `problog FILE` prints.
+    Ok(BTreeMap<String, f64>, String),
+    /// ProbLog's error message.
+    Err(String),
+}
+
+/// Runs the oracle on every file in one Python process.
+pub fn run_oracle(python: &Path, files: &[PathBuf]) -> Vec<Answer> {
+    let driver = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/oracle/problog_batch.py");
+    let mut child = Command::new(python)
+        .arg(&driver)
+        .arg("60")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start the ProbLog oracle");
+    {
+        let mut stdin = child.stdin.take().expect("stdin");
+        for f in files {
+            writeln!(stdin, "{}", f.display()).expect("write to oracle");
+        }
+    }
+    let out = child.wait_with_output().expect("oracle output");
+    assert!(
+        out.status.success(),
+        "the ProbLog oracle failed: {:?}",
+        out.status
+    );
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    let answers: Vec<Answer> = text
+        .lines()
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).expect("oracle JSON");
+            if v["ok"].as_bool() == Some(true) {
+                let probs = v["probs"]
+                    .as_object()
+                    .expect("probs")
+                    .iter()
+                    .map(|(k, p)| (k.clone(), p.as_f64().expect("probability")))
+                    .collect();
+                Answer::Ok(probs, v["text"].as_str().expect("text").to_string())
+            } else {
+                assert!(
+                    v.get("timeout").is_none(),
+                    "the oracle timed out on {}",
+                    v["path"]
+                );
+                Answer::Err(v["error"].as_str().unwrap_or("").to_string())
+            }
+        })
+        .collect();
+    assert_eq!(
+        answers.len(),
+        files.len(),
+        "the oracle answered {} of {} files",
+        answers.len(),
+        files.len()
+    );
+    answers
+}
+
+/// Our answer for a program text, computed like the oracle's.
+pub fn ours(src: &str) -> Answer {
+    let run = || -> Result<(Vec<(String, f64)>, String), problog::Error> {
+        let mut e = problog::Engine::from_source(src)?;
+        let rows = e.query_all()?;
+        let text = problog::output::format_results(&rows);
+        Ok((rows, text))
+    };
+    match run() {
+        Ok((rows, text)) => Answer::Ok(rows.into_iter().collect(), text),
+        Err(e) => Answer::Err(e.to_string()),
+    }
+}
+
+/// Compares answers: same atoms, probabilities within `tol`, identical printed text when the
+/// printed values agree; errors must be errors on both sides. Returns a description of the first
+/// difference.
+pub fn compare(ours: &Answer, theirs: &Answer, tol: f64) -> Result<(), String> {
+    match (ours, theirs) {
+        (Answer::Ok(a, at), Answer::Ok(b, bt)) => {
+            // ProbLog 2.3.0 reports a spurious non-ground answer such as `r(X2)` with probability 0
+            // for recursive predicates without a base case; we report no answer.
+            // Which zero-probability answers of a non-ground query ProbLog lists also depends on its
+            // evidence propagation over its internal node graph (which misses some cyclic cases
+            // and catches others); answers with probability 0 on one side only are not compared.
+            let zero_only =
+                |k: &str, p: f64, other: &BTreeMap<String, f64>| p == 0.0 && !other.contains_key(k);
+            let a_kept: BTreeMap<String, f64> = a
+                .iter()
+                .filter(|(k, p)| !zero_only(k, **p, b))
+                .map(|(k, p)| (k.clone(), *p))
+                .collect();
+            let b_kept: BTreeMap<String, f64> = b
+                .iter()
+                .filter(|(k, p)| !zero_only(k, **p, a))
+                .map(|(k, p)| (k.clone(), *p))
+                .collect();
+            let filtered = a_kept.len() != a.len() || b_kept.len() != b.len();
+            let (a, b) = (&a_kept, &b_kept);
+            let ka: Vec<&String> = a.keys().collect();
+            let kb: Vec<&String> = b.keys().collect();
+            if ka != kb {
+                return Err(format!("different answers: ours {ka:?}, ProbLog {kb:?}"));
+            }
+            for (k, p) in a {
+                let q = b[k];
+                if (p - q).abs() > tol {
+                    return Err(format!("{k}: ours {p}, ProbLog {q}"));
+                }
+            }
+            if at != bt && !filtered {
+                // Values within tolerance can still print differently at the 8th digit (rounding
+                // boundary); accept only that.
+                let same_lines = at.lines().count() == bt.lines().count()
+                    && at
+                        .lines()
+                        .zip(bt.lines())
+                        .all(|(x, y)| x.split('\t').next() == y.split('\t').next());
+                if !same_lines {
+                    return Err(format!(
+                        "printed text differs:\nours:\n{at}\nProbLog:\n{bt}"
+                    ));
+                }
+            }
+            Ok(())
+        }
+        (Answer::Err(_), Answer::Err(_)) => Ok(()),
+        // ProbLog 2.3.0 also reports "NegativeCycle" for negation of an unrelated goal evaluated
+        // while a positive cycle is in progress; we answer those programs.
+        (Answer::Ok(..), Answer::Err(e)) if e.starts_with("NegativeCycle") => Ok(()),
+        (Answer::Ok(a, _), Answer::Err(e)) => {
+            Err(format!("ProbLog fails ({e}) but we answer {a:?}"))
+        }
+        (Answer::Err(e), Answer::Ok(b, _)) => {
+            Err(format!("we fail ({e}) but ProbLog answers {b:?}"))
+        }
+    }
+}
+
+/// A fresh scratch directory under the target directory.
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
