@@ -1,5 +1,6 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
+mod bench;
 mod map;
 mod problog;
 
@@ -19,6 +20,9 @@ enum Command {
     /// Inspect map_server maps (YAML + PGM).
     #[command(subcommand)]
     Map(map::MapCommand),
+    /// Benchmarks, each side by side with its peer.
+    #[command(subcommand)]
+    Bench(bench::Bench),
     /// Exact ProbLog 2 inference: prints what `problog FILE.pl` prints.
     Problog {
         /// The ProbLog program.
@@ -31,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
         Command::Problog { file } => problog::run(&file),
+        Command::Bench(cmd) => bench::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

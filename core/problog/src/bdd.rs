@@ -1,7 +1,7 @@
 //! A reduced ordered binary decision diagram manager (hash-consed nodes, memoised apply) with
 //! weighted model counting in extended-exponent arithmetic.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::num::Ext;
 use crate::Error;
@@ -48,10 +48,17 @@ impl Bdd {
         };
         Bdd {
             nodes: vec![term, term],
-            unique: HashMap::new(),
-            cache: HashMap::new(),
+            unique: HashMap::default(),
+            cache: HashMap::default(),
             max_nodes: MAX_NODES,
         }
+    }
+
+    /// Removes every node (keeping the allocated capacity, so a reused manager is cheap).
+    pub fn clear(&mut self) {
+        self.nodes.truncate(2);
+        self.unique.clear();
+        self.cache.clear();
     }
 
     /// Number of nodes allocated (terminals included).
@@ -202,6 +209,72 @@ impl Bdd {
     }
 }
 
+impl Bdd {
+    /// Weighted model count of `a ∧ b` without building the conjunction. `single` must hold the
+    /// counts of `b`'s nodes (as left by [`Bdd::wmc`] of `b`); `pairs` is scratch space.
+    pub fn wmc_and(
+        &self,
+        a: NodeId,
+        b: NodeId,
+        weights: &[(Ext, Ext)],
+        single: &HashMap<NodeId, Ext>,
+        pairs: &mut HashMap<(NodeId, NodeId), Ext>,
+    ) -> Ext {
+        pairs.clear();
+        let mut own = HashMap::default();
+        self.wmc_and_rec(a, b, weights, single, &mut own, pairs)
+    }
+
+    fn wmc_and_rec(
+        &self,
+        a: NodeId,
+        b: NodeId,
+        weights: &[(Ext, Ext)],
+        single: &HashMap<NodeId, Ext>,
+        own: &mut HashMap<NodeId, Ext>,
+        pairs: &mut HashMap<(NodeId, NodeId), Ext>,
+    ) -> Ext {
+        if a == FALSE || b == FALSE {
+            return Ext::ZERO;
+        }
+        if a == TRUE {
+            return if b == TRUE { Ext::ONE } else { single[&b] };
+        }
+        if b == TRUE || a == b {
+            if let Some(&v) = own.get(&a) {
+                return v;
+            }
+            let v = self.wmc(a, weights, &mut HashMap::default());
+            own.insert(a, v);
+            return v;
+        }
+        if let Some(&v) = pairs.get(&(a, b)) {
+            return v;
+        }
+        let na = self.nodes[a as usize];
+        let nb = self.nodes[b as usize];
+        let var = na.var.min(nb.var);
+        let (a0, a1) = if na.var == var {
+            (na.lo, na.hi)
+        } else {
+            (a, a)
+        };
+        let (b0, b1) = if nb.var == var {
+            (nb.lo, nb.hi)
+        } else {
+            (b, b)
+        };
+        let (p, q) = weights[var as usize];
+        let v = stacker::maybe_grow(64 * 1024, 4 * 1024 * 1024, || {
+            let hi = self.wmc_and_rec(a1, b1, weights, single, own, pairs);
+            let lo = self.wmc_and_rec(a0, b0, weights, single, own, pairs);
+            p.times(hi).plus(q.times(lo))
+        });
+        pairs.insert((a, b), v);
+        v
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -217,10 +290,17 @@ mod tests {
             (Ext::from_f64(0.5), Ext::from_f64(0.5)),
             (Ext::from_f64(0.2), Ext::from_f64(0.8)),
         ];
-        let mut memo = HashMap::new();
+        let mut memo = HashMap::default();
         assert!((b.wmc(f, &w, &mut memo).to_f64() - 0.6).abs() < 1e-15);
         assert!((b.wmc(nf, &w, &mut memo).to_f64() - 0.4).abs() < 1e-15);
         let g = b.and(f, nf).unwrap();
         assert_eq!(g, FALSE);
+        b.wmc(f, &w, &mut memo);
+        let mut pairs = HashMap::default();
+        let xf = b.wmc_and(x, f, &w, &memo, &mut pairs).to_f64();
+        assert!((xf - 0.5).abs() < 1e-15);
+        let nx = b.not(x).unwrap();
+        let nxf = b.wmc_and(nx, f, &w, &memo, &mut pairs).to_f64();
+        assert!((nxf - 0.1).abs() < 1e-15);
     }
 }

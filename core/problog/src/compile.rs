@@ -8,7 +8,7 @@
 //! least-fixpoint iteration on canonical BDDs, which is the least-model semantics of ProbLog.
 //! Negative cycles are refused.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::bdd::{Bdd, NodeId, FALSE, TRUE};
 use crate::ground::{AtomId, GroundProgram, GroupId, Lit};
@@ -28,15 +28,14 @@ pub struct Compiled {
 /// The random groups an atom's truth depends on (deterministic atoms contribute none), in
 /// depth-first discovery order, each with the highest choice index used.
 pub fn support(gp: &GroundProgram, roots: &[AtomId]) -> Vec<(GroupId, u32)> {
-    let mut seen = vec![false; gp.atoms.len()];
-    let mut group_pos: HashMap<GroupId, usize> = HashMap::new();
+    let mut seen: rustc_hash::FxHashSet<AtomId> = rustc_hash::FxHashSet::default();
+    let mut group_pos: HashMap<GroupId, usize> = HashMap::default();
     let mut groups: Vec<(GroupId, u32)> = Vec::new();
     let mut stack: Vec<AtomId> = Vec::new();
     for &r in roots {
-        if seen[r as usize] {
+        if !seen.insert(r) {
             continue;
         }
-        seen[r as usize] = true;
         stack.push(r);
         while let Some(a) = stack.pop() {
             // Push in reverse so the first literal is explored first.
@@ -45,8 +44,7 @@ pub fn support(gp: &GroundProgram, roots: &[AtomId]) -> Vec<(GroupId, u32)> {
                 for lit in body.iter() {
                     match *lit {
                         Lit::Pos(b) | Lit::Neg(b) => {
-                            if !seen[b as usize] {
-                                seen[b as usize] = true;
+                            if seen.insert(b) {
                                 next.push(b);
                             }
                         }
@@ -136,8 +134,8 @@ fn deps(gp: &GroundProgram, a: AtomId) -> impl Iterator<Item = (AtomId, bool)> +
 /// Strongly connected components of the atoms reachable from `roots`, dependencies first
 /// (iterative Tarjan).
 fn sccs(gp: &GroundProgram, roots: &[AtomId]) -> Vec<Vec<AtomId>> {
-    let mut index: HashMap<AtomId, (usize, usize)> = HashMap::new(); // (index, lowlink)
-    let mut on_stack: HashMap<AtomId, bool> = HashMap::new();
+    let mut index: HashMap<AtomId, (usize, usize)> = HashMap::default(); // (index, lowlink)
+    let mut on_stack: HashMap<AtomId, bool> = HashMap::default();
     let mut stack: Vec<AtomId> = Vec::new();
     let mut out = Vec::new();
     let mut counter = 0;
@@ -196,10 +194,12 @@ fn sccs(gp: &GroundProgram, roots: &[AtomId]) -> Vec<Vec<AtomId>> {
     out
 }
 
-/// Compiles the given root atoms (one component) into a single BDD manager.
-pub fn compile(gp: &GroundProgram, roots: &[AtomId]) -> Result<Compiled, Error> {
+/// Compiles the given root atoms (one component) into `bdd` (cleared first; pass a reused
+/// manager to keep its allocations).
+pub fn compile(gp: &GroundProgram, roots: &[AtomId], mut bdd: Bdd) -> Result<Compiled, Error> {
+    bdd.clear();
     let groups = support(gp, roots);
-    let mut var_base = HashMap::new();
+    let mut var_base = HashMap::default();
     let mut weights = Vec::new();
     for &(g, max_i) in &groups {
         var_base.insert(g, weights.len() as u32);
@@ -217,10 +217,10 @@ pub fn compile(gp: &GroundProgram, roots: &[AtomId]) -> Result<Compiled, Error> 
     }
     let mut b = Builder {
         gp,
-        bdd: Bdd::new(),
+        bdd,
         var_base,
-        choice_cache: HashMap::new(),
-        node: HashMap::new(),
+        choice_cache: HashMap::default(),
+        node: HashMap::default(),
     };
     for comp in sccs(gp, roots) {
         let cyclic = comp.len() > 1 || deps(gp, comp[0]).any(|(d, _)| d == comp[0]);
@@ -229,7 +229,7 @@ pub fn compile(gp: &GroundProgram, roots: &[AtomId]) -> Result<Compiled, Error> 
             b.node.insert(comp[0], n);
             continue;
         }
-        let members: std::collections::HashSet<AtomId> = comp.iter().copied().collect();
+        let members: rustc_hash::FxHashSet<AtomId> = comp.iter().copied().collect();
         for &a in &comp {
             if deps(gp, a).any(|(d, pos)| !pos && members.contains(&d)) {
                 return Err(Error::Grounding(format!(

@@ -7,13 +7,12 @@
 //! other components' evidence factors cancel. Adding or retracting evidence grounds only the new
 //! atom (tables persist), merges components if needed, and marks one component for recompilation.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::rc::Rc;
 
 use crate::bdd::FALSE;
 use crate::compile::{compile, support};
 use crate::ground::{AtomId, Grounder};
-use crate::num::Ext;
 use crate::parser::parse_program;
 use crate::program::Program;
 use crate::term::{Show, Term};
@@ -45,7 +44,6 @@ enum CompKey {
 struct Component {
     roots: Vec<AtomId>,
     dirty: bool,
-    prob: HashMap<AtomId, f64>,
     evidence_ln: f64,
 }
 
@@ -61,6 +59,9 @@ pub struct Engine {
     comps: HashMap<CompKey, Component>,
     results: Vec<f64>,
     results_dirty: bool,
+    scratch: Option<crate::bdd::Bdd>,
+    memo: HashMap<crate::bdd::NodeId, crate::num::Ext>,
+    pairs: HashMap<(crate::bdd::NodeId, crate::bdd::NodeId), crate::num::Ext>,
 }
 
 /// Parses one atom written as ProbLog text (without the final period), e.g. `seen(coke,table,10,5)`.
@@ -88,16 +89,19 @@ impl Engine {
         let mut e = Engine {
             grounder: Grounder::new(prog.clone()),
             queries: Vec::new(),
-            query_index: HashMap::new(),
-            evidence: HashMap::new(),
+            query_index: HashMap::default(),
+            evidence: HashMap::default(),
             evidence_order: Vec::new(),
             uf: Vec::new(),
-            root_key: HashMap::new(),
-            comps: HashMap::new(),
+            root_key: HashMap::default(),
+            comps: HashMap::default(),
             results: Vec::new(),
             results_dirty: true,
+            scratch: None,
+            memo: HashMap::default(),
+            pairs: HashMap::default(),
         };
-        let mut given: HashMap<&Term, bool> = HashMap::new();
+        let mut given: HashMap<&Term, bool> = HashMap::default();
         for (d, value) in &prog.evidence {
             if given.insert(&d.atom, *value).is_some_and(|v| v != *value) {
                 return Err(Error::InconsistentEvidence(format!(
@@ -331,14 +335,15 @@ impl Engine {
         qs.dedup();
         let mut roots: Vec<AtomId> = ev.iter().map(|e| e.0).collect();
         roots.extend(qs.iter().copied());
-        let mut c = compile(&self.grounder.gp, &roots)?;
+        let bdd = self.scratch.take().unwrap_or_default();
+        let mut c = compile(&self.grounder.gp, &roots, bdd)?;
         let mut e = crate::bdd::TRUE;
         for &(a, v) in &ev {
             let n = c.roots[&a];
             let l = if v { n } else { c.bdd.not(n)? };
             e = c.bdd.and(e, l)?;
         }
-        let mut memo = HashMap::new();
+        let mut memo = std::mem::take(&mut self.memo);
         let pe = c.bdd.wmc(e, &c.weights, &mut memo);
         if e == FALSE || pe.is_zero() {
             let names: Vec<String> = ev
@@ -356,19 +361,15 @@ impl Engine {
                 names.join(", ")
             )));
         }
-        let mut prob = HashMap::new();
+        self.results.resize(self.queries.len(), 0.0);
         for &q in &qs {
             let n = c.roots[&q];
-            let qe = c.bdd.and(n, e)?;
-            let pq = if qe == e {
-                Ext::ONE.times(pe)
-            } else {
-                c.bdd.wmc(qe, &c.weights, &mut memo)
-            };
-            prob.insert(q, pq.ratio(pe).clamp(0.0, 1.0));
+            let pq = c.bdd.wmc_and(n, e, &c.weights, &memo, &mut self.pairs);
+            self.results[self.query_index[&q]] = pq.ratio(pe).clamp(0.0, 1.0);
         }
+        self.memo = memo;
+        self.scratch = Some(c.bdd);
         let comp = self.comps.get_mut(&key).expect("component");
-        comp.prob = prob;
         comp.evidence_ln = pe.ln();
         comp.dirty = false;
         Ok(())
@@ -390,12 +391,6 @@ impl Engine {
         });
         for k in dirty {
             self.recompute(k)?;
-        }
-        self.results.resize(self.queries.len(), 0.0);
-        for i in 0..self.queries.len() {
-            let a = self.queries[i].atom;
-            let k = self.key_of(a);
-            self.results[i] = self.comps[&k].prob[&a];
         }
         self.results_dirty = false;
         Ok(())

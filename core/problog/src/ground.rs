@@ -10,7 +10,7 @@
 //! the body (flexible probabilities). Tables persist, so grounding more atoms later (new evidence)
 //! reuses all earlier work.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::rc::Rc;
 
 use crate::builtins::{self, Builtin, Num};
@@ -145,14 +145,14 @@ impl Grounder {
             bind: Vec::new(),
             trail: Vec::new(),
             tables: Vec::new(),
-            table_ids: HashMap::new(),
+            table_ids: HashMap::default(),
             stack: Vec::new(),
             members: Vec::new(),
             epoch: 0,
             answers_added: 0,
             min_hit: usize::MAX,
-            group_ids: HashMap::new(),
-            aux_ids: HashMap::new(),
+            group_ids: HashMap::default(),
+            aux_ids: HashMap::default(),
             max_depth: MAX_CALL_DEPTH,
         }
     }
@@ -389,7 +389,7 @@ impl Grounder {
                     key: key.clone(),
                     key_vars,
                     answers: Vec::new(),
-                    answer_set: HashSet::new(),
+                    answer_set: HashSet::default(),
                     state: TState::Complete,
                     low: 0,
                     loop_dep: false,

@@ -18,6 +18,7 @@ pub mod parser;
 pub mod program;
 pub mod propagate;
 pub mod term;
+pub mod workload;
 
 pub use engine::{Engine, QueryId};
 pub use parser::Loc;

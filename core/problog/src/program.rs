@@ -1,7 +1,7 @@
 //! The clause database: parsed clauses turned into rules, probabilistic clauses, annotated
 //! disjunctions, queries and evidence, with first-argument indexing.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::builtins::Builtin;
 use crate::parser::{parse_program, Loc, ParsedClause};

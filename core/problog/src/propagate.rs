@@ -5,7 +5,7 @@
 //! of non-ground queries that this makes certainly false are not reported. It changes which
 //! zero-probability answers are listed, never a probability.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::ground::{AtomId, GroundProgram, GroupId, Lit};
 
@@ -98,7 +98,7 @@ impl Propagated {
 
     /// Whether `a` is certainly false given the propagated values.
     pub fn is_false(&self, gp: &GroundProgram, a: AtomId) -> bool {
-        let mut memo = HashMap::new();
+        let mut memo = HashMap::default();
         self.false_rec(gp, a, &mut memo, 0)
     }
 

@@ -1,6 +1,6 @@
 //! Terms, interned symbols and ProbLog 2.3.0 compatible term printing.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
@@ -19,7 +19,7 @@ fn interner() -> &'static RwLock<Interner> {
     static INTERNER: OnceLock<RwLock<Interner>> = OnceLock::new();
     INTERNER.get_or_init(|| {
         RwLock::new(Interner {
-            ids: HashMap::new(),
+            ids: HashMap::default(),
             names: Vec::new(),
         })
     })

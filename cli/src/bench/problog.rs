@@ -1,0 +1,403 @@
+//! `objsearch bench problog`: ProbLog 2.3.0 (`problog FILE`) and `objsearch problog FILE`, both as
+//! subprocesses (process start included), on the same generated files in one run; then the
+//! incremental evidence update measured in-process.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use problog::workload::SemanticMap;
+
+/// Arguments of `bench problog`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// ProbLog 2.3.0's `problog` executable (default: $OBJSEARCH_PROBLOG, else .venv/bin/problog).
+    #[arg(long)]
+    problog: Option<PathBuf>,
+    /// Seconds ProbLog gets per program before it is stopped.
+    #[arg(long, default_value_t = 150)]
+    timeout: u64,
+    /// Where the generated programs and the results (CSV) go.
+    #[arg(long, default_value = "target/bench-problog")]
+    out: PathBuf,
+    /// Largest number of objects tried in the occlusion-coupled series.
+    #[arg(long, default_value_t = 14)]
+    max_coupled: usize,
+    /// Only the small sizes (a quick check of the harness).
+    #[arg(long)]
+    quick: bool,
+}
+
+const PAPER: &str = "sodacan(coke).                cereal_box(cereal).
+volume(coke, 6.60).           volume(cereal, 16.60).
+mobility(coke, 1).            mobility(cereal, 1).
+
+movable_object(X) :- cereal_box(X).
+movable_object(X) :- sodacan(X).
+object(X) :- movable_object(X).
+immovable_object(X) :- table(X).
+occlusion(X,Y) :- volume(X,VX), volume(Y,VY), VX>VY.
+
+0.33::is_in(X,counter) ; 0.33::is_in(X,table) ; 0.33::is_in(X,bench) :- object(X).
+P::seen(X,Y,T1,T2) :- is_in(X,Y), mobility(X,M), P is 0.6+0.1*exp(-(T1-T2)/(10*M)).
+P::seen(X,Y,T1,T2) :- \\+is_in(X,Y), mobility(X,M), P is 0.3-0.1*exp(-(T1-T2)/(10*M)).
+evidence(seen(coke,table,10,5), true).
+query(is_in(coke,X)).
+";
+
+/// Outcome of one timed run.
+struct Run {
+    seconds: f64,
+    /// The printed output, or why there is none.
+    output: Result<String, String>,
+}
+
+/// Runs `cmd` once, or (when that took under a second) five times keeping the fastest, so that
+/// millisecond runs are not dominated by scheduler noise on a shared machine.
+fn run_best(mut make: impl FnMut() -> Command, timeout: Duration, log: &Path) -> Run {
+    let first = run_timed(&mut make(), timeout, log);
+    if first.seconds >= 1.0 || first.output.is_err() {
+        return first;
+    }
+    let mut best = first;
+    for _ in 0..4 {
+        let r = run_timed(&mut make(), timeout, log);
+        if r.output.is_ok() && r.seconds < best.seconds {
+            best = r;
+        }
+    }
+    best
+}
+
+fn run_timed(cmd: &mut Command, timeout: Duration, log: &Path) -> Run {
+    let start = Instant::now();
+    let out_file = match std::fs::File::create(log) {
+        Ok(f) => f,
+        Err(e) => {
+            return Run {
+                seconds: 0.0,
+                output: Err(format!("cannot create {}: {e}", log.display())),
+            }
+        }
+    };
+    let child = cmd
+        .stdout(Stdio::from(out_file))
+        .stderr(Stdio::null())
+        .stdin(Stdio::null())
+        .spawn();
+    let mut child = match child {
+        Ok(c) => c,
+        Err(e) => {
+            return Run {
+                seconds: 0.0,
+                output: Err(format!("cannot start: {e}")),
+            }
+        }
+    };
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) => {
+                let seconds = start.elapsed().as_secs_f64();
+                let text = std::fs::read_to_string(log).unwrap_or_default();
+                let output = if status.success() {
+                    Ok(text)
+                } else {
+                    Err(text.lines().last().unwrap_or("failed").trim().to_string())
+                };
+                return Run { seconds, output };
+            }
+            Ok(None) => {
+                if start.elapsed() > timeout {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    return Run {
+                        seconds: start.elapsed().as_secs_f64(),
+                        output: Err(format!("timeout after {} s", timeout.as_secs())),
+                    };
+                }
+                // Poll finely at first (short runs are what we time most precisely), then back off.
+                let pause = (start.elapsed() / 20)
+                    .clamp(Duration::from_micros(20), Duration::from_millis(5));
+                std::thread::sleep(pause);
+            }
+            Err(e) => {
+                return Run {
+                    seconds: 0.0,
+                    output: Err(format!("wait failed: {e}")),
+                }
+            }
+        }
+    }
+}
+
+fn parse_output(text: &str) -> BTreeMap<String, f64> {
+    text.lines()
+        .filter_map(|l| {
+            let (k, v) = l.rsplit_once(":\t")?;
+            Some((k.trim().to_string(), v.trim().parse().ok()?))
+        })
+        .collect()
+}
+
+/// "identical", "same to 1e-7", or what differs.
+fn agreement(ours: &str, theirs: &str) -> String {
+    if ours == theirs {
+        return "identical".into();
+    }
+    let a = parse_output(ours);
+    let b = parse_output(theirs);
+    if a.keys().ne(b.keys()) {
+        return format!("DIFFERENT answers ({} vs {})", a.len(), b.len());
+    }
+    let worst = a.iter().map(|(k, p)| (p - b[k]).abs()).fold(0.0, f64::max);
+    if worst <= 1e-7 {
+        "same to 1e-7".into()
+    } else {
+        format!("DIFFERENT (max |diff| {worst:.2e})")
+    }
+}
+
+struct Row {
+    name: String,
+    problog: Run,
+    logspace: bool,
+    ours: Run,
+}
+
+/// Runs the benchmark and prints the table.
+pub fn run(args: Args) -> Result<(), String> {
+    let problog = args
+        .problog
+        .clone()
+        .or_else(|| std::env::var_os("OBJSEARCH_PROBLOG").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from(".venv/bin/problog"));
+    if !problog.exists() {
+        return Err(format!(
+            "ProbLog 2.3.0 not found at {} (run `make venv` or pass --problog)",
+            problog.display()
+        ));
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let me = std::env::current_exe().map_err(|e| format!("cannot find our own executable: {e}"))?;
+    let timeout = Duration::from_secs(args.timeout);
+
+    let mut programs: Vec<(String, String)> = vec![("paper (Fig. 3)".into(), PAPER.into())];
+    let sizes: &[(usize, usize, usize)] = if args.quick {
+        &[(10, 20, 40), (25, 20, 100)]
+    } else {
+        &[
+            (10, 20, 40),
+            (25, 20, 100),
+            (50, 20, 200),
+            (100, 20, 400),
+            (400, 50, 4000),
+        ]
+    };
+    for &(o, p, k) in sizes {
+        let m = SemanticMap {
+            objects: o,
+            places: p,
+            observations: k,
+            coupled: false,
+            seed: 1,
+        };
+        programs.push((format!("{o}x{p}x{k}"), m.program()));
+    }
+    let max_coupled = if args.quick { 4 } else { args.max_coupled };
+    for n in 2..=max_coupled {
+        let m = SemanticMap {
+            objects: n,
+            places: 3,
+            observations: 2 * n,
+            coupled: true,
+            seed: 1,
+        };
+        programs.push((format!("coupled {n}x3x{}", 2 * n), m.program()));
+    }
+
+    let mut rows: Vec<Row> = Vec::new();
+    let mut problog_gave_up = false;
+    for (i, (name, src)) in programs.iter().enumerate() {
+        let file = args.out.join(format!("prog{i:02}.pl"));
+        std::fs::write(&file, src).map_err(|e| format!("{}: {e}", file.display()))?;
+        eprintln!("[{}/{}] {name}: objsearch problog …", i + 1, programs.len());
+        let ours = run_best(
+            || {
+                let mut c = Command::new(&me);
+                c.arg("problog").arg(&file);
+                c
+            },
+            timeout,
+            &args.out.join(format!("prog{i:02}.ours.txt")),
+        );
+        let coupled = name.starts_with("coupled");
+        let (theirs, logspace) = if coupled && problog_gave_up {
+            (
+                Run {
+                    seconds: 0.0,
+                    output: Err("skipped (a smaller coupled program already failed)".into()),
+                },
+                false,
+            )
+        } else {
+            eprintln!(
+                "[{}/{}] {name}: problog (timeout {} s) …",
+                i + 1,
+                programs.len(),
+                args.timeout
+            );
+            let log = args.out.join(format!("prog{i:02}.problog.txt"));
+            let r = run_best(
+                || {
+                    let mut c = Command::new(&problog);
+                    c.arg(&file);
+                    c
+                },
+                timeout,
+                &log,
+            );
+            match &r.output {
+                Err(e) if e.contains("InconsistentEvidence") => {
+                    eprintln!(
+                        "[{}/{}] {name}: problog --logspace (ordinary arithmetic underflowed) …",
+                        i + 1,
+                        programs.len()
+                    );
+                    (
+                        run_timed(
+                            Command::new(&problog).arg("--logspace").arg(&file),
+                            timeout,
+                            &log,
+                        ),
+                        true,
+                    )
+                }
+                _ => (r, false),
+            }
+        };
+        if coupled && theirs.output.is_err() {
+            problog_gave_up = true;
+        }
+        rows.push(Row {
+            name: name.clone(),
+            problog: theirs,
+            logspace,
+            ours,
+        });
+    }
+
+    let incremental = incremental_update()?;
+
+    println!("ProbLog 2.3.0 vs objsearch problog, end to end (process start included); runs under 1 s: best of 5");
+    println!(
+        "{:<24} {:>16} {:>12} {:>10}  answers",
+        "program", "ProbLog 2.3.0 s", "ours s", "speed-up"
+    );
+    let mut csv = String::from(
+        "program,problog_seconds,problog_status,ours_seconds,ours_status,speedup,agreement\n",
+    );
+    for r in &rows {
+        let ours_s = format!("{:.3}", r.ours.seconds);
+        let (theirs_s, speed, agree) = match (&r.problog.output, &r.ours.output) {
+            (Ok(t), Ok(o)) => (
+                format!(
+                    "{:.2}{}",
+                    r.problog.seconds,
+                    if r.logspace { " (log)" } else { "" }
+                ),
+                format!("{:.0}x", r.problog.seconds / r.ours.seconds),
+                agreement(o, t),
+            ),
+            (Err(e), Ok(_)) => (
+                format!("{:.0} fail", r.problog.seconds),
+                "-".into(),
+                format!("ProbLog: {e}"),
+            ),
+            (_, Err(e)) => ("-".into(), "-".into(), format!("ours FAILED: {e}")),
+        };
+        println!(
+            "{:<24} {:>16} {:>12} {:>10}  {}",
+            r.name, theirs_s, ours_s, speed, agree
+        );
+        csv.push_str(&format!(
+            "{},{:.4},{},{:.4},{},{},{}\n",
+            r.name,
+            r.problog.seconds,
+            if r.problog.output.is_ok() {
+                if r.logspace {
+                    "ok-logspace"
+                } else {
+                    "ok"
+                }
+            } else {
+                "failed"
+            },
+            r.ours.seconds,
+            if r.ours.output.is_ok() {
+                "ok"
+            } else {
+                "failed"
+            },
+            speed,
+            agree.replace(',', ";")
+        ));
+    }
+    println!();
+    println!("{incremental}");
+    let csv_path = args.out.join("problog_bench.csv");
+    std::fs::write(&csv_path, csv).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    println!("results: {}", csv_path.display());
+    Ok(())
+}
+
+/// Adds observations one at a time to the loaded 100x20x400 program and re-queries all objects.
+fn incremental_update() -> Result<String, String> {
+    let m = SemanticMap {
+        objects: 100,
+        places: 20,
+        observations: 400,
+        coupled: false,
+        seed: 1,
+    };
+    let t0 = Instant::now();
+    let mut engine = problog::Engine::from_source(&m.program()).map_err(|e| e.to_string())?;
+    let n_queries = engine.probabilities().map_err(|e| e.to_string())?.len();
+    let load = t0.elapsed().as_secs_f64();
+    let mut add_times = Vec::new();
+    let mut retract_times = Vec::new();
+    for k in 400..600 {
+        let o = m.observation(k);
+        let (atom, _) = problog::engine::parse_atom(&o.atom()).map_err(|e| e.to_string())?;
+        let t = Instant::now();
+        engine
+            .add_evidence(&atom, o.seen)
+            .map_err(|e| e.to_string())?;
+        let p = engine.probabilities().map_err(|e| e.to_string())?;
+        std::hint::black_box(p);
+        add_times.push(t.elapsed().as_secs_f64() * 1e6);
+        if k % 2 == 0 {
+            let t = Instant::now();
+            engine.retract_evidence(&atom).map_err(|e| e.to_string())?;
+            std::hint::black_box(engine.probabilities().map_err(|e| e.to_string())?);
+            retract_times.push(t.elapsed().as_secs_f64() * 1e6);
+            engine
+                .add_evidence(&atom, o.seen)
+                .map_err(|e| e.to_string())?;
+            engine.probabilities().map_err(|e| e.to_string())?;
+        }
+    }
+    let stats = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| a.total_cmp(b));
+        (v[v.len() / 2], v[v.len() * 99 / 100], v[v.len() - 1])
+    };
+    let (a50, a99, amax) = stats(&mut add_times);
+    let (r50, r99, rmax) = stats(&mut retract_times);
+    Ok(format!(
+        "incremental evidence on 100x20x400 (in-process; load + first answer {load:.3} s, {n_queries} is_in queries):\n  \
+         add one seen/4 observation + re-query all: median {a50:.1} us, p99 {a99:.1} us, max {amax:.1} us ({} updates)\n  \
+         retract one observation + re-query all:    median {r50:.1} us, p99 {r99:.1} us, max {rmax:.1} us ({} updates)",
+        add_times.len(),
+        retract_times.len()
+    ))
+}
