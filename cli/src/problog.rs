@@ -13,7 +13,14 @@ pub fn run(file: &Path) -> Result<(), String> {
     let name = file.display().to_string();
     let out = std::thread::Builder::new()
         .stack_size(STACK_BYTES)
-        .spawn(move || problog::run_source(&src).map_err(|e| describe(&name, &e)))
+        .spawn(move || -> Result<String, String> {
+            let describe = |e: problog::Error| describe(&name, &e);
+            let mut engine = problog::Engine::from_source(&src).map_err(describe)?;
+            let rows = engine.query_all().map_err(describe)?;
+            // The process ends right after printing: skip freeing the ground program and tables.
+            std::mem::forget(engine);
+            Ok(problog::output::format_results(&rows))
+        })
         .map_err(|e| format!("cannot start the inference thread: {e}"))?
         .join()
         .map_err(|_| "internal error: the inference thread panicked".to_string())??;

@@ -90,6 +90,12 @@ impl Bdd {
         Ok(id)
     }
 
+    /// The node `if v then hi else lo`; `v` must come before the variables of `lo` and `hi`.
+    pub fn node(&mut self, v: u32, lo: NodeId, hi: NodeId) -> Result<NodeId, Error> {
+        debug_assert!(v < self.nodes[lo as usize].var && v < self.nodes[hi as usize].var);
+        self.mk(v, lo, hi)
+    }
+
     /// The function "variable `v` is true".
     pub fn var(&mut self, v: u32) -> Result<NodeId, Error> {
         self.mk(v, FALSE, TRUE)

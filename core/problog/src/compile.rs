@@ -78,12 +78,10 @@ impl Builder<'_> {
             return Ok(n);
         }
         let base = self.var_base[&g];
-        // Build bottom-up (highest variable first) so each step is a cheap conjunction.
-        let mut n = self.bdd.var(base + i)?;
+        // ¬b_0 ∧ … ∧ ¬b_{i-1} ∧ b_i is a chain in variable order: build it node by node.
+        let mut n = self.bdd.node(base + i, FALSE, TRUE)?;
         for k in (0..i).rev() {
-            let v = self.bdd.var(base + k)?;
-            let nv = self.bdd.not(v)?;
-            n = self.bdd.and(nv, n)?;
+            n = self.bdd.node(base + k, n, FALSE)?;
         }
         self.choice_cache.insert((g, i), n);
         Ok(n)

@@ -136,7 +136,7 @@ impl Engine {
                 .get_or_insert_with(|| crate::propagate::Propagated::new(&e.grounder.gp, &ev));
             for (term, id) in answers {
                 if !p.is_false(&e.grounder.gp, id) {
-                    e.add_query(&term).map_err(|err| locate(err, q.loc))?;
+                    e.add_answer(term, id).map_err(|err| locate(err, q.loc))?;
                 }
             }
         }
@@ -164,28 +164,33 @@ impl Engine {
             answers
         };
         for (term, id) in answers {
-            if !term.is_ground() {
-                return Err(Error::Grounding(format!(
-                    "not supported: non-ground query answer {}",
-                    Show(&term)
-                )));
-            }
-            if let Some(&q) = self.query_index.get(&id) {
-                ids.push(q);
-                continue;
-            }
-            let q = self.queries.len();
-            self.queries.push(QueryAtom {
-                text: Show(&term).to_string(),
-                term,
-                atom: id,
-            });
-            self.query_index.insert(id, q);
-            self.attach_root(id);
-            ids.push(q);
+            ids.push(self.add_answer(term, id)?);
         }
         self.results_dirty = true;
         Ok(ids)
+    }
+
+    /// Registers one ground query answer (already grounded as atom `id`).
+    fn add_answer(&mut self, term: Term, id: AtomId) -> Result<QueryId, Error> {
+        if !term.is_ground() {
+            return Err(Error::Grounding(format!(
+                "not supported: non-ground query answer {}",
+                Show(&term)
+            )));
+        }
+        if let Some(&q) = self.query_index.get(&id) {
+            return Ok(q);
+        }
+        let q = self.queries.len();
+        self.queries.push(QueryAtom {
+            text: Show(&term).to_string(),
+            term,
+            atom: id,
+        });
+        self.query_index.insert(id, q);
+        self.attach_root(id);
+        self.results_dirty = true;
+        Ok(q)
     }
 
     fn atom_for_unprovable(&mut self, atom: &Term) -> AtomId {
@@ -333,7 +338,13 @@ impl Engine {
             .collect();
         qs.sort_unstable();
         qs.dedup();
+        // Variable order: evidence atoms with the fewest random groups first, so variables are
+        // introduced in dependency order (e.g. larger objects before the ones they occlude).
         let mut roots: Vec<AtomId> = ev.iter().map(|e| e.0).collect();
+        if roots.len() > 1 {
+            let gp = &self.grounder.gp;
+            roots.sort_by_cached_key(|&r| (support(gp, &[r]).len(), r));
+        }
         roots.extend(qs.iter().copied());
         let bdd = self.scratch.take().unwrap_or_default();
         let mut c = compile(&self.grounder.gp, &roots, bdd)?;

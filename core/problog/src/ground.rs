@@ -106,9 +106,9 @@ struct Table {
 }
 
 /// Default limit on nested tabled calls.
-pub const MAX_CALL_DEPTH: usize = 100_000;
+pub const MAX_CALL_DEPTH: usize = 20_000;
 /// Limit on the depth of terms built during grounding.
-pub const MAX_TERM_DEPTH: usize = 100_000;
+pub const MAX_TERM_DEPTH: usize = 5_000;
 
 type Sink<'s> = dyn FnMut(&mut Grounder, &[Lit]) -> Result<(), Error> + 's;
 
@@ -126,6 +126,7 @@ pub struct Grounder {
     epoch: u64,
     answers_added: u64,
     min_hit: usize,
+    unify_work: Vec<(Term, Term)>,
     group_ids: HashMap<(u32, Term), GroupId>,
     aux_ids: HashMap<(usize, Term), AtomId>,
     /// Limit on nested tabled calls.
@@ -151,6 +152,7 @@ impl Grounder {
             epoch: 0,
             answers_added: 0,
             min_hit: usize::MAX,
+            unify_work: Vec::new(),
             group_ids: HashMap::default(),
             aux_ids: HashMap::default(),
             max_depth: MAX_CALL_DEPTH,
@@ -201,7 +203,37 @@ impl Grounder {
     }
 
     fn unify(&mut self, a: &Term, b: &Term) -> bool {
-        let mut work = vec![(a.clone(), b.clone())];
+        let x = self.deref(a);
+        let y = self.deref(b);
+        match (&x, &y) {
+            (Term::Var(i), Term::Var(j)) if i == j => true,
+            (Term::Var(i), _) => {
+                self.set(*i, y);
+                true
+            }
+            (_, Term::Var(j)) => {
+                self.set(*j, x);
+                true
+            }
+            (Term::App(p), Term::App(q)) => {
+                if Rc::ptr_eq(p, q) {
+                    return true;
+                }
+                if p.name != q.name || p.args.len() != q.args.len() {
+                    return false;
+                }
+                let mut work = std::mem::take(&mut self.unify_work);
+                work.clear();
+                work.extend(p.args.iter().cloned().zip(q.args.iter().cloned()));
+                let ok = self.unify_pairs(&mut work);
+                self.unify_work = work;
+                ok
+            }
+            _ => x == y,
+        }
+    }
+
+    fn unify_pairs(&mut self, work: &mut Vec<(Term, Term)>) -> bool {
         while let Some((x, y)) = work.pop() {
             let x = self.deref(&x);
             let y = self.deref(&y);
@@ -216,9 +248,7 @@ impl Grounder {
                     if p.name != q.name || p.args.len() != q.args.len() {
                         return false;
                     }
-                    for (s, t) in p.args.iter().zip(q.args.iter()) {
-                        work.push((s.clone(), t.clone()));
-                    }
+                    work.extend(p.args.iter().cloned().zip(q.args.iter().cloned()));
                 }
                 _ => {
                     if x != y {
@@ -232,72 +262,96 @@ impl Grounder {
 
     /// Copies a template term, mapping `Var(k)` to `Var(base + k)`.
     fn instantiate(t: &Term, base: u32) -> Term {
+        Self::instantiate_rec(t, base).0
+    }
+
+    /// `instantiate`, also telling whether anything changed (ground subterms are shared).
+    fn instantiate_rec(t: &Term, base: u32) -> (Term, bool) {
         match t {
-            Term::Var(k) => Term::Var(base + k),
+            Term::Var(k) => (Term::Var(base + k), true),
             Term::App(a) => {
-                if t.is_ground() {
-                    return t.clone();
+                let mut changed = false;
+                let args: Vec<Term> = a
+                    .args
+                    .iter()
+                    .map(|x| {
+                        let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || Self::instantiate_rec(x, base));
+                        changed |= c;
+                        r
+                    })
+                    .collect();
+                if changed {
+                    let app = crate::term::App {
+                        name: a.name,
+                        args: args.into_boxed_slice(),
+                        op: a.op,
+                    };
+                    (Term::App(Rc::new(app)), true)
+                } else {
+                    (t.clone(), false)
                 }
-                Term::App(Rc::new(crate::term::App {
-                    name: a.name,
-                    args: a.args.iter().map(|x| Self::instantiate(x, base)).collect(),
-                    op: a.op,
-                }))
             }
-            _ => t.clone(),
+            _ => (t.clone(), false),
         }
     }
 
     /// Fully dereferences `t`; unbound variables are renamed canonically (first occurrence = 0)
     /// when `canon` is given.
-    fn resolve(
+    fn resolve(&self, t: &Term, canon: &mut Option<&mut Vec<u32>>, depth: usize) -> Result<Term, Error> {
+        Ok(self.resolve_rec(t, canon, depth)?.0)
+    }
+
+    /// `resolve`, also telling whether the result differs from `t` (so unchanged subterms are
+    /// shared instead of copied or compared).
+    fn resolve_rec(
         &self,
         t: &Term,
         canon: &mut Option<&mut Vec<u32>>,
         depth: usize,
-    ) -> Result<Term, Error> {
+    ) -> Result<(Term, bool), Error> {
         if depth > MAX_TERM_DEPTH {
-            return Err(Error::Limit(format!(
-                "term deeper than {MAX_TERM_DEPTH} levels"
-            )));
+            return Err(Error::Limit(format!("term deeper than {MAX_TERM_DEPTH} levels")));
         }
-        let t = self.deref(t);
-        Ok(match &t {
-            Term::Var(v) => match canon {
-                Some(map) => {
-                    let k = match map.iter().position(|x| x == v) {
-                        Some(k) => k,
-                        None => {
-                            map.push(*v);
-                            map.len() - 1
+        Ok(match t {
+            Term::Var(_) => {
+                let d = self.deref(t);
+                match d {
+                    Term::Var(v) => match canon {
+                        Some(map) => {
+                            let k = match map.iter().position(|x| *x == v) {
+                                Some(k) => k,
+                                None => {
+                                    map.push(v);
+                                    map.len() - 1
+                                }
+                            };
+                            (Term::Var(k as u32), true)
                         }
-                    };
-                    Term::Var(k as u32)
+                        None => (d, true),
+                    },
+                    other => (self.resolve_rec(&other, canon, depth + 1)?.0, true),
                 }
-                None => t.clone(),
-            },
+            }
             Term::App(a) => {
                 let mut changed = false;
                 let mut args = Vec::with_capacity(a.args.len());
                 for x in a.args.iter() {
-                    let r = self.resolve(x, canon, depth + 1)?;
-                    if !changed && &r != x {
-                        changed = true;
-                    }
+                    let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || self.resolve_rec(x, canon, depth + 1))?;
+                    changed |= c;
                     args.push(r);
                 }
-                // Keep sharing when nothing changed (also keeps variable identity exact).
-                if !changed && !a.args.iter().any(|x| matches!(x, Term::Var(_))) {
-                    t.clone()
-                } else {
-                    Term::App(Rc::new(crate::term::App {
+                if changed {
+                    let app = crate::term::App {
                         name: a.name,
                         args: args.into_boxed_slice(),
                         op: a.op,
-                    }))
+                    };
+                    (Term::App(Rc::new(app)), true)
+                } else {
+                    (t.clone(), false)
                 }
             }
-            _ => t.clone(),
+            _ => (t.clone(), false),
         })
     }
 

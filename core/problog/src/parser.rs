@@ -10,7 +10,7 @@ use crate::Error;
 /// Maximum nesting depth of parentheses, arguments and prefix operators.
 pub const MAX_NESTING: usize = 400;
 /// Maximum number of elements in one list literal.
-pub const MAX_LIST: usize = 10_000;
+pub const MAX_LIST: usize = 5_000;
 
 /// A position in the source: 1-based line and column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

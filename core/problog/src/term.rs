@@ -105,52 +105,69 @@ impl Drop for App {
 }
 
 impl PartialEq for Term {
+    // Iterative, so that comparing deep terms cannot overflow the stack.
     fn eq(&self, other: &Term) -> bool {
-        match (self, other) {
-            (Term::Var(a), Term::Var(b)) => a == b,
-            (Term::Atom(a), Term::Atom(b)) => a == b,
-            (Term::Int(a), Term::Int(b)) => a == b,
-            (Term::Float(a), Term::Float(b)) => a.to_bits() == b.to_bits(),
-            (Term::Str(a), Term::Str(b)) => a == b,
-            (Term::App(a), Term::App(b)) => {
-                Rc::ptr_eq(a, b) || (a.name == b.name && a.args == b.args)
+        let mut work: Vec<(&Term, &Term)> = vec![(self, other)];
+        while let Some((x, y)) = work.pop() {
+            let same = match (x, y) {
+                (Term::Var(a), Term::Var(b)) => a == b,
+                (Term::Atom(a), Term::Atom(b)) => a == b,
+                (Term::Int(a), Term::Int(b)) => a == b,
+                (Term::Float(a), Term::Float(b)) => a.to_bits() == b.to_bits(),
+                (Term::Str(a), Term::Str(b)) => a == b,
+                (Term::App(a), Term::App(b)) => {
+                    if Rc::ptr_eq(a, b) {
+                        true
+                    } else if a.name != b.name || a.args.len() != b.args.len() {
+                        false
+                    } else {
+                        work.extend(a.args.iter().zip(b.args.iter()));
+                        true
+                    }
+                }
+                _ => false,
+            };
+            if !same {
+                return false;
             }
-            _ => false,
         }
+        true
     }
 }
 
 impl Eq for Term {}
 
 impl Hash for Term {
+    // Iterative pre-order walk, for the same reason as `eq`.
     fn hash<H: Hasher>(&self, state: &mut H) {
-        match self {
-            Term::Var(v) => {
-                0u8.hash(state);
-                v.hash(state)
-            }
-            Term::Atom(s) => {
-                1u8.hash(state);
-                s.hash(state)
-            }
-            Term::Int(i) => {
-                2u8.hash(state);
-                i.hash(state)
-            }
-            Term::Float(x) => {
-                3u8.hash(state);
-                x.to_bits().hash(state)
-            }
-            Term::Str(s) => {
-                4u8.hash(state);
-                s.hash(state)
-            }
-            Term::App(a) => {
-                5u8.hash(state);
-                a.name.hash(state);
-                a.args.len().hash(state);
-                for t in a.args.iter() {
-                    t.hash(state);
+        let mut work: Vec<&Term> = vec![self];
+        while let Some(t) = work.pop() {
+            match t {
+                Term::Var(v) => {
+                    0u8.hash(state);
+                    v.hash(state)
+                }
+                Term::Atom(s) => {
+                    1u8.hash(state);
+                    s.hash(state)
+                }
+                Term::Int(i) => {
+                    2u8.hash(state);
+                    i.hash(state)
+                }
+                Term::Float(x) => {
+                    3u8.hash(state);
+                    x.to_bits().hash(state)
+                }
+                Term::Str(s) => {
+                    4u8.hash(state);
+                    s.hash(state)
+                }
+                Term::App(a) => {
+                    5u8.hash(state);
+                    a.name.hash(state);
+                    a.args.len().hash(state);
+                    work.extend(a.args.iter().rev());
                 }
             }
         }
