@@ -31,7 +31,11 @@ pub fn run(file: &Path) -> Result<(), String> {
 fn describe(file: &str, e: &problog::Error) -> String {
     match e {
         problog::Error::Syntax { .. } | problog::Error::Clause { .. } => format!("{file}:{e}"),
-        problog::Error::Grounding(m) if m.starts_with(|c: char| c.is_ascii_digit()) => {
+        problog::Error::Grounding(m)
+        | problog::Error::Probability(m)
+        | problog::Error::InconsistentEvidence(m)
+            if m.starts_with(|c: char| c.is_ascii_digit()) =>
+        {
             format!("{file}:{e}")
         }
         _ => format!("{file}: {e}"),

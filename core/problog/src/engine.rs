@@ -105,7 +105,7 @@ impl Engine {
         for (d, value) in &prog.evidence {
             if given.insert(&d.atom, *value).is_some_and(|v| v != *value) {
                 return Err(Error::InconsistentEvidence(format!(
-                    "{}: {} is given as both true and false",
+                    "{}: inconsistent evidence: {} is given as both true and false",
                     d.loc,
                     Show(&d.atom)
                 )));
@@ -368,7 +368,7 @@ impl Engine {
                 })
                 .collect();
             return Err(Error::InconsistentEvidence(format!(
-                "the evidence has probability 0: {}",
+                "inconsistent evidence (probability 0): {}",
                 names.join(", ")
             )));
         }

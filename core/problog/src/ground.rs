@@ -275,7 +275,9 @@ impl Grounder {
                     .args
                     .iter()
                     .map(|x| {
-                        let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || Self::instantiate_rec(x, base));
+                        let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || {
+                            Self::instantiate_rec(x, base)
+                        });
                         changed |= c;
                         r
                     })
@@ -297,7 +299,12 @@ impl Grounder {
 
     /// Fully dereferences `t`; unbound variables are renamed canonically (first occurrence = 0)
     /// when `canon` is given.
-    fn resolve(&self, t: &Term, canon: &mut Option<&mut Vec<u32>>, depth: usize) -> Result<Term, Error> {
+    fn resolve(
+        &self,
+        t: &Term,
+        canon: &mut Option<&mut Vec<u32>>,
+        depth: usize,
+    ) -> Result<Term, Error> {
         Ok(self.resolve_rec(t, canon, depth)?.0)
     }
 
@@ -310,7 +317,9 @@ impl Grounder {
         depth: usize,
     ) -> Result<(Term, bool), Error> {
         if depth > MAX_TERM_DEPTH {
-            return Err(Error::Limit(format!("term deeper than {MAX_TERM_DEPTH} levels")));
+            return Err(Error::Limit(format!(
+                "term deeper than {MAX_TERM_DEPTH} levels"
+            )));
         }
         Ok(match t {
             Term::Var(_) => {
@@ -336,7 +345,9 @@ impl Grounder {
                 let mut changed = false;
                 let mut args = Vec::with_capacity(a.args.len());
                 for x in a.args.iter() {
-                    let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || self.resolve_rec(x, canon, depth + 1))?;
+                    let (r, c) = stacker::maybe_grow(32 * 1024, 1024 * 1024, || {
+                        self.resolve_rec(x, canon, depth + 1)
+                    })?;
                     changed |= c;
                     args.push(r);
                 }
@@ -592,7 +603,7 @@ impl Grounder {
                         if !(0.0..=1.0).contains(&p) {
                             let head = Self::instantiate(&h.atom, base);
                             return Err(Error::Probability(format!(
-                                "{}: probability {} of {} is outside [0, 1]",
+                                "{}: invalid probability: {} of {} is outside [0, 1]",
                                 clause.loc,
                                 crate::term::python_float(p),
                                 Show(&self.full(&head)?)
@@ -603,7 +614,7 @@ impl Grounder {
                     let sum: f64 = probs.iter().sum();
                     if sum > 1.0 + 1e-9 {
                         return Err(Error::Probability(format!(
-                            "{}: probabilities of an annotated disjunction sum to {} > 1",
+                            "{}: invalid probability: the annotated disjunction's probabilities sum to {} > 1",
                             clause.loc,
                             crate::term::python_float(sum)
                         )));

@@ -46,11 +46,12 @@ pub enum Error {
     /// Grounding failed (unknown predicate, instantiation or type error, arithmetic error…).
     #[error("{0}")]
     Grounding(String),
-    /// A probability outside [0, 1], or annotated-disjunction probabilities summing above 1.
-    #[error("invalid probability: {0}")]
+    /// A probability outside [0, 1], or annotated-disjunction probabilities summing above 1
+    /// (the message starts with the clause position and says "invalid probability").
+    #[error("{0}")]
     Probability(String),
-    /// The evidence has probability zero.
-    #[error("inconsistent evidence: {0}")]
+    /// The evidence has probability zero (the message says "inconsistent evidence").
+    #[error("{0}")]
     InconsistentEvidence(String),
     /// A resource limit was hit (recursion depth, term size, decision-diagram size).
     #[error("limit exceeded: {0}")]

@@ -476,7 +476,7 @@ impl Parser {
     fn primary(&mut self, max: u32) -> PResult<(Term, u32)> {
         let loc = self.loc();
         let Some((tok, _, _)) = self.advance() else {
-            return Err((loc, "unexpected end of input".into()));
+            return Err((loc, "unexpected end of clause".into()));
         };
         match tok {
             Tok::Int(i) => Ok((Term::Int(i), 0)),

@@ -26,7 +26,10 @@ fn moderately_deep_recursion_works() {
 fn deep_terms_built_at_runtime_fail_cleanly() {
     let src = "build(0, []). build(N, [x|T]) :- N > 0, M is N - 1, build(M, T). \
                len(N) :- build(8000, L), length(L, N). query(len(N)).";
-    assert!(matches!(run_source(src), Err(Error::Limit(_))), "expected a limit error");
+    assert!(
+        matches!(run_source(src), Err(Error::Limit(_))),
+        "expected a limit error"
+    );
 }
 
 #[test]
@@ -52,9 +55,17 @@ fn big_programs_work() {
 
 #[test]
 fn deeply_nested_source_terms_fail_cleanly() {
-    let src = format!("p({}a{}). query(p(_)).", "[".repeat(50_000), "]".repeat(50_000));
+    let src = format!(
+        "p({}a{}). query(p(_)).",
+        "[".repeat(50_000),
+        "]".repeat(50_000)
+    );
     assert!(matches!(run_source(&src), Err(Error::Syntax { .. })));
-    let src = format!("p :- {}true{}. query(p).", "(".repeat(50_000), ")".repeat(50_000));
+    let src = format!(
+        "p :- {}true{}. query(p).",
+        "(".repeat(50_000),
+        ")".repeat(50_000)
+    );
     assert!(matches!(run_source(&src), Err(Error::Syntax { .. })));
     let src = format!("p(X) :- X is {}1. query(p(_)).", "- ".repeat(50_000));
     assert!(matches!(run_source(&src), Err(Error::Syntax { .. })));
