@@ -73,7 +73,7 @@ fn feature_programs_match_problog() {
 
 #[test]
 fn random_programs_match_problog() {
-    let programs = (0..320u64)
+    let programs = (0..380u64)
         .map(|s| (format!("random{s}.pl"), common::random::program(s)))
         .collect();
     check_all("random", programs);

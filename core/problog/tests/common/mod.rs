@@ -167,7 +167,13 @@ pub fn compare(ours: &Answer, theirs: &Answer, tol: f64) -> Result<(), String> {
             }
             Ok(())
         }
-        (Answer::Err(_), Answer::Err(_)) => Ok(()),
+        (Answer::Err(a), Answer::Err(b)) => {
+            if b.starts_with("InconsistentEvidence") && !a.contains("inconsistent evidence") {
+                Err(format!("ProbLog: {b}; we fail differently: {a}"))
+            } else {
+                Ok(())
+            }
+        }
         // ProbLog 2.3.0 also reports "NegativeCycle" for negation of an unrelated goal evaluated
         // while a positive cycle is in progress; we answer those programs.
         (Answer::Ok(..), Answer::Err(e)) if e.starts_with("NegativeCycle") => Ok(()),

@@ -13,6 +13,8 @@ struct Gen {
     out: String,
     /// Defined predicates over the constants: (name, arity, probabilistic).
     preds: Vec<(String, usize, bool)>,
+    /// Probabilistic ground facts written so far (likely-consistent evidence targets).
+    facts: Vec<String>,
 }
 
 impl Gen {
@@ -73,6 +75,7 @@ pub fn program(seed: u64) -> String {
         rng: ChaCha8Rng::seed_from_u64(seed),
         out: format!("% random program, seed {seed}\n"),
         preds: Vec::new(),
+        facts: Vec::new(),
     };
     g.line("dom(a). dom(b). dom(c). dom(d).");
     g.preds.push(("dom".into(), 1, false));
@@ -85,6 +88,9 @@ pub fn program(seed: u64) -> String {
             let p = g.prob();
             let a = g.ground_atom(&name, arity);
             g.line(&format!("{p}::{a}."));
+            if p != "0.0" && p != "1.0" {
+                g.facts.push(a);
+            }
         }
         g.preds.push((name, arity, true));
     }
@@ -217,12 +223,22 @@ pub fn program(seed: u64) -> String {
     let probabilistic: Vec<(String, usize, bool)> =
         g.preds.iter().filter(|p| p.2).cloned().collect();
     for _ in 0..g.rng.gen_range(0..3) {
-        let (name, arity, _) = probabilistic
-            .choose(&mut g.rng)
-            .expect("probabilistic")
-            .clone();
-        let a = g.ground_atom(&name, arity);
-        let v = if g.rng.gen_bool(0.6) { "true" } else { "false" };
+        // Mostly facts that exist; evidence on rule heads is mostly `false` (they may be
+        // underivable, and `true` evidence on those is inconsistent on both sides).
+        let (a, p_true) = if !g.facts.is_empty() && g.rng.gen_bool(0.6) {
+            (g.facts.choose(&mut g.rng).expect("facts").clone(), 0.6)
+        } else {
+            let (name, arity, _) = probabilistic
+                .choose(&mut g.rng)
+                .expect("probabilistic")
+                .clone();
+            (g.ground_atom(&name, arity), 0.3)
+        };
+        let v = if g.rng.gen_bool(p_true) {
+            "true"
+        } else {
+            "false"
+        };
         g.line(&format!("evidence({a},{v})."));
     }
     // Queries.
