@@ -11,6 +11,14 @@ pub enum MapCommand {
         /// The map's YAML file.
         yaml: PathBuf,
     },
+    /// Draw a map from a declarative layout (rooms, doors, furniture, waypoints) and save it as YAML + PGM.
+    Draw {
+        /// The layout file, e.g. maps/kitchen.layout.yaml.
+        layout: PathBuf,
+        /// The map's YAML file to write; the PGM goes beside it with the same stem.
+        #[arg(short, long)]
+        out: PathBuf,
+    },
 }
 
 /// Runs a map subcommand.
@@ -32,6 +40,24 @@ pub fn run(cmd: MapCommand) -> Result<(), String> {
                 count(|v| v == gridmap::FREE),
                 count(|v| v >= 65),
                 count(|v| v < 0)
+            );
+            Ok(())
+        }
+        MapCommand::Draw { layout, out } => {
+            let plan = gridmap::layout::load_layout(&layout).map_err(|e| e.to_string())?;
+            let grid = plan
+                .draw()
+                .map_err(|e| format!("{}: {e}", layout.display()))?;
+            gridmap::save_map(&grid, &out).map_err(|e| e.to_string())?;
+            println!(
+                "{}: {} x {} cells, {} rooms, {} doors, {} furniture, {} waypoints",
+                out.display(),
+                grid.width,
+                grid.height,
+                plan.rooms.len(),
+                plan.doors.len(),
+                plan.furniture.len(),
+                plan.waypoints.len()
             );
             Ok(())
         }

@@ -3,8 +3,9 @@
 //! A [`OccupancyGrid`] holds cells in the layout of `nav_msgs/OccupancyGrid`: row-major, row 0 at the
 //! bottom (lowest y), values 0–100 for occupancy probability in percent and −1 for unknown.
 //! [`load_map`] reads a map_server YAML file and its image; [`save_map`] writes one back
-//! (the format of `map_saver`).
+//! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts.
 
+pub mod layout;
 mod mapfile;
 mod pgm;
 

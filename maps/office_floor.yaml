@@ -1,0 +1,10 @@
+image: office_floor.pgm
+resolution: 0.1
+origin:
+- -3.5
+- -0.5
+- 0.0
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
