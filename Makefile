@@ -1,9 +1,12 @@
 # objsearch: every setup step is a target; `make demo` and `make test` do all of it on a fresh Debian 12.
 SHELL := /bin/bash
 .DEFAULT_GOAL := build
-CARGO ?= cargo
 # Debian's python3 (with rospy) must win over any pyenv shim.
 export PATH := /usr/bin:$(PATH)
+# rosrust_msg finds message packages through CMAKE_PREFIX_PATH and ROS_PACKAGE_PATH as well as ROSRUST_MSG_PATH
+# (.cargo/config.toml) and regenerates every type when they change: build with neither, so a shell that has
+# sourced scripts/ros-env.sh (or any ROS setup) neither rebuilds the messages nor picks up other packages.
+CARGO ?= env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH cargo
 
 .PHONY: deps build test demo bench fmt lint
 
@@ -11,18 +14,20 @@ export PATH := /usr/bin:$(PATH)
 deps:
 	@scripts/install-deps.sh
 
-## build: build every crate (release) and the ROS package.
+## build: build every crate (release), then install the ROS package (node binaries, launch files, maps,
+## genpy message classes) into the catkin-style workspace build/ws (see scripts/install-ros-package.sh).
 build: deps
 	$(CARGO) build --release --workspace
+	@scripts/install-ros-package.sh
 
-## test: everything `build` does, then every test.
+## test: everything `build` does, then the cargo tests, then every tests/*.test with rostest.
 test: build
 	$(CARGO) test --release --workspace
+	@scripts/run-rostests.sh
 
-## demo: the main job.
+## demo: the main job (for now a stand-in: map_server through roslaunch, shown by rostopic).
 demo: build
-	@echo "demo: the simulated-apartment search is not built yet; showing the kitchen map instead"
-	target/release/objsearch map info maps/kitchen.yaml
+	@scripts/demo-map.sh
 
 ## bench: benchmarks, each side by side with its peer.
 bench: build

@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(
   # ROS 1 (Debian's ros_comm 1.15) and the standard message packages.
   python3-rosmaster python3-roslaunch python3-rosbag python3-rostopic python3-rosnode python3-rostest
-  python3-rosunit python3-rosservice python3-rosparam python3-rosmsg rosbash rosout rospack-tools
+  python3-rosunit python3-rosservice python3-rosparam python3-rosmsg python3-rospy python3-roslib rosbash rosout
+  rospack-tools
   ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-visualization-msgs ros-actionlib-msgs
   ros-move-base-msgs ros-tf2-msgs ros-pcl-msgs python3-genpy python3-genmsg
   python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-visualization-msgs
