@@ -7,6 +7,7 @@ Also checks that the running map_server is the binary installed in $OBJSEARCH_WS
 roslib finds, even when cargo's copy exists under target/.
 """
 import os
+import subprocess
 import unittest
 import xmlrpc.client
 
@@ -51,6 +52,14 @@ class CheckMap(unittest.TestCase):
     def test_static_map_service(self):
         rospy.wait_for_service("static_map", timeout=30.0)
         self.check_grid(rospy.ServiceProxy("static_map", GetMap)().map, "static_map")
+
+    def test_rostopic_echo_prints_the_map(self):
+        rospy.wait_for_message("map", OccupancyGrid, timeout=30.0)
+        out = subprocess.run(["rostopic", "echo", "-n1", "/map"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        for line in ('frame_id: "%s"' % self.p["frame_id"], "width: %d" % self.p["width"],
+                     "height: %d" % self.p["height"]):
+            self.assertIn(line, out.stdout)
 
     def test_running_binary_is_the_installed_one(self):
         installed = os.path.join(os.environ["OBJSEARCH_WS"], "lib", "objsearch", "map_server")
