@@ -1,0 +1,460 @@
+// pcl_shim.cpp: the C ABI of pcl_shim.h over PCL 1.13. All templates, Eigen and Boost stay in this file.
+//
+// Error reporting: PCL reports most failures by printing to the console (pcl::console::print writes to the C
+// `stderr` stream, the *_STREAM macros to std::cerr) and returning -1. While a shim call runs, both streams are
+// redirected into memory (under one process-wide mutex), so nothing reaches the terminal and the captured text
+// becomes the error message. Warnings and info are silenced for good with setVerbosityLevel(L_ERROR).
+
+#include "pcl_shim.h"
+
+#include <pcl/common/common.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+#include <pcl/exceptions.h>
+#include <pcl/filters/filter.h>
+#include <pcl/filters/passthrough.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <sstream>
+#include <string>
+
+namespace {
+
+/// A failure with a status and a message, thrown inside the shim and turned into a PclShimError at the boundary.
+struct ShimFailure {
+  PclShimStatus status;
+  std::string message;
+};
+
+[[noreturn]] void fail(PclShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
+
+std::mutex &console_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+/// Drops ANSI colour sequences and surrounding whitespace, joins lines with "; ".
+std::string clean_console_text(const std::string &raw) {
+  std::string text;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] == '\x1b') {
+      while (i < raw.size() && raw[i] != 'm') ++i;
+      continue;
+    }
+    text += raw[i] == '\n' ? ';' : raw[i];
+  }
+  while (!text.empty() && (text.back() == ';' || text.back() == ' ')) text.pop_back();
+  std::size_t start = 0;
+  while (start < text.size() && (text[start] == ';' || text[start] == ' ')) ++start;
+  std::string joined;
+  for (std::size_t i = start; i < text.size(); ++i) {
+    joined += text[i];
+    if (text[i] == ';' && i + 1 < text.size() && text[i + 1] != ' ') joined += ' ';
+  }
+  return joined;
+}
+
+/// Redirects PCL's console (C stderr and std::cerr) into memory for the lifetime of the object.
+class ConsoleCapture {
+ public:
+  ConsoleCapture() : lock_(console_mutex()) {
+    static std::once_flag verbosity_once;
+    std::call_once(verbosity_once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ERROR); });
+    saved_stderr_ = stderr;
+    memory_ = open_memstream(&buffer_, &size_);
+    if (memory_ != nullptr) stderr = memory_;
+    saved_cerr_ = std::cerr.rdbuf(cerr_text_.rdbuf());
+  }
+  ConsoleCapture(const ConsoleCapture &) = delete;
+  ConsoleCapture &operator=(const ConsoleCapture &) = delete;
+  ~ConsoleCapture() {
+    std::cerr.rdbuf(saved_cerr_);
+    stderr = saved_stderr_;
+    if (memory_ != nullptr) std::fclose(memory_);
+    std::free(buffer_);
+  }
+  /// Everything PCL printed so far, cleaned up; "" when it printed nothing.
+  std::string text() {
+    std::string raw = cerr_text_.str();
+    if (memory_ != nullptr) {
+      std::fflush(memory_);
+      raw = std::string(buffer_, size_) + raw;
+    }
+    return clean_console_text(raw);
+  }
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+  FILE *saved_stderr_ = nullptr;
+  FILE *memory_ = nullptr;
+  char *buffer_ = nullptr;
+  std::size_t size_ = 0;
+  std::ostringstream cerr_text_;
+  std::streambuf *saved_cerr_ = nullptr;
+};
+
+/// Runs `body`, turning every exception into a status and a message in `err`.
+template <typename Body>
+int32_t guarded(PclShimError *err, Body body) {
+  PclShimStatus status = PCL_SHIM_OK;
+  std::string message;
+  try {
+    body();
+  } catch (const ShimFailure &failure) {
+    status = failure.status;
+    message = failure.message;
+  } catch (const pcl::PCLException &e) {
+    status = PCL_SHIM_PCL;
+    message = std::string("PCL exception: ") + e.what();
+  } catch (const std::bad_alloc &) {
+    status = PCL_SHIM_INTERNAL;
+    message = "out of memory";
+  } catch (const std::exception &e) {
+    status = PCL_SHIM_PCL;
+    message = std::string("C++ exception: ") + e.what();
+  } catch (...) {
+    status = PCL_SHIM_INTERNAL;
+    message = "unknown C++ exception";
+  }
+  if (err != nullptr) {
+    err->status = status;
+    std::snprintf(err->message, PCL_SHIM_MESSAGE_LEN, "%s", message.c_str());
+  }
+  return status;
+}
+
+void require_out(const void *out) {
+  if (out == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "output pointer is NULL");
+}
+
+void check_view(const PclShimCloudView *view) {
+  if (view == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "cloud pointer is NULL");
+  if (static_cast<std::size_t>(view->width) * view->height != view->num_points)
+    fail(PCL_SHIM_INVALID_ARGUMENT, "cloud has " + std::to_string(view->num_points) + " points but width " +
+                                        std::to_string(view->width) + " x height " + std::to_string(view->height));
+  if (view->num_points > 0 && view->xyz == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "cloud xyz buffer is NULL");
+}
+
+void set_xyz(pcl::PointXYZ &p, const float *xyz, const uint8_t *) {
+  p.x = xyz[0];
+  p.y = xyz[1];
+  p.z = xyz[2];
+}
+
+void set_xyz(pcl::PointXYZRGBA &p, const float *xyz, const uint8_t *rgb) {
+  p.x = xyz[0];
+  p.y = xyz[1];
+  p.z = xyz[2];
+  p.r = rgb[0];
+  p.g = rgb[1];
+  p.b = rgb[2];
+  p.a = 255;
+}
+
+template <typename PointT>
+typename pcl::PointCloud<PointT>::Ptr to_pcl(const PclShimCloudView &view) {
+  typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+  cloud->resize(view.num_points);
+  for (std::size_t i = 0; i < view.num_points; ++i)
+    set_xyz((*cloud)[i], view.xyz + 3 * i, view.rgb == nullptr ? nullptr : view.rgb + 3 * i);
+  cloud->width = view.width;
+  cloud->height = view.height;
+  cloud->is_dense = false;  // makes PCL check every point for NaNs
+  return cloud;
+}
+
+/// Allocates the output buffers (malloc, freed by pcl_shim_cloud_release).
+void allocate(PclShimCloud *out, std::size_t num_points, bool with_rgb, uint32_t width, uint32_t height) {
+  std::memset(out, 0, sizeof *out);
+  if (num_points > 0) {
+    out->xyz = static_cast<float *>(std::malloc(num_points * 3 * sizeof(float)));
+    if (out->xyz == nullptr) throw std::bad_alloc();
+    if (with_rgb) {
+      out->rgb = static_cast<uint8_t *>(std::malloc(num_points * 3));
+      if (out->rgb == nullptr) {
+        std::free(out->xyz);
+        out->xyz = nullptr;
+        throw std::bad_alloc();
+      }
+    }
+  }
+  out->num_points = num_points;
+  out->width = width;
+  out->height = height;
+}
+
+void from_pcl(const pcl::PointCloud<pcl::PointXYZ> &cloud, PclShimCloud *out) {
+  allocate(out, cloud.size(), false, cloud.width, cloud.height);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    out->xyz[3 * i] = cloud[i].x;
+    out->xyz[3 * i + 1] = cloud[i].y;
+    out->xyz[3 * i + 2] = cloud[i].z;
+  }
+}
+
+void from_pcl(const pcl::PointCloud<pcl::PointXYZRGBA> &cloud, PclShimCloud *out) {
+  allocate(out, cloud.size(), true, cloud.width, cloud.height);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    out->xyz[3 * i] = cloud[i].x;
+    out->xyz[3 * i + 1] = cloud[i].y;
+    out->xyz[3 * i + 2] = cloud[i].z;
+    out->rgb[3 * i] = cloud[i].r;
+    out->rgb[3 * i + 1] = cloud[i].g;
+    out->rgb[3 * i + 2] = cloud[i].b;
+  }
+}
+
+/// Fails with an I/O error unless `path` names a readable regular file.
+void check_readable_file(const std::string &path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) fail(PCL_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) fail(PCL_SHIM_IO, "cannot read '" + path + "': it is a directory");
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) fail(PCL_SHIM_IO, "cannot open '" + path + "' for reading: " + std::strerror(errno));
+  if (info.st_size == 0) fail(PCL_SHIM_FORMAT, "'" + path + "' is empty, not a PCD file");
+}
+
+std::string field_list(const pcl::PCLPointCloud2 &blob) {
+  std::string names;
+  for (const auto &field : blob.fields) names += (names.empty() ? "" : " ") + field.name;
+  return names.empty() ? "none" : names;
+}
+
+const pcl::PCLPointField *find_field(const pcl::PCLPointCloud2 &blob, const std::string &name) {
+  for (const auto &field : blob.fields)
+    if (field.name == name) return &field;
+  return nullptr;
+}
+
+/// The float coordinate field `name`, or a format error naming the file and what it has instead.
+const pcl::PCLPointField &coordinate_field(const pcl::PCLPointCloud2 &blob, const std::string &name,
+                                           const std::string &path) {
+  const pcl::PCLPointField *field = find_field(blob, name);
+  if (field == nullptr)
+    fail(PCL_SHIM_FORMAT, "'" + path + "' has no '" + name + "' field (fields: " + field_list(blob) + ")");
+  if (field->datatype != pcl::PCLPointField::FLOAT32 || field->count != 1)
+    fail(PCL_SHIM_FORMAT, "'" + path + "': field '" + name + "' is not a single 4-byte float (TYPE F, SIZE 4, COUNT 1)");
+  return *field;
+}
+
+template <typename PointT>
+void write_pcd(const std::string &path, const pcl::PointCloud<PointT> &cloud, int32_t format) {
+  pcl::PCDWriter writer;
+  ConsoleCapture console;
+  int result = -1;
+  switch (format) {
+    case PCL_SHIM_PCD_ASCII:
+      result = writer.writeASCII(path, cloud, std::numeric_limits<float>::max_digits10);
+      break;
+    case PCL_SHIM_PCD_BINARY:
+      result = writer.writeBinary(path, cloud);
+      break;
+    case PCL_SHIM_PCD_BINARY_COMPRESSED:
+      result = writer.writeBinaryCompressed(path, cloud);
+      break;
+    default:
+      fail(PCL_SHIM_INVALID_ARGUMENT, "unknown PCD format " + std::to_string(format));
+  }
+  if (result != 0) {
+    std::string why = console.text();
+    fail(PCL_SHIM_IO, "cannot write '" + path + "'" + (why.empty() ? "" : ": " + why));
+  }
+}
+
+template <typename PointT>
+void voxel_grid(const PclShimCloudView &view, float leaf_x, float leaf_y, float leaf_z, PclShimCloud *out) {
+  auto cloud = to_pcl<PointT>(view);
+  std::size_t finite = 0;
+  for (const auto &p : *cloud) finite += pcl::isFinite(p) ? 1 : 0;
+  pcl::PointCloud<PointT> filtered;
+  if (finite > 0) {
+    // PCL would only warn and return the input unchanged when the voxel indices overflow 32 bits.
+    PointT lo, hi;
+    pcl::getMinMax3D(*cloud, lo, hi);
+    const double nx = std::floor(hi.x / leaf_x) - std::floor(lo.x / leaf_x) + 1;
+    const double ny = std::floor(hi.y / leaf_y) - std::floor(lo.y / leaf_y) + 1;
+    const double nz = std::floor(hi.z / leaf_z) - std::floor(lo.z / leaf_z) + 1;
+    if (nx * ny * nz > static_cast<double>(std::numeric_limits<int32_t>::max()))
+      fail(PCL_SHIM_INVALID_ARGUMENT, "leaf size too small for the cloud's extent: " + std::to_string(nx * ny * nz) +
+                                          " voxels exceed PCL's 2^31 voxel-index limit");
+    pcl::VoxelGrid<PointT> filter;
+    filter.setInputCloud(cloud);
+    filter.setLeafSize(leaf_x, leaf_y, leaf_z);
+    filter.filter(filtered);
+  }
+  filtered.width = static_cast<uint32_t>(filtered.size());
+  filtered.height = 1;
+  from_pcl(filtered, out);
+}
+
+template <typename PointT>
+void pass_through(const PclShimCloudView &view, const char *field, float min, float max, PclShimCloud *out) {
+  auto cloud = to_pcl<PointT>(view);
+  pcl::PointCloud<PointT> filtered;
+  pcl::PassThrough<PointT> filter;
+  filter.setInputCloud(cloud);
+  filter.setFilterFieldName(field);
+  filter.setFilterLimits(min, max);
+  filter.filter(filtered);
+  from_pcl(filtered, out);
+}
+
+template <typename PointT>
+void remove_nans(const PclShimCloudView &view, PclShimCloud *out) {
+  auto cloud = to_pcl<PointT>(view);
+  pcl::PointCloud<PointT> filtered;
+  pcl::Indices kept;
+  pcl::removeNaNFromPointCloud(*cloud, filtered, kept);
+  filtered.width = static_cast<uint32_t>(filtered.size());
+  filtered.height = 1;
+  from_pcl(filtered, out);
+}
+
+}  // namespace
+
+extern "C" {
+
+int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *err) {
+  return guarded(err, [&] {
+    require_out(out);
+    std::memset(out, 0, sizeof *out);
+    if (path_c == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "path is NULL");
+    const std::string path(path_c);
+    check_readable_file(path);
+
+    pcl::PCDReader reader;
+    pcl::PCLPointCloud2 blob;
+    {
+      ConsoleCapture console;
+      Eigen::Vector4f origin;
+      Eigen::Quaternionf orientation;
+      int version = 0, data_type = 0;
+      unsigned int data_index = 0;
+      if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) != 0) {
+        std::string why = console.text();
+        fail(PCL_SHIM_FORMAT, "'" + path + "' has no valid PCD header" + (why.empty() ? "" : ": " + why));
+      }
+    }
+    if (blob.fields.empty())
+      fail(PCL_SHIM_FORMAT, "'" + path + "' is not a PCD file: its header declares no FIELDS");
+    const auto &fx = coordinate_field(blob, "x", path);
+    const auto &fy = coordinate_field(blob, "y", path);
+    const auto &fz = coordinate_field(blob, "z", path);
+    {
+      ConsoleCapture console;
+      if (reader.read(path, blob) != 0) {
+        std::string why = console.text();
+        fail(PCL_SHIM_FORMAT, "cannot read the points of '" + path + "'" + (why.empty() ? "" : ": " + why));
+      }
+    }
+    const std::size_t num_points = static_cast<std::size_t>(blob.width) * blob.height;
+    if (blob.data.size() < num_points * blob.point_step)
+      fail(PCL_SHIM_FORMAT, "'" + path + "' holds " + std::to_string(blob.data.size()) + " bytes of point data, " +
+                                std::to_string(num_points * blob.point_step) + " expected");
+    const pcl::PCLPointField *colour = find_field(blob, "rgb");
+    if (colour == nullptr) colour = find_field(blob, "rgba");
+    if (colour != nullptr && (pcl::getFieldSize(colour->datatype) != 4 || colour->count != 1)) colour = nullptr;
+
+    allocate(out, num_points, colour != nullptr, blob.width, blob.height);
+    for (std::size_t i = 0; i < num_points; ++i) {
+      const uint8_t *point = blob.data.data() + i * blob.point_step;
+      std::memcpy(out->xyz + 3 * i, point + fx.offset, sizeof(float));
+      std::memcpy(out->xyz + 3 * i + 1, point + fy.offset, sizeof(float));
+      std::memcpy(out->xyz + 3 * i + 2, point + fz.offset, sizeof(float));
+      if (colour != nullptr) {
+        uint32_t packed = 0;  // 0xAARRGGBB, the same bits for "rgb" (packed float) and "rgba"
+        std::memcpy(&packed, point + colour->offset, sizeof packed);
+        out->rgb[3 * i] = static_cast<uint8_t>(packed >> 16);
+        out->rgb[3 * i + 1] = static_cast<uint8_t>(packed >> 8);
+        out->rgb[3 * i + 2] = static_cast<uint8_t>(packed);
+      }
+    }
+  });
+}
+
+int32_t pcl_shim_write_pcd(const char *path, const PclShimCloudView *cloud, int32_t format, PclShimError *err) {
+  return guarded(err, [&] {
+    if (path == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "path is NULL");
+    check_view(cloud);
+    if (cloud->num_points == 0) fail(PCL_SHIM_INVALID_ARGUMENT, "cannot write an empty cloud as PCD");
+    if (!std::ofstream(path, std::ios::binary | std::ios::trunc))
+      fail(PCL_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
+    if (cloud->rgb != nullptr)
+      write_pcd(path, *to_pcl<pcl::PointXYZRGBA>(*cloud), format);
+    else
+      write_pcd(path, *to_pcl<pcl::PointXYZ>(*cloud), format);
+  });
+}
+
+int32_t pcl_shim_voxel_grid(const PclShimCloudView *cloud, float leaf_x, float leaf_y, float leaf_z,
+                            PclShimCloud *out, PclShimError *err) {
+  return guarded(err, [&] {
+    require_out(out);
+    std::memset(out, 0, sizeof *out);
+    check_view(cloud);
+    for (float leaf : {leaf_x, leaf_y, leaf_z})
+      if (!(std::isfinite(leaf) && leaf > 0))
+        fail(PCL_SHIM_INVALID_ARGUMENT, "voxel leaf size must be finite and positive, got " + std::to_string(leaf));
+    ConsoleCapture console;
+    if (cloud->rgb != nullptr)
+      voxel_grid<pcl::PointXYZRGBA>(*cloud, leaf_x, leaf_y, leaf_z, out);
+    else
+      voxel_grid<pcl::PointXYZ>(*cloud, leaf_x, leaf_y, leaf_z, out);
+  });
+}
+
+int32_t pcl_shim_pass_through(const PclShimCloudView *cloud, int32_t axis, float min, float max,
+                              PclShimCloud *out, PclShimError *err) {
+  return guarded(err, [&] {
+    require_out(out);
+    std::memset(out, 0, sizeof *out);
+    check_view(cloud);
+    static const char *const fields[] = {"x", "y", "z"};
+    if (axis < PCL_SHIM_AXIS_X || axis > PCL_SHIM_AXIS_Z)
+      fail(PCL_SHIM_INVALID_ARGUMENT, "unknown axis " + std::to_string(axis));
+    if (!(min <= max))
+      fail(PCL_SHIM_INVALID_ARGUMENT,
+           "pass-through limits must satisfy min <= max, got [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    ConsoleCapture console;
+    if (cloud->rgb != nullptr)
+      pass_through<pcl::PointXYZRGBA>(*cloud, fields[axis], min, max, out);
+    else
+      pass_through<pcl::PointXYZ>(*cloud, fields[axis], min, max, out);
+  });
+}
+
+int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, PclShimError *err) {
+  return guarded(err, [&] {
+    require_out(out);
+    std::memset(out, 0, sizeof *out);
+    check_view(cloud);
+    ConsoleCapture console;
+    if (cloud->rgb != nullptr)
+      remove_nans<pcl::PointXYZRGBA>(*cloud, out);
+    else
+      remove_nans<pcl::PointXYZ>(*cloud, out);
+  });
+}
+
+void pcl_shim_cloud_release(PclShimCloud *cloud) {
+  if (cloud == nullptr) return;
+  std::free(cloud->xyz);
+  std::free(cloud->rgb);
+  std::memset(cloud, 0, sizeof *cloud);
+}
+
+}  // extern "C"
