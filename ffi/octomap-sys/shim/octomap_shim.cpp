@@ -34,6 +34,10 @@ struct OctoShimTree {
   octomap::OcTree tree;
 };
 
+// The console lock, one per process: the pcl-sys and octomap-sys shims both redirect the C `stderr` stream and
+// std::cerr, so they must not do it concurrently. Each shim has a weak definition; the linker keeps one.
+__attribute__((weak)) std::mutex objsearch_shim_console_mutex;
+
 namespace {
 
 /// A failure with a status and a message, thrown inside the shim and turned into an OctoShimError at the boundary.
@@ -44,15 +48,11 @@ struct ShimFailure {
 
 [[noreturn]] void fail(OctoShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
 
-std::mutex &console_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 /// Redirects octomap's console (C stderr and std::cerr) into memory for the lifetime of the object.
 class ConsoleCapture {
  public:
-  ConsoleCapture() : lock_(console_mutex()) {
+  ConsoleCapture() : lock_(objsearch_shim_console_mutex) {
     saved_stderr_ = stderr;
     memory_ = open_memstream(&buffer_, &size_);
     if (memory_ != nullptr) stderr = memory_;

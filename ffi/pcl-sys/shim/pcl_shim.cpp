@@ -32,6 +32,10 @@
 #include <sstream>
 #include <string>
 
+// The console lock, one per process: the pcl-sys and octomap-sys shims both redirect the C `stderr` stream and
+// std::cerr, so they must not do it concurrently. Each shim has a weak definition; the linker keeps one.
+__attribute__((weak)) std::mutex objsearch_shim_console_mutex;
+
 namespace {
 
 /// A failure with a status and a message, thrown inside the shim and turned into a PclShimError at the boundary.
@@ -42,10 +46,6 @@ struct ShimFailure {
 
 [[noreturn]] void fail(PclShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
 
-std::mutex &console_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 /// Drops ANSI colour sequences and surrounding whitespace, joins lines with "; ".
 std::string clean_console_text(const std::string &raw) {
@@ -71,7 +71,7 @@ std::string clean_console_text(const std::string &raw) {
 /// Redirects PCL's console (C stderr and std::cerr) into memory for the lifetime of the object.
 class ConsoleCapture {
  public:
-  ConsoleCapture() : lock_(console_mutex()) {
+  ConsoleCapture() : lock_(objsearch_shim_console_mutex) {
     static std::once_flag verbosity_once;
     std::call_once(verbosity_once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ERROR); });
     saved_stderr_ = stderr;
