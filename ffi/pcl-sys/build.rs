@@ -10,6 +10,7 @@ fn main() {
     println!("cargo:rerun-if-changed=shim/pcl_shim.h");
 
     let mut include_paths: Vec<PathBuf> = Vec::new();
+    let mut link_paths: Vec<PathBuf> = Vec::new();
     for module in PCL_MODULES {
         // Include paths and link directories come from pkg-config; only the module's own library is linked
         // (the shared libraries pull in their own dependencies such as OpenNI).
@@ -23,10 +24,13 @@ fn main() {
                      (sudo apt-get install libpcl-dev, or `make deps`)."
                 )
             });
-        for dir in &library.link_paths {
-            println!("cargo:rustc-link-search=native={}", dir.display());
-        }
         println!("cargo:rustc-link-lib=dylib={module}");
+        for dir in library.link_paths {
+            if !link_paths.contains(&dir) {
+                println!("cargo:rustc-link-search=native={}", dir.display());
+                link_paths.push(dir);
+            }
+        }
         for dir in library.include_paths {
             if !include_paths.contains(&dir) {
                 include_paths.push(dir);

@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -31,6 +32,7 @@
 #include <new>
 #include <sstream>
 #include <string>
+#include <vector>
 
 // The console lock, one per process: the pcl-sys and octomap-sys shims both redirect the C `stderr` stream and
 // std::cerr, so they must not do it concurrently. Each shim has a weak definition; the linker keeps one.
@@ -228,6 +230,40 @@ void check_readable_file(const std::string &path) {
   if (info.st_size == 0) fail(PCL_SHIM_FORMAT, "'" + path + "' is empty, not a PCD file");
 }
 
+/// PCL's readHeader allocates POINTS x (bytes per point) before reading any data, so a corrupt header could
+/// demand gigabytes. Scans the header's SIZE, COUNT, WIDTH, HEIGHT and POINTS lines and fails when the declared
+/// data could not possibly fit in the file (allowing for 100:1 compression, more than LZF achieves).
+void check_declared_size(const std::string &path) {
+  std::ifstream file(path, std::ios::binary);
+  double point_step = 0, width = 0, height = 0, points = -1;
+  std::vector<double> sizes, counts;
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(file, line); ++n) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    std::vector<double> values;
+    for (double v; words >> v;) values.push_back(v);
+    if (key == "SIZE") sizes = values;
+    if (key == "COUNT") counts = values;
+    if (key == "WIDTH" && !values.empty()) width = values[0];
+    if (key == "HEIGHT" && !values.empty()) height = values[0];
+    if (key == "POINTS" && !values.empty()) points = values[0];
+    if (key == "DATA") break;
+  }
+  for (std::size_t i = 0; i < sizes.size(); ++i) point_step += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  const double declared = point_step * std::max(points >= 0 ? points : 0.0, width * height);
+  file.clear();
+  file.seekg(0, std::ios::end);
+  const double file_size = static_cast<double>(file.tellg());
+  if (declared > 100 * file_size + (1 << 20)) {
+    std::ostringstream text;
+    text << "'" << path << "' is corrupt: its header declares " << declared << " bytes of point data but the file"
+         << " has only " << file_size << " bytes";
+    fail(PCL_SHIM_FORMAT, text.str());
+  }
+}
+
 std::string field_list(const pcl::PCLPointCloud2 &blob) {
   std::string names;
   for (const auto &field : blob.fields) names += (names.empty() ? "" : " ") + field.name;
@@ -335,6 +371,7 @@ int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *e
     if (path_c == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "path is NULL");
     const std::string path(path_c);
     check_readable_file(path);
+    check_declared_size(path);
 
     pcl::PCDReader reader;
     pcl::PCLPointCloud2 blob;

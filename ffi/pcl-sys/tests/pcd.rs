@@ -277,6 +277,13 @@ fn bad_files_give_clear_errors() {
             ),
             "Number of points read (1) is different than expected (3)",
         ),
+        (
+            write(
+                "huge_header.pcd",
+                b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2000000000\nHEIGHT 1\nPOINTS 2000000000\nDATA ascii\n1 2 3\n",
+            ),
+            "declares 2.4e+10 bytes of point data",
+        ),
     ];
     let milk = bundled_milk();
     let mut truncated = Vec::new();
