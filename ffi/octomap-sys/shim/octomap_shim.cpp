@@ -216,6 +216,7 @@ std::string read_whole_file(const std::string &path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) fail(OCTO_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
   if (S_ISDIR(info.st_mode)) fail(OCTO_SHIM_IO, "cannot read '" + path + "': it is a directory");
+  if (!S_ISREG(info.st_mode)) fail(OCTO_SHIM_IO, "cannot read '" + path + "': not a regular file");
   std::ifstream file(path, std::ios::binary);
   if (!file) fail(OCTO_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
   std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());

@@ -221,6 +221,11 @@ fn bad_bt_files_give_clear_errors() {
         .write_bt("/nonexistent-dir/x.bt")
         .unwrap_err();
     assert_eq!(err.kind, OctomapErrorKind::Io);
+    assert!(err.message.contains("/nonexistent-dir/x.bt"), "{err}");
+    let err = scanned_tree().write_bt("/dev/full").unwrap_err();
+    assert!(err.message.starts_with("cannot write '/dev/full'"), "{err}");
+    let err = OcTree::read_bt("/dev/zero").unwrap_err();
+    assert!(err.message.contains("not a regular file"), "{err}");
 }
 
 #[test]

@@ -109,6 +109,13 @@ class ConsoleCapture {
   std::streambuf *saved_cerr_ = nullptr;
 };
 
+/// The message of a PCL exception, without the ": " that PCL puts first when it has no file name.
+std::string exception_text(const pcl::PCLException &e) {
+  std::string text = e.what();
+  const std::size_t start = text.find_first_not_of(": ");
+  return start == std::string::npos ? text : text.substr(start);
+}
+
 /// Runs `body`, turning every exception into a status and a message in `err`.
 template <typename Body>
 int32_t guarded(PclShimError *err, Body body) {
@@ -121,7 +128,7 @@ int32_t guarded(PclShimError *err, Body body) {
     message = failure.message;
   } catch (const pcl::PCLException &e) {
     status = PCL_SHIM_PCL;
-    message = std::string("PCL exception: ") + e.what();
+    message = "PCL exception: " + exception_text(e);
   } catch (const std::bad_alloc &) {
     status = PCL_SHIM_INTERNAL;
     message = "out of memory";
@@ -225,6 +232,7 @@ void check_readable_file(const std::string &path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) fail(PCL_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
   if (S_ISDIR(info.st_mode)) fail(PCL_SHIM_IO, "cannot read '" + path + "': it is a directory");
+  if (!S_ISREG(info.st_mode)) fail(PCL_SHIM_IO, "cannot read '" + path + "': not a regular file");
   std::ifstream probe(path, std::ios::binary);
   if (!probe) fail(PCL_SHIM_IO, "cannot open '" + path + "' for reading: " + std::strerror(errno));
   if (info.st_size == 0) fail(PCL_SHIM_FORMAT, "'" + path + "' is empty, not a PCD file");
@@ -235,10 +243,14 @@ void check_readable_file(const std::string &path) {
 /// data could not possibly fit in the file (allowing for 100:1 compression, more than LZF achieves).
 void check_declared_size(const std::string &path) {
   std::ifstream file(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  file.read(&head[0], static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(file.gcount()));
+  std::istringstream header(head);
   double point_step = 0, width = 0, height = 0, points = -1;
   std::vector<double> sizes, counts;
   std::string line;
-  for (int n = 0; n < 64 && std::getline(file, line); ++n) {
+  for (int n = 0; n < 64 && std::getline(header, line); ++n) {
     std::istringstream words(line);
     std::string key;
     words >> key;
@@ -308,6 +320,15 @@ void write_pcd(const std::string &path, const pcl::PointCloud<PointT> &cloud, in
   if (result != 0) {
     std::string why = console.text();
     fail(PCL_SHIM_IO, "cannot write '" + path + "'" + (why.empty() ? "" : ": " + why));
+  }
+  struct stat info {};
+  if (format == PCL_SHIM_PCD_ASCII && ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode)) {
+    // PCL's ASCII writer ignores stream errors (a full disk goes unnoticed), so read the file back.
+    pcl::PCLPointCloud2 written;
+    if (pcl::PCDReader().read(path, written) != 0 || written.width != cloud.width || written.height != cloud.height) {
+      std::string why = console.text();
+      fail(PCL_SHIM_IO, "'" + path + "' was not written completely" + (why.empty() ? "" : ": " + why));
+    }
   }
 }
 
@@ -430,10 +451,14 @@ int32_t pcl_shim_write_pcd(const char *path, const PclShimCloudView *cloud, int3
     if (cloud->num_points == 0) fail(PCL_SHIM_INVALID_ARGUMENT, "cannot write an empty cloud as PCD");
     if (!std::ofstream(path, std::ios::binary | std::ios::trunc))
       fail(PCL_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
-    if (cloud->rgb != nullptr)
-      write_pcd(path, *to_pcl<pcl::PointXYZRGBA>(*cloud), format);
-    else
-      write_pcd(path, *to_pcl<pcl::PointXYZ>(*cloud), format);
+    try {
+      if (cloud->rgb != nullptr)
+        write_pcd(path, *to_pcl<pcl::PointXYZRGBA>(*cloud), format);
+      else
+        write_pcd(path, *to_pcl<pcl::PointXYZ>(*cloud), format);
+    } catch (const pcl::PCLException &e) {
+      fail(PCL_SHIM_PCL, std::string("cannot write '") + path + "': PCL exception: " + exception_text(e));
+    }
   });
 }
 

@@ -161,7 +161,9 @@ impl PointCloud {
         Ok(out.into_cloud())
     }
 
-    /// Writes the cloud as a PCD file (fields x y z, plus rgba when the cloud has colour).
+    /// Writes the cloud as a PCD file (fields x y z, plus rgba when the cloud has colour). PCL's ASCII writer
+    /// does not report write errors, so an ASCII file is read back to check it is complete (unless the path is
+    /// not a regular file, e.g. a device or a pipe).
     pub fn write_pcd(&self, path: impl AsRef<Path>, format: PcdFormat) -> Result<(), PclError> {
         let path = c_path(path.as_ref())?;
         let format = match format {

@@ -361,3 +361,23 @@ fn all_nan_cloud_filters_to_empty() {
     assert!(nan.pass_through(Axis::X, -1.0, 1.0).unwrap().is_empty());
     assert!(nan.bounding_box().is_none());
 }
+
+#[test]
+fn write_failures_and_pcl_exceptions_become_errors() {
+    let milk = bundled_milk();
+    let err = milk
+        .write_pcd("/nonexistent-dir/milk.pcd", PcdFormat::Binary)
+        .unwrap_err();
+    assert_eq!(err.kind, PclErrorKind::Io);
+    assert!(err.message.contains("/nonexistent-dir/milk.pcd"), "{err}");
+    // /dev/full accepts open() but no data: PCL's binary writers throw pcl::IOException, which the shim catches.
+    for format in [PcdFormat::Binary, PcdFormat::BinaryCompressed] {
+        let err = milk.write_pcd("/dev/full", format).unwrap_err();
+        println!("{format:?} to /dev/full: {err}");
+        assert_eq!(err.kind, PclErrorKind::Pcl);
+        let expected = "cannot write '/dev/full': PCL exception: [pcl::PCDWriter";
+        assert!(err.message.starts_with(expected), "{err}");
+    }
+    let err = PointCloud::read_pcd("/dev/zero").unwrap_err();
+    assert!(err.message.contains("not a regular file"), "{err}");
+}
