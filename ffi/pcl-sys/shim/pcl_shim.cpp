@@ -201,6 +201,7 @@ void allocate(PclShimCloud *out, std::size_t num_points, bool with_rgb, uint32_t
       }
     }
   }
+  out->has_rgb = with_rgb ? 1 : 0;
   out->num_points = num_points;
   out->width = width;
   out->height = height;

@@ -49,10 +49,12 @@ typedef struct PclShimCloudView {
   uint32_t height;
 } PclShimCloudView;
 
-/** An output cloud whose buffers belong to the shim: free them with pcl_shim_cloud_release. */
+/** An output cloud whose buffers belong to the shim: free them with pcl_shim_cloud_release. `has_rgb` says
+ * whether the cloud has colour (`rgb` is NULL anyway when there are no points). */
 typedef struct PclShimCloud {
   float *xyz;
   uint8_t *rgb;
+  int32_t has_rgb;
   size_t num_points;
   uint32_t width;
   uint32_t height;

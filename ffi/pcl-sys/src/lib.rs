@@ -303,6 +303,7 @@ impl ShimCloud {
         ShimCloud(sys::PclShimCloud {
             xyz: std::ptr::null_mut(),
             rgb: std::ptr::null_mut(),
+            has_rgb: 0,
             num_points: 0,
             width: 0,
             height: 0,
@@ -313,15 +314,18 @@ impl ShimCloud {
     fn into_cloud(self) -> PointCloud {
         let raw = &self.0;
         let n = raw.num_points;
-        // SAFETY: on success the shim filled `xyz` with 3 * n floats and `rgb` (when not NULL) with 3 * n bytes;
-        // both stay valid until `self` is dropped at the end of this function.
+        // SAFETY: on success the shim filled `xyz` with 3 * n floats, valid until `self` drops.
         let xyz = if n == 0 {
             Vec::new()
         } else {
             unsafe { std::slice::from_raw_parts(raw.xyz, 3 * n) }.to_vec()
         };
-        let rgb = (!raw.rgb.is_null())
-            .then(|| unsafe { std::slice::from_raw_parts(raw.rgb, 3 * n) }.to_vec());
+        let rgb = match (raw.has_rgb != 0, n) {
+            (false, _) => None,
+            (true, 0) => Some(Vec::new()),
+            // SAFETY: with colour and points, the shim filled `rgb` with 3 * n bytes, valid until `self` drops.
+            (true, _) => Some(unsafe { std::slice::from_raw_parts(raw.rgb, 3 * n) }.to_vec()),
+        };
         PointCloud {
             xyz,
             rgb,

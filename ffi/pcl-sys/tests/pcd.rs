@@ -206,6 +206,11 @@ fn pass_through_keeps_exactly_the_points_in_range() {
             scene.len()
         );
         assert!(!expected.is_empty() && expected.len() < scene.finite_len());
+        assert_eq!(
+            scene.pass_through(axis, 10.0, 11.0).unwrap().rgb(),
+            Some(&[][..]),
+            "colour kept when empty"
+        );
         assert_eq!(kept.points().collect::<Vec<_>>(), expected);
         assert_eq!(kept.rgb().map(<[u8]>::len), Some(3 * kept.len()));
     }
