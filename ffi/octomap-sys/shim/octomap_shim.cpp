@@ -90,31 +90,30 @@ class ConsoleCapture {
   std::streambuf *saved_cerr_ = nullptr;
 };
 
-/// Runs `body`, turning every exception into a status and a message in `err`.
-template <typename Body>
-int32_t guarded(OctoShimError *err, Body body) {
-  OctoShimStatus status = OCTO_SHIM_OK;
-  std::string message;
-  try {
-    body();
-  } catch (const ShimFailure &failure) {
-    status = failure.status;
-    message = failure.message;
-  } catch (const std::bad_alloc &) {
-    status = OCTO_SHIM_INTERNAL;
-    message = "out of memory";
-  } catch (const std::exception &e) {
-    status = OCTO_SHIM_INTERNAL;
-    message = std::string("C++ exception: ") + e.what();
-  } catch (...) {
-    status = OCTO_SHIM_INTERNAL;
-    message = "unknown C++ exception";
-  }
+/// Fills `err` (when given) and returns the status; allocates nothing, so it cannot throw.
+int32_t report(OctoShimError *err, OctoShimStatus status, const char *prefix, const char *text) noexcept {
   if (err != nullptr) {
     err->status = status;
-    std::snprintf(err->message, OCTO_SHIM_MESSAGE_LEN, "%s", message.c_str());
+    std::snprintf(err->message, OCTO_SHIM_MESSAGE_LEN, "%s%s", prefix, text);
   }
   return status;
+}
+
+/// Runs `body`, turning every exception into a status and a message in `err`.
+template <typename Body>
+int32_t guarded(OctoShimError *err, Body body) noexcept {
+  try {
+    body();
+    return report(err, OCTO_SHIM_OK, "", "");
+  } catch (const ShimFailure &failure) {
+    return report(err, failure.status, "", failure.message.c_str());
+  } catch (const std::bad_alloc &) {
+    return report(err, OCTO_SHIM_INTERNAL, "out of memory", "");
+  } catch (const std::exception &e) {
+    return report(err, OCTO_SHIM_INTERNAL, "C++ exception: ", e.what());
+  } catch (...) {
+    return report(err, OCTO_SHIM_INTERNAL, "unknown C++ exception", "");
+  }
 }
 
 void require(const void *pointer, const char *what) {

@@ -19,12 +19,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -47,7 +47,6 @@ struct ShimFailure {
 };
 
 [[noreturn]] void fail(PclShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
-
 
 /// Drops ANSI colour sequences and surrounding whitespace, joins lines with "; ".
 std::string clean_console_text(const std::string &raw) {
@@ -110,40 +109,38 @@ class ConsoleCapture {
 };
 
 /// The message of a PCL exception, without the ": " that PCL puts first when it has no file name.
-std::string exception_text(const pcl::PCLException &e) {
-  std::string text = e.what();
-  const std::size_t start = text.find_first_not_of(": ");
-  return start == std::string::npos ? text : text.substr(start);
+const char *exception_text(const pcl::PCLException &e) noexcept {
+  const char *text = e.what();
+  while (*text == ':' || *text == ' ') ++text;
+  return text;
+}
+
+/// Fills `err` (when given) and returns the status; allocates nothing, so it cannot throw.
+int32_t report(PclShimError *err, PclShimStatus status, const char *prefix, const char *text) noexcept {
+  if (err != nullptr) {
+    err->status = status;
+    std::snprintf(err->message, PCL_SHIM_MESSAGE_LEN, "%s%s", prefix, text);
+  }
+  return status;
 }
 
 /// Runs `body`, turning every exception into a status and a message in `err`.
 template <typename Body>
-int32_t guarded(PclShimError *err, Body body) {
-  PclShimStatus status = PCL_SHIM_OK;
-  std::string message;
+int32_t guarded(PclShimError *err, Body body) noexcept {
   try {
     body();
+    return report(err, PCL_SHIM_OK, "", "");
   } catch (const ShimFailure &failure) {
-    status = failure.status;
-    message = failure.message;
+    return report(err, failure.status, "", failure.message.c_str());
   } catch (const pcl::PCLException &e) {
-    status = PCL_SHIM_PCL;
-    message = "PCL exception: " + exception_text(e);
+    return report(err, PCL_SHIM_PCL, "PCL exception: ", exception_text(e));
   } catch (const std::bad_alloc &) {
-    status = PCL_SHIM_INTERNAL;
-    message = "out of memory";
+    return report(err, PCL_SHIM_INTERNAL, "out of memory", "");
   } catch (const std::exception &e) {
-    status = PCL_SHIM_PCL;
-    message = std::string("C++ exception: ") + e.what();
+    return report(err, PCL_SHIM_PCL, "C++ exception: ", e.what());
   } catch (...) {
-    status = PCL_SHIM_INTERNAL;
-    message = "unknown C++ exception";
+    return report(err, PCL_SHIM_INTERNAL, "unknown C++ exception", "");
   }
-  if (err != nullptr) {
-    err->status = status;
-    std::snprintf(err->message, PCL_SHIM_MESSAGE_LEN, "%s", message.c_str());
-  }
-  return status;
 }
 
 void require_out(const void *out) {
