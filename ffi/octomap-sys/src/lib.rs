@@ -54,12 +54,12 @@ pub struct OctomapError {
 pub enum Occupancy {
     /// No measurement has touched the voxel.
     Unknown,
-    /// Observed, with occupancy probability at or below the tree's threshold (0.5).
+    /// Observed, with occupancy probability below the tree's threshold (0.5).
     Free {
         /// Occupancy probability.
         probability: f64,
     },
-    /// Observed, with occupancy probability above the threshold.
+    /// Observed, with occupancy probability at or above the threshold.
     Occupied {
         /// Occupancy probability.
         probability: f64,
