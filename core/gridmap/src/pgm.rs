@@ -55,10 +55,12 @@ fn parse_pgm(bytes: &[u8]) -> Result<Gray, String> {
     let binary = match magic {
         b"P5" => true,
         b"P2" => false,
-        other => return Err(format!(
+        other => {
+            return Err(format!(
             "not a PGM image: magic number {:?}, expected P5 or P2 (only PGM maps are supported)",
             String::from_utf8_lossy(&other[..other.len().min(8)])
-        )),
+        ))
+        }
     };
     let mut header = |what: &str| -> Result<usize, String> {
         let tok =

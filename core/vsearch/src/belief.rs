@@ -1,0 +1,287 @@
+//! Beliefs over the target's cell: Eq. 4 and Eq. 16 updates, entropy.
+
+use crate::error::{check, Error};
+use crate::grid::SearchGrid;
+use crate::sensing::{Observation, ObservationModel, View};
+
+/// How far from one a prior's sum may be.
+const PRIOR_TOLERANCE: f64 = 1e-6;
+
+/// A belief B over the cells of a [`SearchGrid`]: B(i) = P(target in cell i). Obstacle cells hold 0.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Belief {
+    probs: Vec<f64>,
+}
+
+impl Belief {
+    /// The uniform belief over the free cells.
+    pub fn uniform(grid: &SearchGrid) -> Self {
+        let p = 1.0 / grid.free_count() as f64;
+        Belief {
+            probs: grid
+                .blocked()
+                .iter()
+                .map(|&b| if b { 0.0 } else { p })
+                .collect(),
+        }
+    }
+
+    /// A belief from given values, checked: one finite non-negative value per cell, zero on obstacles, summing
+    /// to one within 1e-6 (then renormalised exactly).
+    pub fn from_prior(grid: &SearchGrid, mut values: Vec<f64>) -> Result<Self, Error> {
+        if values.len() != grid.len() {
+            return Err(Error::SizeMismatch {
+                what: "prior",
+                got: values.len(),
+                width: grid.width(),
+                height: grid.height(),
+            });
+        }
+        for (cell, &value) in values.iter().enumerate() {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::PriorInvalidValue { cell, value });
+            }
+            if value > 0.0 && grid.is_blocked(cell) {
+                return Err(Error::PriorOnObstacle { cell, value });
+            }
+        }
+        let sum: f64 = values.iter().sum();
+        if (sum - 1.0).abs() > PRIOR_TOLERANCE {
+            return Err(Error::PriorNotNormalised {
+                sum,
+                tolerance: PRIOR_TOLERANCE,
+            });
+        }
+        values.iter_mut().for_each(|v| *v /= sum);
+        Ok(Belief { probs: values })
+    }
+
+    /// The prior of the paper's Fig. 4: a share `1 − gaussian_share` uniform over the free cells and
+    /// `gaussian_share` in an isotropic Gaussian of spread `sigma` (cells) centred on cell `centre`.
+    pub fn uniform_plus_gaussian(
+        grid: &SearchGrid,
+        centre: usize,
+        sigma: f64,
+        gaussian_share: f64,
+    ) -> Result<Self, Error> {
+        grid.check_cell(centre)?;
+        check(sigma.is_finite() && sigma > 0.0, "prior sigma", || {
+            format!("must be positive, got {sigma}")
+        })?;
+        check(
+            (0.0..=1.0).contains(&gaussian_share),
+            "gaussian share",
+            || format!("must be in [0, 1], got {gaussian_share}"),
+        )?;
+        let bump: Vec<f64> = (0..grid.len())
+            .map(|i| {
+                if grid.is_blocked(i) {
+                    0.0
+                } else {
+                    let d = grid.cell_distance(i, centre);
+                    (-d * d / (2.0 * sigma * sigma)).exp()
+                }
+            })
+            .collect();
+        let bump_sum: f64 = bump.iter().sum();
+        let u = 1.0 / grid.free_count() as f64;
+        let probs = (0..grid.len())
+            .map(|i| {
+                if grid.is_blocked(i) {
+                    0.0
+                } else {
+                    (1.0 - gaussian_share) * u + gaussian_share * bump[i] / bump_sum
+                }
+            })
+            .collect();
+        Ok(Belief { probs })
+    }
+
+    /// The probabilities, one per cell.
+    pub fn probs(&self) -> &[f64] {
+        &self.probs
+    }
+
+    /// P(target in cell `i`).
+    pub fn get(&self, i: usize) -> f64 {
+        self.probs[i]
+    }
+
+    /// Eq. 4 with T = I: B'(s) = O(s, a, o) · B(s) / P(o | a, B). Returns P(o | a, B); when that is zero (the
+    /// observation is impossible under the belief) the belief is left as it is.
+    ///
+    /// Only the cells in view get their own likelihood; all others share the false-positive one, so the cost
+    /// is one pass over the grid plus the view window.
+    pub fn update(
+        &mut self,
+        grid: &SearchGrid,
+        model: &ObservationModel,
+        view: View,
+        obs: Observation,
+    ) -> f64 {
+        let like = |p: f64| match obs {
+            Observation::Present => p,
+            Observation::Absent => 1.0 - p,
+        };
+        let outside = like(model.false_positive);
+        let mut window: Vec<(usize, f64)> = Vec::with_capacity(64);
+        let (mut mass_in, mut like_in) = (0.0, 0.0);
+        model.for_each_in_view(grid, view, |j, p| {
+            let l = like(p);
+            mass_in += self.probs[j];
+            like_in += l * self.probs[j];
+            window.push((j, l));
+        });
+        let total: f64 = self.probs.iter().sum();
+        let evidence = outside * (total - mass_in) + like_in;
+        if !(evidence > 0.0 && evidence.is_finite()) {
+            return 0.0;
+        }
+        let scale_out = outside / evidence;
+        for (j, l) in &window {
+            self.probs[*j] *= l / evidence / scale_out;
+        }
+        self.probs.iter_mut().for_each(|p| *p *= scale_out);
+        evidence / total
+    }
+
+    /// Eq. 16: a detection whose global position falls in cell `detected_at` updates the belief as if that
+    /// cell had been analysed and the target seen, whatever the robot was looking at.
+    pub fn update_detected_at(
+        &mut self,
+        grid: &SearchGrid,
+        model: &ObservationModel,
+        detected_at: usize,
+    ) -> Result<f64, Error> {
+        grid.check_cell(detected_at)?;
+        if grid.is_blocked(detected_at) {
+            return Err(Error::CellBlocked(detected_at));
+        }
+        Ok(self.update(grid, model, View::at(detected_at), Observation::Present))
+    }
+
+    /// Shannon entropy H(B) = −Σ b log b (nats).
+    pub fn entropy(&self) -> f64 {
+        entropy_of(&self.probs)
+    }
+
+    /// The most probable cell (the lowest index among ties).
+    pub fn argmax(&self) -> usize {
+        let mut best = 0;
+        for (i, &p) in self.probs.iter().enumerate() {
+            if p > self.probs[best] {
+                best = i;
+            }
+        }
+        best
+    }
+
+    /// The belief-weighted distance (cells) from every cell to `cell`: Σ_j B(j) · d(j, cell).
+    pub fn weighted_distance(&self, grid: &SearchGrid, cell: usize) -> f64 {
+        self.probs
+            .iter()
+            .enumerate()
+            .filter(|(_, &p)| p > 0.0)
+            .map(|(j, &p)| p * grid.cell_distance(j, cell))
+            .sum()
+    }
+}
+
+/// −Σ p log p over the positive entries of `probs`.
+pub(crate) fn entropy_of(probs: &[f64]) -> f64 {
+    -probs
+        .iter()
+        .filter(|&&p| p > 0.0)
+        .map(|&p| p * p.ln())
+        .sum::<f64>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_force_update(
+        b: &[f64],
+        g: &SearchGrid,
+        m: &ObservationModel,
+        v: View,
+        o: Observation,
+    ) -> Vec<f64> {
+        let post: Vec<f64> = (0..b.len())
+            .map(|s| b[s] * m.likelihood(g, v, s, o))
+            .collect();
+        let z: f64 = post.iter().sum();
+        post.iter().map(|p| p / z).collect()
+    }
+
+    #[test]
+    fn update_matches_bayes_rule_cell_by_cell() {
+        let mut blocked = vec![false; 36];
+        blocked[14] = true;
+        blocked[15] = true;
+        let g = SearchGrid::from_blocked(6, 6, blocked).unwrap();
+        let m = ObservationModel::default();
+        let mut b = Belief::uniform_plus_gaussian(&g, 20, 1.0, 0.3).unwrap();
+        for (cell, obs) in [
+            (13, Observation::Absent),
+            (20, Observation::Present),
+            (2, Observation::Absent),
+        ] {
+            let v = View::at(cell);
+            let expect = brute_force_update(b.probs(), &g, &m, v, obs);
+            let p_obs = b.update(&g, &m, v, obs);
+            assert!(p_obs > 0.0 && p_obs < 1.0);
+            for (a, e) in b.probs().iter().zip(&expect) {
+                assert!((a - e).abs() < 1e-12, "{a} vs {e}");
+            }
+        }
+        assert!((b.probs().iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(b.get(14), 0.0);
+    }
+
+    #[test]
+    fn detection_at_a_location_raises_it_and_absence_lowers_entropy_little() {
+        let g = SearchGrid::open(7, 7).unwrap();
+        let m = ObservationModel::default();
+        let mut b = Belief::uniform(&g);
+        let h0 = b.entropy();
+        assert!((h0 - 49f64.ln()).abs() < 1e-12);
+        b.update_detected_at(&g, &m, 30).unwrap();
+        assert_eq!(b.argmax(), 30);
+        assert!(b.entropy() < h0);
+        assert!(b.update_detected_at(&g, &m, 49).is_err());
+    }
+
+    #[test]
+    fn bad_priors_are_rejected_with_the_reason() {
+        let mut blocked = vec![false; 4];
+        blocked[3] = true;
+        let g = SearchGrid::from_blocked(2, 2, blocked).unwrap();
+        let err = Belief::from_prior(&g, vec![0.5, 0.5, 0.5, 0.0]).unwrap_err();
+        assert!(matches!(err, Error::PriorNotNormalised { .. }), "{err}");
+        assert!(err.to_string().contains("not normalised"));
+        let err = Belief::from_prior(&g, vec![0.5, 0.25, 0.0, 0.25]).unwrap_err();
+        assert!(
+            matches!(err, Error::PriorOnObstacle { cell: 3, .. }),
+            "{err}"
+        );
+        let err = Belief::from_prior(&g, vec![1.5, -0.5, 0.0, 0.0]).unwrap_err();
+        assert!(
+            matches!(err, Error::PriorInvalidValue { cell: 1, .. }),
+            "{err}"
+        );
+        assert!(Belief::from_prior(&g, vec![0.5]).is_err());
+        let b = Belief::from_prior(&g, vec![0.5, 0.25, 0.25, 0.0]).unwrap();
+        assert_eq!(b.argmax(), 0);
+    }
+
+    #[test]
+    fn fig4_prior_has_its_shares() {
+        let g = SearchGrid::open(15, 15).unwrap();
+        let b = Belief::uniform_plus_gaussian(&g, 100, 1.5, 0.3).unwrap();
+        assert!((b.probs().iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(b.argmax(), 100);
+        let min = b.probs().iter().cloned().fold(1.0, f64::min);
+        assert!((min - 0.7 / 225.0).abs() < 1e-4);
+    }
+}
