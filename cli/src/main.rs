@@ -1,5 +1,7 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
+mod bench;
+mod experiment;
 mod map;
 
 use clap::{Parser, Subcommand};
@@ -18,12 +20,20 @@ enum Command {
     /// Inspect map_server maps (YAML + PGM).
     #[command(subcommand)]
     Map(map::MapCommand),
+    /// Run one of the papers' experiments: prints a table, writes CSV and PNG.
+    #[command(subcommand)]
+    Experiment(experiment::Experiment),
+    /// Speed benchmarks, each side by side with its peer.
+    #[command(subcommand)]
+    Bench(bench::Bench),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
+        Command::Experiment(e) => experiment::run(e),
+        Command::Bench(b) => bench::run(b),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -20,6 +20,9 @@ pub struct TrainConfig {
     pub episodes_per_iteration: usize,
     /// Adam step size on the logits θ (W\[s\] = softmax(θ\[s\])).
     pub learning_rate: f64,
+    /// Credit discount λ ∈ (0, 1]: an action is credited with Σ_k λ^k r_{t+k} (λ = 1: the full
+    /// return-to-go). λ < 1 trades a little bias for much less gradient variance.
+    pub credit_discount: f64,
     /// Seed of the episodes (targets, actions, observations).
     pub seed: u64,
 }
@@ -31,6 +34,7 @@ impl Default for TrainConfig {
             iterations: 300,
             episodes_per_iteration: 48,
             learning_rate: 0.1,
+            credit_discount: 0.5,
             seed: 1,
         }
     }
@@ -77,6 +81,11 @@ pub fn train_baseline(
         "learning_rate",
         || format!("must be positive, got {}", config.learning_rate),
     )?;
+    check(
+        config.credit_discount > 0.0 && config.credit_discount <= 1.0,
+        "credit_discount",
+        || format!("must be in (0, 1], got {}", config.credit_discount),
+    )?;
     let n = grid.len();
     let horizon = if config.horizon == 0 {
         grid.free_count()
@@ -115,7 +124,7 @@ pub fn train_baseline(
                 let mut g = vec![0.0; rewards.len()];
                 let mut acc = 0.0;
                 for t in (0..rewards.len()).rev() {
-                    acc += rewards[t];
+                    acc = rewards[t] + config.credit_discount * acc;
                     g[t] = acc;
                 }
                 g
@@ -125,7 +134,13 @@ pub fn train_baseline(
         let mean_g: Vec<f64> = (0..horizon)
             .map(|t| returns.iter().map(|g| g[t]).sum::<f64>() / batch)
             .collect();
-        report.mean_return.push(mean_g[0]);
+        report.mean_return.push(
+            episodes
+                .iter()
+                .map(|(_, r)| r.iter().sum::<f64>())
+                .sum::<f64>()
+                / batch,
+        );
         let grads: Vec<Vec<f64>> = episodes
             .par_iter()
             .zip(&returns)

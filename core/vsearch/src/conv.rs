@@ -5,6 +5,7 @@ use crate::belief::Belief;
 use crate::error::Error;
 use crate::grid::SearchGrid;
 use crate::policy::{Policy, TabularPolicy};
+use rayon::prelude::*;
 
 /// A k×k policy kernel: action weights at offsets (dx, dy) ∈ \[−r, r\]² from a state's cell (k = 2r + 1),
 /// with the default weight of the baseline map it came from.
@@ -287,9 +288,12 @@ impl Policy for ConvPolicy {
     }
 }
 
+/// Grids with more cells than this are convolved with their rows spread over threads.
+const PARALLEL_CELLS: usize = 1 << 14;
+
 /// out(p) += Σ_δ k(δ) · src(p + σδ) over the offsets δ of the k×k kernel `k` with p + σδ inside the map, where
 /// σ = −1 when `reflect` (convolution: the layers of states around an action) and +1 otherwise (correlation:
-/// the actions around a state).
+/// the actions around a state). Row by row, so that an output row stays in cache over all kernel entries.
 fn correlate(
     src: &[f64],
     width: usize,
@@ -300,35 +304,43 @@ fn correlate(
     out: &mut [f64],
 ) {
     let r = (size / 2) as i64;
-    for ky in 0..size {
-        for kx in 0..size {
-            let kw = kernel[ky * size + kx];
-            if kw == 0.0 {
+    let sign = if reflect { -1 } else { 1 };
+    let row = |y: usize, orow: &mut [f64]| {
+        for ky in 0..size {
+            let sy = y as i64 + sign * (ky as i64 - r);
+            if sy < 0 || sy >= height as i64 {
                 continue;
             }
-            let (mut dx, mut dy) = (kx as i64 - r, ky as i64 - r);
-            if reflect {
-                dx = -dx;
-                dy = -dy;
-            }
-            let x_lo = (-dx).max(0) as usize;
-            let x_hi = (width as i64 - dx).min(width as i64);
-            if x_hi <= x_lo as i64 {
-                continue;
-            }
-            let x_hi = x_hi as usize;
-            for y in 0..height {
-                let sy = y as i64 + dy;
-                if sy < 0 || sy >= height as i64 {
+            let srow = &src[sy as usize * width..(sy as usize + 1) * width];
+            for kx in 0..size {
+                let kw = kernel[ky * size + kx];
+                if kw == 0.0 {
                     continue;
                 }
-                let orow = &mut out[y * width + x_lo..y * width + x_hi];
-                let s0 = (sy as usize) * width + (x_lo as i64 + dx) as usize;
-                let srow = &src[s0..s0 + (x_hi - x_lo)];
-                for (o, s) in orow.iter_mut().zip(srow) {
+                let dx = sign * (kx as i64 - r);
+                let x_lo = (-dx).max(0) as usize;
+                let x_hi = (width as i64 - dx).min(width as i64);
+                if x_hi <= x_lo as i64 {
+                    continue;
+                }
+                let x_hi = x_hi as usize;
+                let s0 = (x_lo as i64 + dx) as usize;
+                for (o, s) in orow[x_lo..x_hi]
+                    .iter_mut()
+                    .zip(&srow[s0..s0 + (x_hi - x_lo)])
+                {
                     *o += kw * s;
                 }
             }
+        }
+    };
+    if width * height > PARALLEL_CELLS {
+        out.par_chunks_mut(width)
+            .enumerate()
+            .for_each(|(y, orow)| row(y, orow));
+    } else {
+        for (y, orow) in out.chunks_mut(width).enumerate() {
+            row(y, orow);
         }
     }
 }

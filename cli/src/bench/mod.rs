@@ -1,0 +1,19 @@
+//! `objsearch bench …`: speed benchmarks, one module each, every figure printed beside its peer.
+
+mod vsearch;
+
+use clap::Subcommand;
+
+/// The benchmarks.
+#[derive(Subcommand)]
+pub enum Bench {
+    /// Grid visual search: baseline training, CC action selection, belief update, Fig. 4 trials.
+    Vsearch(vsearch::Args),
+}
+
+/// Runs a benchmark.
+pub fn run(bench: Bench) -> Result<(), String> {
+    match bench {
+        Bench::Vsearch(args) => vsearch::run(args),
+    }
+}
