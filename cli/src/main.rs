@@ -1,6 +1,7 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
 mod bench;
+mod experiment;
 mod map;
 mod problog;
 
@@ -20,7 +21,10 @@ enum Command {
     /// Inspect map_server maps (YAML + PGM).
     #[command(subcommand)]
     Map(map::MapCommand),
-    /// Benchmarks, each side by side with its peer.
+    /// Run one of the papers' experiments: prints a table, writes CSV and PNG.
+    #[command(subcommand)]
+    Experiment(experiment::Experiment),
+    /// Speed benchmarks, each side by side with its peer.
     #[command(subcommand)]
     Bench(bench::Bench),
     /// Exact ProbLog 2 inference: prints what `problog FILE.pl` prints.
@@ -34,8 +38,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
+        Command::Experiment(e) => experiment::run(e),
+        Command::Bench(b) => bench::run(b),
         Command::Problog { file } => problog::run(&file),
-        Command::Bench(cmd) => bench::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,19 +1,23 @@
-//! `objsearch bench …`: benchmarks, each run side by side with its peer.
+//! `objsearch bench …`: speed benchmarks, one module each, every figure printed beside its peer.
 
 pub mod problog;
+mod vsearch;
 
 use clap::Subcommand;
 
-/// Benchmarks.
+/// The benchmarks.
 #[derive(Subcommand)]
 pub enum Bench {
+    /// Grid visual search: baseline training, CC action selection, belief update, Fig. 4 trials.
+    Vsearch(vsearch::Args),
     /// Our ProbLog engine vs ProbLog 2.3.0 on the paper's program and semantic-map programs.
     Problog(problog::Args),
 }
 
 /// Runs a benchmark.
-pub fn run(cmd: Bench) -> Result<(), String> {
-    match cmd {
+pub fn run(bench: Bench) -> Result<(), String> {
+    match bench {
+        Bench::Vsearch(args) => vsearch::run(args),
         Bench::Problog(args) => problog::run(args),
     }
 }
