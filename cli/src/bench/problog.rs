@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(long, default_value = "target/bench-problog")]
     out: PathBuf,
     /// Largest number of objects tried in the occlusion-coupled series.
-    #[arg(long, default_value_t = 14)]
+    #[arg(long, default_value_t = 13)]
     max_coupled: usize,
     /// Only the small sizes (a quick check of the harness).
     #[arg(long)]
@@ -347,8 +347,68 @@ pub fn run(args: Args) -> Result<(), String> {
     println!("{incremental}");
     let csv_path = args.out.join("problog_bench.csv");
     std::fs::write(&csv_path, csv).map_err(|e| format!("{}: {e}", csv_path.display()))?;
-    println!("results: {}", csv_path.display());
+    let png = plot(&rows, &args.out)?;
+    println!("results: {} and {}", csv_path.display(), png.join(", "));
     Ok(())
+}
+
+/// Plots log10(milliseconds) of both engines: against log10(observations) for the semantic-map sizes,
+/// and against the number of objects for the coupled series. Returns the PNG paths.
+fn plot(rows: &[Row], out: &Path) -> Result<Vec<String>, String> {
+    use crate::experiment::vs_common::{line_chart, Series};
+    let series = |pick: &dyn Fn(&str) -> Option<f64>| -> Vec<Series> {
+        let mut theirs = Vec::new();
+        let mut ours = Vec::new();
+        for r in rows {
+            let Some(x) = pick(&r.name) else { continue };
+            if r.problog.output.is_ok() {
+                theirs.push((x, (r.problog.seconds * 1e3).log10()));
+            }
+            if r.ours.output.is_ok() {
+                ours.push((x, (r.ours.seconds * 1e3).log10()));
+            }
+        }
+        vec![
+            Series {
+                label: "ProbLog 2.3.0".into(),
+                points: theirs,
+            },
+            Series {
+                label: "objsearch problog".into(),
+                points: ours,
+            },
+        ]
+    };
+    let observations = |name: &str| -> Option<f64> {
+        let k: f64 = name.rsplit('x').next()?.parse().ok()?;
+        (!name.starts_with("coupled")).then(|| k.log10())
+    };
+    let objects = |name: &str| -> Option<f64> {
+        name.strip_prefix("coupled ")?
+            .split('x')
+            .next()?
+            .parse()
+            .ok()
+    };
+    let a = out.join("problog_bench_semantic_map.png");
+    line_chart(
+        &a,
+        "Semantic-map programs (all is_in queries), end to end",
+        "log10(observations)  [objects x places x observations: 10x20x40 ... 400x50x4000]",
+        "log10(milliseconds)",
+        &series(&observations),
+        false,
+    )?;
+    let b = out.join("problog_bench_coupled.png");
+    line_chart(
+        &b,
+        "Occlusion-coupled semantic map (3 places, 2 observations per object)",
+        "objects",
+        "log10(milliseconds)",
+        &series(&objects),
+        false,
+    )?;
+    Ok(vec![a.display().to_string(), b.display().to_string()])
 }
 
 /// Adds observations one at a time to the loaded 100x20x400 program and re-queries all objects.
