@@ -1,6 +1,9 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
+mod bench;
+mod bench_pomdp;
 mod map;
+mod pomdp;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -18,12 +21,20 @@ enum Command {
     /// Inspect map_server maps (YAML + PGM).
     #[command(subcommand)]
     Map(map::MapCommand),
+    /// Solve POMDPs and evaluate policies.
+    #[command(subcommand)]
+    Pomdp(pomdp::PomdpCommand),
+    /// Benchmarks, side by side with their references.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
+        Command::Pomdp(cmd) => pomdp::run(cmd),
+        Command::Bench(cmd) => bench::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
