@@ -21,4 +21,4 @@ pub mod solver;
 
 pub use model::{Belief, ModelError, Pomdp, PomdpSpec};
 pub use policy::{AlphaPolicy, AlphaVector};
-pub use solver::{point_based_iteration, solve, Progress, Solution, SolverOptions};
+pub use solver::{backup, point_based_iteration, solve, Progress, Solution, SolverOptions};

@@ -227,6 +227,7 @@ pub struct Pomdp {
     reward: Vec<Vec<f64>>,
     info_vars: Vec<InfoVariable>,
     belief_reward: Option<BeliefReward>,
+    observed_classes: Option<Vec<u32>>,
 }
 
 fn check_rows(
@@ -344,6 +345,7 @@ impl Pomdp {
             reward: spec.rewards,
             info_vars: Vec::new(),
             belief_reward: None,
+            observed_classes: None,
         })
     }
 
@@ -361,6 +363,27 @@ impl Pomdp {
         rho.validate().map_err(ModelError::Invalid)?;
         self.belief_reward = Some(rho);
         Ok(self)
+    }
+
+    /// Declares a class per state such that the agent always knows the class (e.g. the joint value of the
+    /// fully observed variables of a factored model). The solver then searches, at a belief inside one class,
+    /// only the α-vectors built in that class (SARSOP's MOMDP idea, on the flat model). A wrong declaration
+    /// cannot make bounds invalid, only slower to improve.
+    pub fn with_observed_classes(mut self, classes: Vec<u32>) -> Result<Pomdp, ModelError> {
+        if classes.len() != self.n_states() {
+            return Err(ModelError::Size {
+                what: "observed classes".into(),
+                expected: self.n_states(),
+                found: classes.len(),
+            });
+        }
+        self.observed_classes = Some(classes);
+        Ok(self)
+    }
+
+    /// The observed class of every state, if declared.
+    pub fn observed_classes(&self) -> Option<&[u32]> {
+        self.observed_classes.as_deref()
     }
 
     /// Replaces the initial belief.

@@ -10,6 +10,9 @@
 //! number, `-` = every value, one number each, row-major) and a `<ProbTable>`/`<ValueTable>` (numbers, one
 //! number broadcast, `identity` or `uniform`). Later entries override earlier ones.
 //!
+//! Variables marked `fullyObs="true"` become the model's observed classes
+//! ([`Pomdp::with_observed_classes`]), which the solver uses to search fewer α-vectors.
+//!
 //! Flattening: the joint state index is mixed-radix over the state variables in declaration order (the first
 //! one most significant); the joint observation likewise over the observation variables.
 
@@ -32,6 +35,7 @@ struct Var {
     prev: String,
     curr: String,
     values: Vec<String>,
+    fully_observed: bool,
 }
 
 struct Named {
@@ -374,6 +378,7 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
                 prev: attr("vnamePrev")?,
                 curr: attr("vnameCurr")?,
                 values: cx.values(c)?,
+                fully_observed: c.attribute("fullyObs").is_some_and(|v| v.trim() == "true"),
             }),
             "ObsVar" => obs.push(Named {
                 name: attr("vname")?,
@@ -607,11 +612,25 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
         rewards,
         initial: Some(initial),
     };
-    Pomdp::new(spec).map_err(|e| PomdpxError {
+    let invalid = |e: crate::model::ModelError| PomdpxError {
         file: file.into(),
         line: 0,
         message: format!("invalid model after flattening: {e}"),
-    })
+    };
+    let model = Pomdp::new(spec).map_err(invalid)?;
+    if !vars.state.iter().any(|v| v.fully_observed) {
+        return Ok(model);
+    }
+    // Class = joint value of the fully observed variables.
+    let classes: Vec<u32> = (0..ns)
+        .map(|s| {
+            decode(s, &mut vals);
+            (0..nv)
+                .filter(|&i| vars.state[i].fully_observed)
+                .fold(0usize, |acc, i| acc * radix[i] + vals[i]) as u32
+        })
+        .collect();
+    model.with_observed_classes(classes).map_err(invalid)
 }
 
 /// Reads and parses a `.pomdpx` file.

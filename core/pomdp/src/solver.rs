@@ -98,9 +98,14 @@ const KAPPA_DEFAULT: f64 = 0.95;
 /// Smallest fraction, reached after repeated stalled trials.
 const KAPPA_MIN: f64 = 0.05;
 
+/// Class of α-vectors searched at every belief.
+const GLOBAL: u32 = u32::MAX;
+
 struct Alpha {
     values: Vec<f64>,
     action: u32,
+    /// The observed class of the belief it was built at ([`GLOBAL`] if none).
+    class: u32,
 }
 
 struct UbPoint {
@@ -203,10 +208,15 @@ struct Solver<'m> {
     gamma: f64,
     start: Instant,
     alphas: Vec<Alpha>,
+    /// Indices of the α-vectors per observed class, and of the global ones.
+    groups: Vec<Vec<u32>>,
+    global: Vec<u32>,
     /// FIB Q-values, layout [s * na + a].
     fib: Vec<f64>,
     corner: Vec<f64>,
     points: Vec<UbPoint>,
+    /// Indices of the upper-bound points per observed class (a point helps only inside its class).
+    point_groups: Vec<Vec<u32>>,
     nodes: Vec<Node>,
     succ: Successors,
     dense: Vec<f64>,
@@ -234,9 +244,20 @@ impl<'m> Solver<'m> {
             gamma: m.discount(),
             start,
             alphas: Vec::new(),
+            groups: vec![
+                Vec::new();
+                m.observed_classes()
+                    .map_or(0, |c| c.iter().max().map_or(0, |&x| x as usize + 1))
+            ],
+            global: Vec::new(),
             fib: Vec::new(),
             corner: Vec::new(),
             points: Vec::new(),
+            point_groups: vec![
+                Vec::new();
+                m.observed_classes()
+                    .map_or(0, |c| c.iter().max().map_or(0, |&x| x as usize + 1))
+            ],
             nodes: vec![Node {
                 belief: m.initial().clone(),
                 children: Vec::new(),
@@ -295,9 +316,10 @@ impl<'m> Solver<'m> {
                     break;
                 }
             }
-            self.alphas.push(Alpha {
+            self.push_alpha(Alpha {
                 values: v,
                 action: a as u32,
+                class: GLOBAL,
             });
         }
         // Keep only blind vectors maximal somewhere on the corners or at b0.
@@ -364,7 +386,7 @@ impl<'m> Solver<'m> {
                 let p = self.snapshot();
                 report(&p);
             }
-            if change < 1e-7 * scale || now > deadline {
+            if change < 1e-5 * scale || now > deadline {
                 break;
             }
         }
@@ -382,25 +404,64 @@ impl<'m> Solver<'m> {
             .collect()
     }
 
-    /// max_α Σ p α[idx] over the α-set: (value, index).
     #[inline]
-    fn best_alpha(alphas: &[Alpha], idx: &[u32], p: &[f64]) -> (f64, usize) {
-        let mut best = (f64::NEG_INFINITY, 0);
-        for (k, al) in alphas.iter().enumerate() {
-            let v = &al.values;
-            let mut x = 0.0;
-            for (&i, &q) in idx.iter().zip(p) {
-                x += q * v[i as usize];
+    fn dot_alpha(values: &[f64], idx: &[u32], p: &[f64]) -> f64 {
+        let mut x = 0.0;
+        for (&i, &q) in idx.iter().zip(p) {
+            x += q * values[i as usize];
+        }
+        x
+    }
+
+    /// The observed class containing the whole support, or [`GLOBAL`].
+    fn class_of(&self, idx: &[u32]) -> u32 {
+        match (self.m.observed_classes(), idx.first()) {
+            (Some(c), Some(&first)) => {
+                let k = c[first as usize];
+                if idx.iter().all(|&i| c[i as usize] == k) {
+                    k
+                } else {
+                    GLOBAL
+                }
             }
-            if x > best.0 {
-                best = (x, k);
+            _ => GLOBAL,
+        }
+    }
+
+    /// max_α Σ p α[idx] over the α-vectors relevant to the support: (value, index).
+    fn best_alpha(&self, idx: &[u32], p: &[f64]) -> (f64, usize) {
+        let mut best = (f64::NEG_INFINITY, 0);
+        let class = self.class_of(idx);
+        if class == GLOBAL {
+            for (k, al) in self.alphas.iter().enumerate() {
+                let x = Self::dot_alpha(&al.values, idx, p);
+                if x > best.0 {
+                    best = (x, k);
+                }
+            }
+        } else {
+            for &k in self.global.iter().chain(&self.groups[class as usize]) {
+                let x = Self::dot_alpha(&self.alphas[k as usize].values, idx, p);
+                if x > best.0 {
+                    best = (x, k as usize);
+                }
             }
         }
         best
     }
 
+    fn push_alpha(&mut self, a: Alpha) {
+        let k = self.alphas.len() as u32;
+        if a.class == GLOBAL {
+            self.global.push(k);
+        } else {
+            self.groups[a.class as usize].push(k);
+        }
+        self.alphas.push(a);
+    }
+
     fn lower(&self, b: &Belief) -> (f64, usize) {
-        Self::best_alpha(&self.alphas, &b.idx, &b.p)
+        self.best_alpha(&b.idx, &b.p)
     }
 
     /// Upper bound of an (possibly unnormalised) sparse vector: min(FIB, sawtooth); positively homogeneous.
@@ -422,7 +483,20 @@ impl<'m> Solver<'m> {
             sig |= 1u128 << (i % 128);
         }
         let mut best_delta = 0.0;
-        for pt in &self.points {
+        let class = self.class_of(idx);
+        let all = 0..self.points.len() as u32;
+        let group: &[u32] = if class == GLOBAL {
+            &[]
+        } else {
+            &self.point_groups[class as usize]
+        };
+        let candidates: Box<dyn Iterator<Item = u32>> = if class == GLOBAL {
+            Box::new(all)
+        } else {
+            Box::new(group.iter().copied())
+        };
+        for k in candidates {
+            let pt = &self.points[k as usize];
             if pt.delta >= best_delta || pt.signature & !sig != 0 {
                 continue;
             }
@@ -516,7 +590,12 @@ impl<'m> Solver<'m> {
                         pt.delta = delta;
                     }
                     None => {
-                        self.nodes[node].ub_point = Some(self.points.len() as u32);
+                        let k = self.points.len() as u32;
+                        self.nodes[node].ub_point = Some(k);
+                        let class = self.class_of(&b.idx);
+                        if class != GLOBAL {
+                            self.point_groups[class as usize].push(k);
+                        }
                         self.points.push(UbPoint {
                             signature: signature(&b),
                             belief: b.clone(),
@@ -535,8 +614,8 @@ impl<'m> Solver<'m> {
         result
     }
 
-    /// Point-based lower-bound backup at b; adds the new α-vector if it improves LB(b). Returns LB(b).
-    fn backup_lower(&mut self, b: &Belief) -> f64 {
+    /// The point-based backup at b against the current α-set: (the new vector's values, its action).
+    fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize) {
         let (mut best_q, mut best_a) = (f64::NEG_INFINITY, 0);
         for a in 0..self.na {
             self.succ.compute(self.m, b, a);
@@ -544,7 +623,7 @@ impl<'m> Solver<'m> {
             let mut top = (0.0, 0u32);
             for &o in &self.succ.active {
                 let o = o as usize;
-                let (x, k) = Self::best_alpha(&self.alphas, &self.succ.idx[o], &self.succ.p[o]);
+                let (x, k) = self.best_alpha(&self.succ.idx[o], &self.succ.p[o]);
                 v += self.gamma * x;
                 self.choice[o] = k as u32;
                 if self.succ.mass[o] > top.0 {
@@ -592,22 +671,28 @@ impl<'m> Solver<'m> {
                 *x += t;
             }
         }
+        (values, a)
+    }
+
+    /// Point-based lower-bound backup at b; adds the new α-vector if it improves LB(b). Returns LB(b).
+    fn backup_lower(&mut self, b: &Belief) -> f64 {
+        let (values, a) = self.compute_backup(b);
         let new_val = b.dot(&values);
         let (cur, cur_k) = self.lower(b);
         if new_val > cur + 1e-10 * (1.0 + cur.abs()) {
-            // Pointwise dominance against the vector it replaces at b.
-            if self.alphas[cur_k]
-                .values
-                .iter()
-                .zip(&values)
-                .all(|(old, new)| new >= old)
-            {
-                self.alphas.swap_remove(cur_k);
-            }
-            self.alphas.push(Alpha {
+            let class = self.class_of(&b.idx);
+            let alpha = Alpha {
                 values,
                 action: a as u32,
-            });
+                class,
+            };
+            // Pointwise dominance: the new vector replaces the one it beats everywhere (same class only).
+            let old = &self.alphas[cur_k];
+            if old.class == class && old.values.iter().zip(&alpha.values).all(|(o, n)| n >= o) {
+                self.alphas[cur_k] = alpha;
+            } else {
+                self.push_alpha(alpha);
+            }
             new_val
         } else {
             cur
@@ -640,13 +725,24 @@ impl<'m> Solver<'m> {
             k += 1;
             keep[k - 1]
         });
+        self.global.clear();
+        for g in &mut self.groups {
+            g.clear();
+        }
+        for (k, a) in self.alphas.iter().enumerate() {
+            if a.class == GLOBAL {
+                self.global.push(k as u32);
+            } else {
+                self.groups[a.class as usize].push(k as u32);
+            }
+        }
     }
 
     /// Drops α-vectors that are not maximal at any sampled belief.
     fn prune(&mut self) {
         let mut keep = vec![false; self.alphas.len()];
         for n in &self.nodes {
-            keep[Self::best_alpha(&self.alphas, &n.belief.idx, &n.belief.p).1] = true;
+            keep[self.best_alpha(&n.belief.idx, &n.belief.p).1] = true;
         }
         self.retain_alphas(&keep);
     }
@@ -703,7 +799,7 @@ impl<'m> Solver<'m> {
                 let idx = std::mem::take(&mut self.succ.idx[o]);
                 let p = std::mem::take(&mut self.succ.p[o]);
                 let u = self.upper_raw(&idx, &p) / m;
-                let l = Self::best_alpha(&self.alphas, &idx, &p).0 / m;
+                let l = self.best_alpha(&idx, &p).0 / m;
                 self.succ.idx[o] = idx;
                 self.succ.p[o] = p;
                 kids.push((o, m, l, u));
@@ -825,4 +921,26 @@ pub fn point_based_iteration(model: &Pomdp, beliefs: &[Belief], sweeps: usize) -
             })
             .collect(),
     }
+}
+
+/// One point-based backup at `b` against the vectors of `policy` (which must be over the model's states):
+/// the backed-up α-vector and its value at `b`. With information variables, each variable's commit/null
+/// choice is the greedy one at `b`; the returned vector's action is the domain action.
+pub fn backup(model: &Pomdp, policy: &AlphaPolicy, b: &Belief) -> (f64, AlphaVector) {
+    let mut s = Solver::new(model, Instant::now());
+    s.alphas = policy
+        .vectors
+        .iter()
+        .map(|v| Alpha {
+            values: v.values.clone(),
+            action: v.action as u32,
+            class: GLOBAL,
+        })
+        .collect();
+    s.global = (0..s.alphas.len() as u32).collect();
+    if s.alphas.is_empty() {
+        s.init_lower(f64::INFINITY);
+    }
+    let (values, action) = s.compute_backup(b);
+    (b.dot(&values), AlphaVector { action, values })
 }
