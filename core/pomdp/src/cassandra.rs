@@ -66,6 +66,11 @@ fn tokenize(src: &str) -> Vec<Tok<'_>> {
     toks
 }
 
+/// Largest accepted count of states, actions or observations.
+const MAX_COUNT: usize = 10_000_000;
+/// Largest accepted |A|·|S| and |S|·|O| (number of table rows, size of an observation matrix).
+const MAX_TABLE: usize = 20_000_000;
+
 const KEYWORDS: &[&str] = &[
     "discount",
     "values",
@@ -216,9 +221,11 @@ impl<'a> Parser<'a> {
     fn name_list(&mut self, what: &str) -> Result<Vec<String>, ParseError> {
         let first = self.next(what)?;
         if let Ok(n) = first.parse::<usize>() {
-            if n == 0 {
+            if n == 0 || n > MAX_COUNT {
                 self.pos -= 1;
-                return self.err(format!("{what}: the count must be positive"));
+                return self.err(format!(
+                    "{what}: the count must be between 1 and {MAX_COUNT}"
+                ));
             }
             return Ok((0..n).map(|i| i.to_string()).collect());
         }
@@ -392,6 +399,11 @@ pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
         }
     }
     let (ns, na, no) = (p.states.len(), p.actions.len(), p.observations.len());
+    if na.saturating_mul(ns) > MAX_TABLE || ns.saturating_mul(no) > MAX_TABLE {
+        return p.err(format!(
+            "model too large: {ns} states, {na} actions, {no} observations (limit {MAX_TABLE} table entries)"
+        ));
+    }
     let mut trans = vec![Row::default(); na * ns];
     let mut obs = vec![Row::default(); na * ns];
     let mut rewards: Vec<RewardEntry> = Vec::new();
@@ -421,8 +433,14 @@ pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
                         let v = p.number("a probability")?;
                         for a in range(a, na) {
                             for s in range(s, ns) {
-                                for c in range(c, n2) {
-                                    table[a * ns + s].set(c, v);
+                                let row = &mut table[a * ns + s];
+                                match c {
+                                    None if v == 0.0 => row.0.clear(),
+                                    _ => {
+                                        for c in range(c, n2) {
+                                            row.set(c, v);
+                                        }
+                                    }
                                 }
                             }
                         }
@@ -442,10 +460,15 @@ pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
                         }
                     }
                 } else {
-                    let matrix: Vec<f64> = match p.peek() {
+                    match p.peek() {
                         Some("uniform") => {
                             p.pos += 1;
-                            vec![1.0 / n2 as f64; ns * n2]
+                            let row = Row((0..n2 as u32).map(|c| (c, 1.0 / n2 as f64)).collect());
+                            for a in range(a, na) {
+                                for s in 0..ns {
+                                    table[a * ns + s] = row.clone();
+                                }
+                            }
                         }
                         Some("identity") => {
                             p.pos += 1;
@@ -455,16 +478,30 @@ pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
                                     "'identity' needs a square matrix, but there are {ns} states and {n2} columns"
                                 ));
                             }
-                            (0..ns * ns)
-                                .map(|k| if k / ns == k % ns { 1.0 } else { 0.0 })
-                                .collect()
+                            for a in range(a, na) {
+                                for s in 0..ns {
+                                    table[a * ns + s] =
+                                        Row([(s as u32, 1.0)].into_iter().collect());
+                                }
+                            }
                         }
-                        _ => p.numbers(ns * n2, &format!("a {ns}x{n2} matrix of probabilities"))?,
-                    };
-                    for a in range(a, na) {
-                        for s in 0..ns {
-                            for c in 0..n2 {
-                                table[a * ns + s].set(c, matrix[s * n2 + c]);
+                        _ => {
+                            if ns.saturating_mul(n2) > MAX_TABLE {
+                                return p.err(format!(
+                                    "a {ns}x{n2} matrix is too large; use per-entry lines"
+                                ));
+                            }
+                            let matrix = p.numbers(
+                                ns * n2,
+                                &format!("a {ns}x{n2} matrix of probabilities"),
+                            )?;
+                            for a in range(a, na) {
+                                for s in 0..ns {
+                                    table[a * ns + s] = Row((0..n2)
+                                        .filter(|&c| matrix[s * n2 + c] != 0.0)
+                                        .map(|c| (c as u32, matrix[s * n2 + c]))
+                                        .collect());
+                                }
                             }
                         }
                     }

@@ -29,7 +29,7 @@ pub fn tiger() -> Pomdp {
 /// an n×n grid, robot at `start` = (x, y), rocks at `rocks` (good/bad, uniform prior). Actions:
 /// `amn ame ams amw` (moves; y+1, x+1, y−1, x−1), `ac0..` (check rock i: observation `ogood`/`obad`, correct
 /// with probability (1 + 2^(−d/20))/2, d = Euclidean distance), `as` (sample: +10 if the rock here is good,
-/// which then turns bad, −10 if bad, −100 where there is no rock). Leaving the grid eastwards ends the episode
+/// which then turns bad, −10 if bad; sampling where there is no rock ends the episode with −100). Leaving the grid eastwards ends the episode
 /// with +10 (absorbing state `st`); leaving it any other way ends it with −100. γ = 0.95.
 /// State index = position · 2^k + rock bits (rock 0 most significant, 1 = good), position = x·n + y, `st` last.
 pub fn rock_sample(n: usize, start: (usize, usize), rocks: &[(usize, usize)]) -> Pomdp {
@@ -106,7 +106,7 @@ pub fn rock_sample(n: usize, start: (usize, usize), rocks: &[(usize, usize)]) ->
                     a if a == na - 1 => match rocks.iter().position(|&r| r == (x, y)) {
                         Some(i) if good(bits, i) => (p * nb + (bits & !(1 << (k - 1 - i))), 10.0),
                         Some(_) => (s, -10.0),
-                        None => (s, -100.0),
+                        None => (term * nb + bits, -100.0),
                     },
                     _ => (s, 0.0),
                 };

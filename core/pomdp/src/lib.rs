@@ -14,6 +14,7 @@ pub mod generators;
 pub mod ir;
 pub mod model;
 pub mod policy;
+pub mod pomcp;
 pub mod pomdpx;
 pub mod rho;
 pub mod simulate;
