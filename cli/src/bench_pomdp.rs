@@ -10,7 +10,7 @@ pub struct Args {
     /// Folder holding the benchmark models (GPL data, not shipped with objsearch).
     #[arg(long, default_value = "../shared/data/pomdp")]
     data: PathBuf,
-    /// Time limit per model in seconds.
+    /// Time limit per model in CPU seconds (the solver is single-threaded: one core).
     #[arg(long, default_value_t = 60.0)]
     timeout: f64,
     /// Only run the models whose file name contains this.

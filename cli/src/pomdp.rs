@@ -12,7 +12,7 @@ pub enum PomdpCommand {
     Solve {
         /// The model (.pomdp = Cassandra format, .pomdpx = factored XML).
         model: PathBuf,
-        /// Time limit in seconds.
+        /// Time limit in CPU seconds of the solver (SARSOP's convention; robust to a loaded machine).
         #[arg(long, default_value_t = 60.0)]
         timeout: f64,
         /// Stop when the gap UB − LB at the initial belief is at most this.

@@ -182,3 +182,13 @@ pub fn flatten_joint_actions(model: &Pomdp) -> Result<Pomdp, ModelError> {
     }
     Pomdp::new(spec)
 }
+
+/// The policy's joint action at `b`: the domain action of the best α-vector plus the greedy commit/null
+/// choices; `None` for an empty policy.
+pub fn best_joint_action(
+    model: &Pomdp,
+    policy: &crate::policy::AlphaPolicy,
+    b: &Belief,
+) -> Option<JointAction> {
+    policy.action(b).map(|a| joint_action(model, a, b))
+}

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! Discrete POMDPs for objsearch's planners.
 //!
 //! - [`model`]: the sparse model ([`Pomdp`]), beliefs and the belief update.
@@ -22,4 +23,4 @@ pub mod solver;
 
 pub use model::{Belief, ModelError, Pomdp, PomdpSpec};
 pub use policy::{AlphaPolicy, AlphaVector};
-pub use solver::{backup, point_based_iteration, solve, Progress, Solution, SolverOptions};
+pub use solver::{backup, point_based_iteration, solve, Clock, Progress, Solution, SolverOptions};

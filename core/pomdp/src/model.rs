@@ -51,7 +51,8 @@ impl SparseRows {
 }
 
 /// A probability distribution over states, stored sparsely (sorted state indices, positive masses).
-#[derive(Clone, Debug, PartialEq)]
+/// `Default` is the empty vector (not a distribution; a placeholder for buffers).
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct Belief {
     /// State indices with positive probability, ascending.
     pub idx: Vec<u32>,

@@ -18,11 +18,38 @@ use crate::model::{Belief, Pomdp};
 use crate::policy::{AlphaPolicy, AlphaVector};
 use std::time::{Duration, Instant};
 
+/// How the solver measures time (its budget and the times it reports).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// CPU time of the calling thread (the solver is single-threaded): SARSOP's convention, and robust to a
+    /// machine shared with other jobs.
+    ThreadCpu,
+    /// Wall-clock time.
+    Wall,
+}
+
+/// CPU seconds used by the calling thread.
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the timespec we pass.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    } else {
+        0.0
+    }
+}
+
 /// Solver settings.
 #[derive(Clone, Debug)]
 pub struct SolverOptions {
-    /// Wall-clock budget.
+    /// Time budget (measured by `clock`).
     pub timeout: Duration,
+    /// The clock for the budget and the reported times.
+    pub clock: Clock,
     /// Stop when UB(b0) − LB(b0) ≤ this.
     pub target_gap: f64,
     /// Stop as soon as LB(b0) ≥ this (used to time how long reaching a reference value takes).
@@ -35,6 +62,7 @@ impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
             timeout: Duration::from_secs(60),
+            clock: Clock::ThreadCpu,
             target_gap: 1e-3,
             target_lower: None,
             progress_interval: Duration::from_secs(1),
@@ -45,8 +73,10 @@ impl Default for SolverOptions {
 /// A snapshot of the solver's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Progress {
-    /// Seconds since the solver started.
+    /// Seconds since the solver started, by the solver's clock.
     pub elapsed: f64,
+    /// Wall-clock seconds since the solver started.
+    pub wall: f64,
     /// Lower bound at b0.
     pub lower: f64,
     /// Upper bound at b0.
@@ -63,8 +93,9 @@ impl std::fmt::Display for Progress {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "time {:8.2}s  LB {:12.6}  UB {:12.6}  gap {:10.6}  #alpha {:6}  #beliefs {:7}  #trials {:6}",
+            "time {:8.2}s (wall {:7.1}s)  LB {:12.6}  UB {:12.6}  gap {:10.6}  #alpha {:6}  #beliefs {:7}  #trials {:6}",
             self.elapsed,
+            self.wall,
             self.lower,
             self.upper,
             self.upper - self.lower,
@@ -87,12 +118,15 @@ pub struct Solution {
 }
 
 /// Solves `model` from its initial belief. `report` is called with a progress snapshot at least every
-/// `progress_interval` and once at the end.
+/// `progress_interval` of wall-clock time (while the sampling runs; the bound initialisation reports once a
+/// second too) and once at the end.
 pub fn solve(model: &Pomdp, opts: &SolverOptions, report: &mut dyn FnMut(&Progress)) -> Solution {
-    let mut s = Solver::new(model, Instant::now());
+    let mut s = Solver::new(model, opts.clock);
     s.run(opts, report)
 }
 
+/// Longest sampling trial.
+const MAX_DEPTH: usize = 500;
 /// Fraction of the root gap a trial aims to close.
 const KAPPA_DEFAULT: f64 = 0.95;
 /// Smallest fraction, reached after repeated stalled trials.
@@ -206,7 +240,9 @@ struct Solver<'m> {
     ns: usize,
     na: usize,
     gamma: f64,
-    start: Instant,
+    clock: Clock,
+    start_wall: Instant,
+    start_cpu: f64,
     alphas: Vec<Alpha>,
     /// Indices of the α-vectors per observed class, and of the global ones.
     groups: Vec<Vec<u32>>,
@@ -224,12 +260,15 @@ struct Solver<'m> {
     choice: Vec<u32>,
     best_choice: Vec<u32>,
     n_trials: usize,
+    path: Vec<usize>,
+    kids: Vec<(usize, f64, f64, f64)>,
+    qbuf: Vec<f64>,
     /// Linear upper bound of the per-state reward extras (IR and ρ).
     extra_upper: f64,
 }
 
 impl<'m> Solver<'m> {
-    fn new(m: &'m Pomdp, start: Instant) -> Self {
+    fn new(m: &'m Pomdp, clock: Clock) -> Self {
         let (ns, na, no) = (m.n_states(), m.n_actions(), m.n_observations());
         let extra_upper: f64 = m
             .info_variables()
@@ -242,7 +281,9 @@ impl<'m> Solver<'m> {
             ns,
             na,
             gamma: m.discount(),
-            start,
+            clock,
+            start_wall: Instant::now(),
+            start_cpu: thread_cpu_seconds(),
             alphas: Vec::new(),
             groups: vec![
                 Vec::new();
@@ -270,18 +311,29 @@ impl<'m> Solver<'m> {
             choice: vec![0; no],
             best_choice: vec![0; no],
             n_trials: 0,
+            path: Vec::new(),
+            kids: Vec::new(),
+            qbuf: Vec::new(),
             extra_upper,
         }
     }
 
     fn elapsed(&self) -> f64 {
-        self.start.elapsed().as_secs_f64()
+        match self.clock {
+            Clock::ThreadCpu => thread_cpu_seconds() - self.start_cpu,
+            Clock::Wall => self.start_wall.elapsed().as_secs_f64(),
+        }
+    }
+
+    fn wall(&self) -> f64 {
+        self.start_wall.elapsed().as_secs_f64()
     }
 
     fn snapshot(&mut self) -> Progress {
         let b0 = self.nodes[0].belief.clone();
         Progress {
             elapsed: self.elapsed(),
+            wall: self.wall(),
             lower: self.lower(&b0).0,
             upper: self.upper(&b0),
             n_alpha: self.alphas.len(),
@@ -380,8 +432,8 @@ impl<'m> Solver<'m> {
                 }
             }
             let now = self.elapsed();
-            if now - *last >= 1.0 {
-                *last = now;
+            if self.wall() - *last >= 1.0 {
+                *last = self.wall();
                 self.corner = self.corner_from_fib();
                 let p = self.snapshot();
                 report(&p);
@@ -527,7 +579,7 @@ impl<'m> Solver<'m> {
     }
 
     fn upper(&mut self, b: &Belief) -> f64 {
-        self.upper_raw(&b.idx.clone(), &b.p.clone())
+        self.upper_raw(&b.idx, &b.p)
     }
 
     /// Reward extras at b (IR greedy choices and ρ), the same for every domain action.
@@ -764,37 +816,46 @@ impl<'m> Solver<'m> {
         id
     }
 
-    /// One SARSOP-style sampling trial from the root, then backups along the path in reverse.
+    /// One SARSOP-style sampling trial from the root, then backups along the path in reverse. Uses the
+    /// solver's scratch buffers (no allocation except for new tree nodes and α-vectors).
     fn trial(&mut self, eps: f64) {
         let gamma = self.gamma;
-        let mut path: Vec<usize> = Vec::new();
+        let mut path = std::mem::take(&mut self.path);
+        let mut kids = std::mem::take(&mut self.kids);
+        let mut q = std::mem::take(&mut self.qbuf);
+        path.clear();
         let mut node = 0usize;
-        let b0 = self.nodes[0].belief.clone();
-        let l0 = self.lower(&b0).0;
+        let l0 = {
+            let b0 = &self.nodes[0].belief;
+            self.best_alpha(&b0.idx, &b0.p).0
+        };
         let (mut lt, mut ut) = (l0, l0 + eps);
         let mut scale = eps; // ε γ^{-t}
-        let max_depth = 500;
         loop {
-            let b = self.nodes[node].belief.clone();
             let ub = if self.nodes[node].q_upper.is_empty() {
                 self.backup_upper(node)
             } else {
-                self.upper(&b)
+                let b = std::mem::take(&mut self.nodes[node].belief);
+                let u = self.upper_raw(&b.idx, &b.p);
+                self.nodes[node].belief = b;
+                u
             };
-            let q = self.nodes[node].q_upper.clone();
-            let lb = self.lower(&b).0;
+            q.clear();
+            q.extend_from_slice(&self.nodes[node].q_upper);
+            let b = std::mem::take(&mut self.nodes[node].belief);
+            let lb = self.best_alpha(&b.idx, &b.p).0;
             path.push(node);
-            if ub <= ut.max(lb + scale) || path.len() > max_depth {
+            if ub <= ut.max(lb + scale) || path.len() > MAX_DEPTH {
+                self.nodes[node].belief = b;
                 break;
             }
             let a = (0..self.na)
                 .max_by(|&x, &y| q[x].total_cmp(&q[y]))
                 .unwrap_or(0);
             self.succ.compute(self.m, &b, a);
-            let active = self.succ.active.clone();
-            let mut kids: Vec<(usize, f64, f64, f64)> = Vec::with_capacity(active.len());
-            for &o in &active {
-                let o = o as usize;
+            kids.clear();
+            for k in 0..self.succ.active.len() {
+                let o = self.succ.active[k] as usize;
                 let m = self.succ.mass[o];
                 let idx = std::mem::take(&mut self.succ.idx[o]);
                 let p = std::mem::take(&mut self.succ.p[o]);
@@ -805,12 +866,14 @@ impl<'m> Solver<'m> {
                 kids.push((o, m, l, u));
             }
             let next_scale = scale / gamma;
-            let Some(&(o_star, p_star, _, _)) = kids.iter().max_by(|x, y| {
+            let best = kids.iter().copied().max_by(|x, y| {
                 (x.1 * (x.3 - x.2 - next_scale)).total_cmp(&(y.1 * (y.3 - y.2 - next_scale)))
-            }) else {
+            });
+            let r = b.dot(self.m.reward(a)) + self.extras(&b);
+            self.nodes[node].belief = b;
+            let Some((o_star, p_star, _, _)) = best else {
                 break;
             };
-            let r = b.dot(self.m.reward(a)) + self.extras(&b);
             let (mut sum_l, mut sum_u) = (0.0, 0.0);
             for &(o, m, l, u) in &kids {
                 if o != o_star {
@@ -826,10 +889,14 @@ impl<'m> Solver<'m> {
             node = self.child(node, a, o_star);
         }
         for &n in path.iter().rev() {
-            let b = self.nodes[n].belief.clone();
+            let b = std::mem::take(&mut self.nodes[n].belief);
             self.backup_lower(&b);
+            self.nodes[n].belief = b;
             self.backup_upper(n);
         }
+        self.path = path;
+        self.kids = kids;
+        self.qbuf = q;
         self.n_trials += 1;
     }
 
@@ -837,7 +904,7 @@ impl<'m> Solver<'m> {
         let limit = opts.timeout.as_secs_f64();
         let interval = opts.progress_interval.as_secs_f64();
         self.init_lower(limit * 0.1);
-        let mut last = self.elapsed();
+        let mut last = self.wall();
         self.init_upper(limit * 0.3, report, &mut last);
         let mut reached = None;
         let mut last_prune_size = self.alphas.len().max(16);
@@ -851,8 +918,8 @@ impl<'m> Solver<'m> {
                 reached = Some(now);
             }
             let done = ub - lb <= opts.target_gap || now >= limit || reached.is_some();
-            if now - last >= interval || done {
-                last = now;
+            if self.wall() - last >= interval || done {
+                last = self.wall();
                 let p = self.snapshot();
                 report(&p);
             }
@@ -901,7 +968,7 @@ impl<'m> Solver<'m> {
 /// example the greedy POMDP-IR backup against the flattened joint-action model) and for planners that know the
 /// beliefs they care about.
 pub fn point_based_iteration(model: &Pomdp, beliefs: &[Belief], sweeps: usize) -> AlphaPolicy {
-    let mut s = Solver::new(model, Instant::now());
+    let mut s = Solver::new(model, Clock::Wall);
     s.init_lower(f64::INFINITY);
     for _ in 0..sweeps {
         for b in beliefs {
@@ -927,7 +994,7 @@ pub fn point_based_iteration(model: &Pomdp, beliefs: &[Belief], sweeps: usize) -
 /// the backed-up α-vector and its value at `b`. With information variables, each variable's commit/null
 /// choice is the greedy one at `b`; the returned vector's action is the domain action.
 pub fn backup(model: &Pomdp, policy: &AlphaPolicy, b: &Belief) -> (f64, AlphaVector) {
-    let mut s = Solver::new(model, Instant::now());
+    let mut s = Solver::new(model, Clock::Wall);
     s.alphas = policy
         .vectors
         .iter()
