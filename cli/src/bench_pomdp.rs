@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let reached = sol
             .reached_target_at
             .map_or(format!(">{:.0} (not reached)", args.timeout), |t| {
-                format!("{t:.2}")
+                format!("{t:.3}")
             });
         println!(
             "{:<24} {:>12.4} {:>10} {:>14} {:>12.4} {:>12.4} {:>9}",

@@ -5,6 +5,42 @@
 //! null earns 0. These components change neither state nor observations, so the best choice at a belief is
 //! myopic: commit(l) iff b(l) > β = r_i / (r_c + r_i). The solver picks it greedily per belief point inside
 //! each backup ([`InfoVariable::best_choice`]), so the joint action space is never enumerated.
+//!
+//! Building and solving a model (a one-waypoint room where a cup is on the table or absent):
+//!
+//! ```
+//! use pomdp::ir::{best_joint_action, InfoVariable};
+//! use pomdp::{solve, Belief, Pomdp, PomdpSpec, SolverOptions};
+//! // States: cup on the table (0) or absent (1). Actions: perceive (−0.1), doNothing (0).
+//! let spec = PomdpSpec {
+//!     states: vec!["table".into(), "none".into()],
+//!     actions: vec!["perceive".into(), "doNothing".into()],
+//!     observations: vec!["yes".into(), "no".into(), "nothing".into()],
+//!     discount: 0.95,
+//!     transitions: vec![vec![vec![(0, 1.0)], vec![(1, 1.0)]]; 2],
+//!     observation_probs: vec![
+//!         vec![vec![(0, 0.8), (1, 0.2)], vec![(0, 0.05), (1, 0.95)]],
+//!         vec![vec![(2, 1.0)], vec![(2, 1.0)]],
+//!     ],
+//!     rewards: vec![vec![-0.1, -0.1], vec![0.0, 0.0]],
+//!     initial: Some(vec![0.5, 0.5]),
+//! };
+//! let cup = InfoVariable {
+//!     name: "cup".into(),
+//!     value_names: vec!["table".into(), "none".into()],
+//!     state_value: vec![0, 1],
+//!     reward_correct: 1.0,
+//!     penalty_incorrect: 9.0, // β = 0.9
+//! };
+//! let model = Pomdp::new(spec).unwrap().with_info_variables(vec![cup]).unwrap();
+//! let opts = SolverOptions { timeout: std::time::Duration::from_secs(1), ..Default::default() };
+//! let policy = solve(&model, &opts, &mut |_| {}).policy;
+//! // Unsure: perceive and commit to nothing; sure: commit to "table".
+//! let act = best_joint_action(&model, &policy, model.initial()).unwrap();
+//! assert_eq!((act.action, act.commits.clone()), (0, vec![None]));
+//! let sure = Belief::from_dense(&[0.97, 0.03]).unwrap();
+//! assert_eq!(best_joint_action(&model, &policy, &sure).unwrap().commits, vec![Some(0)]);
+//! ```
 
 use crate::model::{Belief, ModelError, Pomdp, PomdpSpec};
 

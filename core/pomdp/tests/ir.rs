@@ -134,7 +134,7 @@ fn greedy_backup_equals_flattened_joint_actions() {
         }
         // And the solved values agree: the bound intervals overlap.
         let opts = SolverOptions {
-            timeout: Duration::from_secs(2),
+            timeout: Duration::from_secs(1),
             target_gap: 1e-2,
             ..Default::default()
         };
@@ -172,7 +172,7 @@ fn commits_iff_belief_exceeds_beta() {
     let sol = solve(
         &m,
         &SolverOptions {
-            timeout: Duration::from_secs(2),
+            timeout: Duration::from_secs(1),
             ..Default::default()
         },
         &mut |_| {},

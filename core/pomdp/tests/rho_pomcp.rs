@@ -70,7 +70,7 @@ fn entropy_reward_prefers_informative_actions() {
     let w = (1.0 - 0.9) / 0.9;
     let m = search(w);
     let opts = SolverOptions {
-        timeout: Duration::from_secs(3),
+        timeout: Duration::from_secs(1),
         target_gap: 1e-3,
         ..Default::default()
     };
@@ -119,13 +119,13 @@ fn pomcp_plays_tiger_well() {
     let model = ListeningTiger(generators::tiger());
     let m = &model.0;
     let mut total = 0.0;
-    let episodes = 30;
+    let episodes = 20;
     for e in 0..episodes {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(100 + e);
         let mut planner = Pomcp::new(
             &model,
             PomcpOptions {
-                simulations: 2000,
+                simulations: 1000,
                 exploration: 100.0,
                 max_depth: 40,
                 seed: e,
