@@ -140,6 +140,11 @@ struct Alpha {
     action: u32,
     /// The observed class of the belief it was built at ([`GLOBAL`] if none).
     class: u32,
+    /// Stable identifier; the α-set is always sorted by it.
+    id: u32,
+    /// Identifiers of the vectors this one's plan continues with (one per observation, deduplicated).
+    /// Pruning keeps them, so acting greedily on the α-set stays at least as good as its lower bound.
+    children: Vec<u32>,
 }
 
 struct UbPoint {
@@ -244,6 +249,7 @@ struct Solver<'m> {
     start_wall: Instant,
     start_cpu: f64,
     alphas: Vec<Alpha>,
+    next_id: u32,
     /// Indices of the α-vectors per observed class, and of the global ones.
     groups: Vec<Vec<u32>>,
     global: Vec<u32>,
@@ -285,6 +291,7 @@ impl<'m> Solver<'m> {
             start_wall: Instant::now(),
             start_cpu: thread_cpu_seconds(),
             alphas: Vec::new(),
+            next_id: 0,
             groups: vec![
                 Vec::new();
                 m.observed_classes()
@@ -372,6 +379,8 @@ impl<'m> Solver<'m> {
                 values: v,
                 action: a as u32,
                 class: GLOBAL,
+                id: 0,
+                children: Vec::new(),
             });
         }
         // Keep only blind vectors maximal somewhere on the corners or at b0.
@@ -502,7 +511,9 @@ impl<'m> Solver<'m> {
         best
     }
 
-    fn push_alpha(&mut self, a: Alpha) {
+    fn push_alpha(&mut self, mut a: Alpha) {
+        a.id = self.next_id;
+        self.next_id += 1;
         let k = self.alphas.len() as u32;
         if a.class == GLOBAL {
             self.global.push(k);
@@ -667,7 +678,7 @@ impl<'m> Solver<'m> {
     }
 
     /// The point-based backup at b against the current α-set: (the new vector's values, its action).
-    fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize) {
+    fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize, Vec<u32>) {
         let (mut best_q, mut best_a) = (f64::NEG_INFINITY, 0);
         for a in 0..self.na {
             self.succ.compute(self.m, b, a);
@@ -723,24 +734,35 @@ impl<'m> Solver<'m> {
                 *x += t;
             }
         }
-        (values, a)
+        let mut children: Vec<u32> = self
+            .best_choice
+            .iter()
+            .map(|&k| self.alphas[k as usize].id)
+            .collect();
+        children.sort_unstable();
+        children.dedup();
+        (values, a, children)
     }
 
     /// Point-based lower-bound backup at b; adds the new α-vector if it improves LB(b). Returns LB(b).
     fn backup_lower(&mut self, b: &Belief) -> f64 {
-        let (values, a) = self.compute_backup(b);
+        let (values, a, children) = self.compute_backup(b);
         let new_val = b.dot(&values);
         let (cur, cur_k) = self.lower(b);
         if new_val > cur + 1e-10 * (1.0 + cur.abs()) {
             let class = self.class_of(&b.idx);
-            let alpha = Alpha {
+            let mut alpha = Alpha {
                 values,
                 action: a as u32,
                 class,
+                id: 0,
+                children,
             };
-            // Pointwise dominance: the new vector replaces the one it beats everywhere (same class only).
+            // Pointwise dominance: the new vector replaces the one it beats everywhere (same class only),
+            // taking over its identifier, so plans continuing with the old vector continue with a better one.
             let old = &self.alphas[cur_k];
             if old.class == class && old.values.iter().zip(&alpha.values).all(|(o, n)| n >= o) {
+                alpha.id = old.id;
                 self.alphas[cur_k] = alpha;
             } else {
                 self.push_alpha(alpha);
@@ -790,11 +812,26 @@ impl<'m> Solver<'m> {
         }
     }
 
-    /// Drops α-vectors that are not maximal at any sampled belief.
+    /// Drops α-vectors that are neither maximal at a sampled belief nor part of the plan of a kept vector.
     fn prune(&mut self) {
         let mut keep = vec![false; self.alphas.len()];
+        let mut stack = Vec::new();
         for n in &self.nodes {
-            keep[self.best_alpha(&n.belief.idx, &n.belief.p).1] = true;
+            let k = self.best_alpha(&n.belief.idx, &n.belief.p).1;
+            if !keep[k] {
+                keep[k] = true;
+                stack.push(k);
+            }
+        }
+        while let Some(k) = stack.pop() {
+            for c in &self.alphas[k].children {
+                if let Ok(j) = self.alphas.binary_search_by_key(c, |a| a.id) {
+                    if !keep[j] {
+                        keep[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
         }
         self.retain_alphas(&keep);
     }
@@ -998,16 +1035,20 @@ pub fn backup(model: &Pomdp, policy: &AlphaPolicy, b: &Belief) -> (f64, AlphaVec
     s.alphas = policy
         .vectors
         .iter()
-        .map(|v| Alpha {
+        .enumerate()
+        .map(|(k, v)| Alpha {
             values: v.values.clone(),
             action: v.action as u32,
             class: GLOBAL,
+            id: k as u32,
+            children: Vec::new(),
         })
         .collect();
+    s.next_id = s.alphas.len() as u32;
     s.global = (0..s.alphas.len() as u32).collect();
     if s.alphas.is_empty() {
         s.init_lower(f64::INFINITY);
     }
-    let (values, action) = s.compute_backup(b);
+    let (values, action, _) = s.compute_backup(b);
     (b.dot(&values), AlphaVector { action, values })
 }
