@@ -38,6 +38,10 @@ pub enum PomdpCommand {
         /// Seed of the first episode (episode i uses seed + i).
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Take the maximal vector's action (SARSOP's executor) instead of a one-step lookahead on the
+        /// vectors (the default, which earns the lower bound also from a pruned vector set).
+        #[arg(long)]
+        greedy: bool,
     },
 }
 
@@ -103,6 +107,7 @@ pub fn run(cmd: PomdpCommand) -> Result<(), String> {
             runs,
             steps,
             seed,
+            greedy,
         } => {
             let m = load_model(&model)?;
             let text = std::fs::read_to_string(&policy)
@@ -131,10 +136,23 @@ pub fn run(cmd: PomdpCommand) -> Result<(), String> {
                     policy.display()
                 ));
             }
-            let ev = pomdp::simulate::evaluate(&m, &pol, runs, steps, seed);
+            let ev = if greedy {
+                pomdp::simulate::evaluate(&m, &pol, runs, steps, seed)
+            } else {
+                pomdp::simulate::evaluate(&m, &pomdp::simulate::Lookahead(&pol), runs, steps, seed)
+            };
             println!(
-                "mean discounted return {:.4} ± {:.4} (95% CI, {} runs of {} steps, seed {})",
-                ev.mean, ev.ci95, ev.runs, steps, seed
+                "mean discounted return {:.4} ± {:.4} (95% CI, {} runs of {} steps, seed {}, {})",
+                ev.mean,
+                ev.ci95,
+                ev.runs,
+                steps,
+                seed,
+                if greedy {
+                    "maximal vector's action"
+                } else {
+                    "one-step lookahead"
+                }
             );
             Ok(())
         }

@@ -92,3 +92,25 @@ pub fn summarize(x: &[f64]) -> Evaluation {
         ci95: 1.96 * (var / n as f64).sqrt(),
     }
 }
+
+/// Acts by one-step lookahead on an α-vector lower bound: argmax_a R(b,a) + γ Σ_o P(o|b,a) V_L(b^{a,o}).
+/// More robust than taking the action of the maximal vector when the set has been pruned.
+pub struct Lookahead<'p>(pub &'p crate::policy::AlphaPolicy);
+
+impl BeliefPolicy for Lookahead<'_> {
+    fn act(&self, model: &Pomdp, b: &Belief) -> usize {
+        let mut best = (f64::NEG_INFINITY, 0);
+        for a in 0..model.n_actions() {
+            let mut q = model.belief_reward_value(b, a);
+            for o in 0..model.n_observations() {
+                if let Some((nb, p)) = model.update(b, a, o) {
+                    q += model.discount() * p * self.0.value(&nb);
+                }
+            }
+            if q > best.0 {
+                best = (q, a);
+            }
+        }
+        best.1
+    }
+}

@@ -6,7 +6,9 @@
 //! - Sampling: trials from b0 that follow the upper bound's best action and the observation with the largest
 //!   weighted excess gap, stopping when SARSOP's targets (propagated from the root's lower bound) are met.
 //! - Pruning: vectors not maximal at any sampled belief are dropped, and a new vector removes the vector it
-//!   pointwise dominates.
+//!   pointwise dominates. Every vector stays a valid lower bound, but the sub-plans of kept vectors may be
+//!   gone, so taking the maximal vector's action can earn less than LB(b0) (it does on Tag); acting by
+//!   one-step lookahead on the vectors ([`crate::simulate::Lookahead`]) earns it.
 //! - Anytime: stops at a time limit, a target gap, or a target lower bound; the current α-vectors are always a
 //!   valid policy.
 //!
@@ -140,11 +142,6 @@ struct Alpha {
     action: u32,
     /// The observed class of the belief it was built at ([`GLOBAL`] if none).
     class: u32,
-    /// Stable identifier; the α-set is always sorted by it.
-    id: u32,
-    /// Identifiers of the vectors this one's plan continues with (one per observation, deduplicated).
-    /// Pruning keeps them, so acting greedily on the α-set stays at least as good as its lower bound.
-    children: Vec<u32>,
 }
 
 struct UbPoint {
@@ -249,7 +246,6 @@ struct Solver<'m> {
     start_wall: Instant,
     start_cpu: f64,
     alphas: Vec<Alpha>,
-    next_id: u32,
     /// Indices of the α-vectors per observed class, and of the global ones.
     groups: Vec<Vec<u32>>,
     global: Vec<u32>,
@@ -291,7 +287,6 @@ impl<'m> Solver<'m> {
             start_wall: Instant::now(),
             start_cpu: thread_cpu_seconds(),
             alphas: Vec::new(),
-            next_id: 0,
             groups: vec![
                 Vec::new();
                 m.observed_classes()
@@ -379,8 +374,6 @@ impl<'m> Solver<'m> {
                 values: v,
                 action: a as u32,
                 class: GLOBAL,
-                id: 0,
-                children: Vec::new(),
             });
         }
         // Keep only blind vectors maximal somewhere on the corners or at b0.
@@ -511,9 +504,7 @@ impl<'m> Solver<'m> {
         best
     }
 
-    fn push_alpha(&mut self, mut a: Alpha) {
-        a.id = self.next_id;
-        self.next_id += 1;
+    fn push_alpha(&mut self, a: Alpha) {
         let k = self.alphas.len() as u32;
         if a.class == GLOBAL {
             self.global.push(k);
@@ -678,7 +669,7 @@ impl<'m> Solver<'m> {
     }
 
     /// The point-based backup at b against the current α-set: (the new vector's values, its action).
-    fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize, Vec<u32>) {
+    fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize) {
         let (mut best_q, mut best_a) = (f64::NEG_INFINITY, 0);
         for a in 0..self.na {
             self.succ.compute(self.m, b, a);
@@ -734,35 +725,24 @@ impl<'m> Solver<'m> {
                 *x += t;
             }
         }
-        let mut children: Vec<u32> = self
-            .best_choice
-            .iter()
-            .map(|&k| self.alphas[k as usize].id)
-            .collect();
-        children.sort_unstable();
-        children.dedup();
-        (values, a, children)
+        (values, a)
     }
 
     /// Point-based lower-bound backup at b; adds the new α-vector if it improves LB(b). Returns LB(b).
     fn backup_lower(&mut self, b: &Belief) -> f64 {
-        let (values, a, children) = self.compute_backup(b);
+        let (values, a) = self.compute_backup(b);
         let new_val = b.dot(&values);
         let (cur, cur_k) = self.lower(b);
         if new_val > cur + 1e-10 * (1.0 + cur.abs()) {
             let class = self.class_of(&b.idx);
-            let mut alpha = Alpha {
+            let alpha = Alpha {
                 values,
                 action: a as u32,
                 class,
-                id: 0,
-                children,
             };
-            // Pointwise dominance: the new vector replaces the one it beats everywhere (same class only),
-            // taking over its identifier, so plans continuing with the old vector continue with a better one.
+            // Pointwise dominance: the new vector replaces the one it beats everywhere (same class only).
             let old = &self.alphas[cur_k];
             if old.class == class && old.values.iter().zip(&alpha.values).all(|(o, n)| n >= o) {
-                alpha.id = old.id;
                 self.alphas[cur_k] = alpha;
             } else {
                 self.push_alpha(alpha);
@@ -812,26 +792,11 @@ impl<'m> Solver<'m> {
         }
     }
 
-    /// Drops α-vectors that are neither maximal at a sampled belief nor part of the plan of a kept vector.
+    /// Drops α-vectors that are not maximal at any sampled belief.
     fn prune(&mut self) {
         let mut keep = vec![false; self.alphas.len()];
-        let mut stack = Vec::new();
         for n in &self.nodes {
-            let k = self.best_alpha(&n.belief.idx, &n.belief.p).1;
-            if !keep[k] {
-                keep[k] = true;
-                stack.push(k);
-            }
-        }
-        while let Some(k) = stack.pop() {
-            for c in &self.alphas[k].children {
-                if let Ok(j) = self.alphas.binary_search_by_key(c, |a| a.id) {
-                    if !keep[j] {
-                        keep[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
+            keep[self.best_alpha(&n.belief.idx, &n.belief.p).1] = true;
         }
         self.retain_alphas(&keep);
     }
@@ -1035,20 +1000,16 @@ pub fn backup(model: &Pomdp, policy: &AlphaPolicy, b: &Belief) -> (f64, AlphaVec
     s.alphas = policy
         .vectors
         .iter()
-        .enumerate()
-        .map(|(k, v)| Alpha {
+        .map(|v| Alpha {
             values: v.values.clone(),
             action: v.action as u32,
             class: GLOBAL,
-            id: k as u32,
-            children: Vec::new(),
         })
         .collect();
-    s.next_id = s.alphas.len() as u32;
     s.global = (0..s.alphas.len() as u32).collect();
     if s.alphas.is_empty() {
         s.init_lower(f64::INFINITY);
     }
-    let (values, action, _) = s.compute_backup(b);
+    let (values, action) = s.compute_backup(b);
     (b.dot(&values), AlphaVector { action, values })
 }

@@ -1,4 +1,4 @@
-//! Acting greedily on the solver's α-vectors earns at least their lower bound (pruning keeps the plans).
+//! Acting by one-step lookahead on the solver's α-vectors earns at least their lower bound.
 
 use pomdp::{generators, solve, SolverOptions};
 use std::time::Duration;
@@ -13,7 +13,15 @@ fn rocksample_policy_earns_its_lower_bound() {
     let sol = solve(&m, &opts, &mut |_| {});
     let p = &sol.progress;
     assert!(p.lower <= p.upper + 1e-9 && p.lower > 0.0, "{p:?}");
-    let ev = pomdp::simulate::evaluate(&m, &sol.policy, 3000, 120, 5);
-    assert!(ev.mean >= p.lower - 3.0 * ev.ci95 - 1e-3, "simulated {ev:?} below LB {}", p.lower);
-    assert!(ev.mean <= p.upper + 3.0 * ev.ci95 + 1e-3, "simulated {ev:?} above UB {}", p.upper);
+    let ev = pomdp::simulate::evaluate(&m, &pomdp::simulate::Lookahead(&sol.policy), 3000, 120, 5);
+    assert!(
+        ev.mean >= p.lower - 3.0 * ev.ci95 - 1e-3,
+        "simulated {ev:?} below LB {}",
+        p.lower
+    );
+    assert!(
+        ev.mean <= p.upper + 3.0 * ev.ci95 + 1e-3,
+        "simulated {ev:?} above UB {}",
+        p.upper
+    );
 }
