@@ -3,6 +3,7 @@
 mod bench;
 mod experiment;
 mod map;
+mod pomdp;
 mod problog;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +33,9 @@ enum Command {
         /// The ProbLog program.
         file: std::path::PathBuf,
     },
+    /// Solve POMDPs and evaluate policies.
+    #[command(subcommand)]
+    Pomdp(pomdp::PomdpCommand),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +45,7 @@ fn main() -> ExitCode {
         Command::Experiment(e) => experiment::run(e),
         Command::Bench(b) => bench::run(b),
         Command::Problog { file } => problog::run(&file),
+        Command::Pomdp(cmd) => pomdp::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,6 @@
 //! `objsearch bench …`: speed benchmarks, one module each, every figure printed beside its peer.
 
+mod pomdp;
 pub mod problog;
 mod vsearch;
 
@@ -12,6 +13,8 @@ pub enum Bench {
     Vsearch(vsearch::Args),
     /// Our ProbLog engine vs ProbLog 2.3.0 on the paper's program and semantic-map programs.
     Problog(problog::Args),
+    /// Time for our POMDP solver to reach SARSOP's 60-second lower bound on the standard models.
+    Pomdp(pomdp::Args),
 }
 
 /// Runs a benchmark.
@@ -19,5 +22,6 @@ pub fn run(bench: Bench) -> Result<(), String> {
     match bench {
         Bench::Vsearch(args) => vsearch::run(args),
         Bench::Problog(args) => problog::run(args),
+        Bench::Pomdp(args) => pomdp::run(args),
     }
 }
