@@ -1,7 +1,10 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
+mod bench;
+mod bench_pomdp;
 mod map;
 mod problog;
+mod pomdp;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +27,12 @@ enum Command {
         /// The ProbLog program.
         file: std::path::PathBuf,
     },
+    /// Solve POMDPs and evaluate policies.
+    #[command(subcommand)]
+    Pomdp(pomdp::PomdpCommand),
+    /// Benchmarks, side by side with their references.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +40,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
         Command::Problog { file } => problog::run(&file),
+        Command::Pomdp(cmd) => pomdp::run(cmd),
+        Command::Bench(cmd) => bench::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
