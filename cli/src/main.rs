@@ -2,9 +2,10 @@
 
 mod bench;
 mod bench_pomdp;
+mod experiment;
 mod map;
-mod problog;
 mod pomdp;
+mod problog;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +31,9 @@ enum Command {
     /// Solve POMDPs and evaluate policies.
     #[command(subcommand)]
     Pomdp(pomdp::PomdpCommand),
+    /// Run one of the papers' experiments: prints a table, writes JSON and PNG.
+    #[command(subcommand)]
+    Experiment(experiment::Experiment),
     /// Benchmarks, side by side with their references.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -42,6 +46,7 @@ fn main() -> ExitCode {
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
         Command::Bench(cmd) => bench::run(cmd),
+        Command::Experiment(e) => experiment::run(e),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

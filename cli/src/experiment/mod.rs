@@ -1,0 +1,20 @@
+//! `objsearch experiment …`: the papers' experiments, one module each.
+
+mod kitchen;
+mod plot;
+
+use clap::Subcommand;
+
+/// The experiments.
+#[derive(Subcommand)]
+pub enum Experiment {
+    /// Paper A §IV: the kitchen experiments A–D (semantic map + POMDP-IR, two runs each).
+    Kitchen(Box<kitchen::Args>),
+}
+
+/// Runs an experiment.
+pub fn run(experiment: Experiment) -> Result<(), String> {
+    match experiment {
+        Experiment::Kitchen(args) => kitchen::run(*args),
+    }
+}

@@ -1,0 +1,363 @@
+//! The semantic map's knowledge base: the map's ProbLog program plus the accumulated perception evidence.
+//!
+//! Every perception result is one observation `(object, viewpoint, time, seen)`; evaluated at time `Now` it
+//! becomes the ProbLog evidence `evidence(seen(Object, Viewpoint, Now, Time), seen)` (paper A §III-B:
+//! `seen(X, Y, T1, T2)` with `T1 − T2` the age of the observation; the map's `seen/4` rules weaken old
+//! evidence according to the object's mobility). Within a run all observations carry the run's time, so at
+//! the end of a run the map's posterior is exactly the controller's final belief; the next run, later, starts
+//! from that posterior with the old evidence aged.
+//!
+//! On disk the knowledge base is one valid ProbLog file: the map program verbatim, a marker line, `now(T).`
+//! and one `evidence(seen(..), true|false).` line per observation. [`KnowledgeBase::save`] writes a new file
+//! next to the old one and renames it over, so a crash never leaves a half-written knowledge base;
+//! [`KnowledgeBase::load`] refuses a missing or corrupted file with a message naming file and line.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::Path;
+
+use problog::{Engine, Term};
+
+use crate::Error;
+
+/// The line separating the map program from the machine-written evidence in a saved knowledge base.
+pub const EVIDENCE_MARKER: &str =
+    "% ---- objsearch: accumulated perception evidence (machine-written below this line) ----";
+
+/// One perception result: what a view of `object` from `viewpoint` at `time` showed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Observation {
+    /// The object looked for.
+    pub object: String,
+    /// The waypoint the robot looked from.
+    pub viewpoint: String,
+    /// When (the run's time on the knowledge base's clock).
+    pub time: i64,
+    /// Whether the detector reported the object.
+    pub seen: bool,
+}
+
+/// A semantic map: its program and the evidence accumulated so far.
+#[derive(Clone, Debug)]
+pub struct KnowledgeBase {
+    program: String,
+    observations: Vec<Observation>,
+    now: i64,
+}
+
+impl KnowledgeBase {
+    /// A knowledge base with no evidence yet, from the map program's text (checked by parsing it).
+    pub fn from_program(program: &str) -> Result<KnowledgeBase, Error> {
+        if program.contains(EVIDENCE_MARKER) {
+            return Err(Error::Room(
+                "the map program already contains accumulated evidence: load it with KnowledgeBase::load"
+                    .into(),
+            ));
+        }
+        problog::program::Program::from_source(program)?;
+        Ok(KnowledgeBase {
+            program: program.to_string(),
+            observations: Vec::new(),
+            now: 0,
+        })
+    }
+
+    /// Reads a map program file (e.g. `maps/kitchen.pl`) as a knowledge base with no evidence.
+    pub fn from_map_file(path: &Path) -> Result<KnowledgeBase, Error> {
+        let text = read(path)?;
+        problog::program::Program::from_source(&text).map_err(|e| Error::KbCorrupt {
+            path: path.display().to_string(),
+            line: 0,
+            msg: e.to_string(),
+        })?;
+        KnowledgeBase::from_program(&text)
+    }
+
+    /// Loads a knowledge base saved by [`KnowledgeBase::save`]. A missing file, a file without the evidence
+    /// section, a malformed evidence line or a program ProbLog rejects is an error naming file and line.
+    pub fn load(path: &Path) -> Result<KnowledgeBase, Error> {
+        let text = read(path)?;
+        let file = path.display().to_string();
+        let corrupt = |line: usize, msg: String| Error::KbCorrupt {
+            path: file.clone(),
+            line,
+            msg,
+        };
+        let Some(at) = text.find(EVIDENCE_MARKER) else {
+            return Err(corrupt(
+                0,
+                "no accumulated-evidence section (not a saved knowledge base, or truncated)".into(),
+            ));
+        };
+        let program = text[..at].to_string();
+        let first_line = text[..at].lines().count() + 1;
+        let mut now = None;
+        let mut observations = Vec::new();
+        for (k, raw) in text[at..].lines().enumerate().skip(1) {
+            let line_no = first_line + k;
+            let line = raw.trim();
+            if line.is_empty() || line.starts_with('%') {
+                continue;
+            }
+            let Some(body) = line.strip_suffix('.') else {
+                return Err(corrupt(
+                    line_no,
+                    format!("expected a fact ending in '.': {line}"),
+                ));
+            };
+            let (term, _) = problog::engine::parse_atom(body)
+                .map_err(|e| corrupt(line_no, format!("{e}: {line}")))?;
+            match term.functor().map(|(f, n)| (f.as_str(), n)) {
+                Some(("now", 1)) => {
+                    now = Some(int_arg(&term, 0).ok_or_else(|| {
+                        corrupt(line_no, format!("now/1 needs an integer: {line}"))
+                    })?)
+                }
+                Some(("evidence", 2)) => {
+                    let obs = parse_evidence(&term)
+                        .ok_or_else(|| corrupt(line_no, format!("expected evidence(seen(Object,Viewpoint,Now,Time),true|false): {line}")))?;
+                    match now {
+                        Some(n) if n == obs.0 => observations.push(obs.1),
+                        _ => {
+                            return Err(corrupt(
+                                line_no,
+                                format!("evidence evaluated at a time other than now/1: {line}"),
+                            ))
+                        }
+                    }
+                }
+                _ => {
+                    return Err(corrupt(
+                        line_no,
+                        format!("unexpected line in the evidence section: {line}"),
+                    ))
+                }
+            }
+        }
+        let now = now.ok_or_else(|| corrupt(0, "the evidence section has no now/1 fact".into()))?;
+        let kb = KnowledgeBase {
+            program,
+            observations,
+            now,
+        };
+        // The whole file must be a program ProbLog accepts, with consistent evidence.
+        let mut engine = kb.engine(now, "").map_err(|e| corrupt(0, e.to_string()))?;
+        engine
+            .probabilities()
+            .map_err(|e| corrupt(0, e.to_string()))?;
+        Ok(kb)
+    }
+
+    /// Writes the knowledge base (evaluated at its current time) to `path`: a new file in the same directory,
+    /// flushed to disk, then renamed over the old one. On any failure the old file is left untouched.
+    pub fn save(&self, path: &Path) -> Result<(), Error> {
+        let file = path.display().to_string();
+        let io = |msg: String| Error::KbIo {
+            path: file.clone(),
+            msg,
+        };
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .ok_or_else(|| io("not a file path".into()))?
+            .to_string_lossy();
+        let tmp = dir.join(format!(".{name}.new-{}", std::process::id()));
+        let write = || -> std::io::Result<()> {
+            let mut f = std::fs::File::create(&tmp)?;
+            f.write_all(self.source(self.now).as_bytes())?;
+            f.sync_all()?;
+            std::fs::rename(&tmp, path)
+        };
+        write().map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io(e.to_string())
+        })
+    }
+
+    /// The knowledge base as one ProbLog program, its evidence evaluated at time `now`.
+    pub fn source(&self, now: i64) -> String {
+        let mut s = self.program.clone();
+        if !s.ends_with('\n') {
+            s.push('\n');
+        }
+        s.push_str(EVIDENCE_MARKER);
+        s.push('\n');
+        s.push_str(&format!("now({now}).\n"));
+        for o in &self.observations {
+            s.push_str(&format!(
+                "evidence(seen({},{},{now},{}),{}).\n",
+                o.object, o.viewpoint, o.time, o.seen
+            ));
+        }
+        s
+    }
+
+    /// The map program without evidence.
+    pub fn program(&self) -> &str {
+        &self.program
+    }
+
+    /// The observations accumulated so far, oldest first.
+    pub fn observations(&self) -> &[Observation] {
+        &self.observations
+    }
+
+    /// The knowledge base's clock: the time of the latest run.
+    pub fn now(&self) -> i64 {
+        self.now
+    }
+
+    /// Advances the clock to `now` (a new run starts); the clock never goes back.
+    pub fn set_now(&mut self, now: i64) -> Result<(), Error> {
+        if now < self.now {
+            return Err(Error::Room(format!(
+                "time goes back: the knowledge base is at {}, asked for {now}",
+                self.now
+            )));
+        }
+        self.now = now;
+        Ok(())
+    }
+
+    /// Records one perception result.
+    pub fn add_observation(&mut self, obs: Observation) {
+        self.observations.push(obs);
+    }
+
+    /// A ProbLog engine for the program plus all evidence evaluated at `now`, plus `extra` clauses.
+    pub fn engine(&self, now: i64, extra: &str) -> Result<Engine, Error> {
+        let mut src = self.source(now);
+        src.push_str(extra);
+        Ok(Engine::from_source(&src)?)
+    }
+
+    /// The ground answers of a deterministic query on the program alone (no evidence), e.g.
+    /// `volume(X,V)`: the argument lists of every answer, in answer order.
+    pub fn facts(&self, query: &str) -> Result<Vec<Vec<Term>>, Error> {
+        let (atom, _) = problog::engine::parse_atom(query)?;
+        let mut engine = Engine::from_source(&self.program)?;
+        let ids = engine.add_query(&atom)?;
+        let probs = engine.probabilities()?.to_vec();
+        Ok(ids
+            .into_iter()
+            .filter(|&q| probs[q] > 0.0)
+            .map(|q| engine.queries()[q].term.args().to_vec())
+            .collect())
+    }
+
+    /// The joint posterior at `now` of the locations of `objects` as seen from `room`: for every combination
+    /// of values (index = mixed radix over `values`, first object slowest), P(object_i is at values[i]).
+    /// `values` are the room's places followed by `none` (not in this room).
+    pub fn joint_location_posterior(
+        &self,
+        room: &str,
+        objects: &[String],
+        values: &[String],
+        now: i64,
+    ) -> Result<Vec<f64>, Error> {
+        let vars: Vec<String> = (0..objects.len()).map(|i| format!("L{i}")).collect();
+        let body: Vec<String> = objects
+            .iter()
+            .zip(&vars)
+            .map(|(o, v)| format!("located({o},{room},{v})"))
+            .collect();
+        let extra = format!(
+            "\nroom_state_query({}) :- {}.\nquery(room_state_query({})).\n",
+            vars.join(","),
+            body.join(", "),
+            vec!["_"; objects.len()].join(",")
+        );
+        let mut engine = self.engine(now, &extra)?;
+        let probs = engine.probabilities()?.to_vec();
+        let index: HashMap<&str, usize> = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.as_str(), i))
+            .collect();
+        let n = values.len();
+        let mut joint = vec![0.0; n.pow(objects.len() as u32)];
+        for (q, p) in engine.queries().iter().zip(probs) {
+            let mut k = 0;
+            for a in q.term.args() {
+                let name = atom_name(a).ok_or_else(|| {
+                    Error::Room(format!("located/3 gave a non-atom location in {}", q.text))
+                })?;
+                let v = index.get(name).ok_or_else(|| {
+                    Error::Room(format!("located/3 gave {name}, not a place of room {room}"))
+                })?;
+                k = k * n + v;
+            }
+            joint[k] += p;
+        }
+        let total: f64 = joint.iter().sum();
+        if (total - 1.0).abs() > 1e-6 {
+            return Err(Error::Room(format!(
+                "the locations of {objects:?} in room {room} sum to {total}, not 1: every object needs exactly one of located({room}, P) / located({room}, none)"
+            )));
+        }
+        Ok(joint)
+    }
+}
+
+fn read(path: &Path) -> Result<String, Error> {
+    match std::fs::read_to_string(path) {
+        Ok(t) => Ok(t),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(Error::KbMissing(path.display().to_string()))
+        }
+        Err(e) => Err(Error::KbIo {
+            path: path.display().to_string(),
+            msg: e.to_string(),
+        }),
+    }
+}
+
+/// The name of an atom term.
+pub fn atom_name(t: &Term) -> Option<&'static str> {
+    match t {
+        Term::Atom(s) => Some(s.as_str()),
+        _ => None,
+    }
+}
+
+/// A number term as f64.
+pub fn number(t: &Term) -> Option<f64> {
+    match t {
+        Term::Int(i) => Some(*i as f64),
+        Term::Float(x) => Some(*x),
+        _ => None,
+    }
+}
+
+fn int_arg(t: &Term, i: usize) -> Option<i64> {
+    match t.args().get(i)? {
+        Term::Int(v) => Some(*v),
+        _ => None,
+    }
+}
+
+/// `evidence(seen(O, W, Now, T), B)` → (Now, observation).
+fn parse_evidence(t: &Term) -> Option<(i64, Observation)> {
+    let args = t.args();
+    let seen = match atom_name(&args[1])? {
+        "true" => true,
+        "false" => false,
+        _ => return None,
+    };
+    let s = &args[0];
+    if s.functor().map(|(f, n)| (f.as_str(), n)) != Some(("seen", 4)) {
+        return None;
+    }
+    Some((
+        int_arg(s, 2)?,
+        Observation {
+            object: atom_name(&s.args()[0])?.to_string(),
+            viewpoint: atom_name(&s.args()[1])?.to_string(),
+            time: int_arg(s, 3)?,
+            seen,
+        },
+    ))
+}

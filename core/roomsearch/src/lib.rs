@@ -1,0 +1,58 @@
+//! Object search in a house, one room at a time: paper A's semantic map + per-room POMDP-IR.
+//!
+//! The information flow of paper A's Fig. 1:
+//! [`kb`] (the semantic map: a ProbLog program plus accumulated, timestamped perception evidence, saved to
+//! disk after each run) → [`room`] (the room model read from the map: places, waypoints, objects, volumes,
+//! detector rates, occlusion probabilities) → [`model`] (the POMDP-IR: robot waypoint × one location
+//! variable per object, solved by the `pomdp` crate's greedy information-reward backup) → [`search`] (the
+//! controller: perceive/move in a [`world`] simulator, observations become `seen/4` evidence in the map, the
+//! next run starts from the map's posterior) → [`house`] (many rooms: the map ranks rooms, one small POMDP per
+//! room, compared with one flat POMDP over the whole house).
+
+pub mod kb;
+pub mod kitchen;
+pub mod model;
+pub mod room;
+pub mod search;
+pub mod world;
+
+pub use kb::{KnowledgeBase, Observation};
+pub use model::{PlannerConfig, RoomPomdp};
+pub use room::RoomModel;
+pub use search::{run_room, PlanCache, RunRecord, StepRecord};
+pub use world::World;
+
+/// Everything that can go wrong, each with a message naming the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The knowledge-base file does not exist.
+    #[error("knowledge base {0}: file not found")]
+    KbMissing(String),
+    /// The knowledge-base file cannot be read or written.
+    #[error("knowledge base {path}: {msg}")]
+    KbIo {
+        /// The file.
+        path: String,
+        /// What failed.
+        msg: String,
+    },
+    /// The knowledge-base file is not a valid saved semantic map.
+    #[error("knowledge base {path}:{line}: {msg}")]
+    KbCorrupt {
+        /// The file.
+        path: String,
+        /// 1-based line (0 when the problem is not on one line).
+        line: usize,
+        /// What is wrong.
+        msg: String,
+    },
+    /// The ProbLog engine rejected the program or its evidence.
+    #[error("semantic map: {0}")]
+    Problog(#[from] problog::Error),
+    /// The map lacks something the room model needs, or contradicts itself.
+    #[error("room model: {0}")]
+    Room(String),
+    /// The POMDP could not be built (too large, or invalid).
+    #[error("POMDP: {0}")]
+    Pomdp(String),
+}

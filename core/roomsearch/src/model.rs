@@ -1,0 +1,387 @@
+//! The per-room POMDP-IR (paper A §III-C; spec/models.md §2), built from a [`RoomModel`].
+//!
+//! State: the robot's waypoint × which viewpoints were already looked from in this run × whether the last
+//! action was a new view × one location variable per object (the room's places ∪ {none}). Transitions are
+//! deterministic. Actions: `move(w)` per waypoint (cost 0.5), `perceive` (cost 0.1), `doNothing` (cost 0;
+//! the run ends). Every object adds POMDP-IR commit/null actions with β = r_i/(r_c + r_i) (default 0.9),
+//! chosen greedily per belief point by the `pomdp` crate's backup.
+//!
+//! Observation model (interpretation): a view of a place from a viewpoint is persistent within a run — the
+//! same view shows the same thing — so only the first `perceive` at a viewpoint is informative; a second
+//! one returns the "nothing new" observation. A view reports each object independently: an object at the
+//! viewed place is reported with the detector's true-positive rate unless a larger object at the same place
+//! hides it (probability `occlusion_max·(1 − V_small/V_large)` per larger object, drawn afresh for every
+//! viewpoint), in which case, or when it is elsewhere, it is reported at the false-positive rate. Seen from the
+//! opposite side, a hidden object may be visible: this is what makes the planner walk around a table.
+//! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
+//! posterior agree exactly.
+
+use pomdp::ir::InfoVariable;
+use pomdp::{Belief, Pomdp, PomdpSpec};
+
+use crate::room::RoomModel;
+use crate::Error;
+
+/// The planner's free constants.
+#[derive(Clone, Debug)]
+pub struct PlannerConfig {
+    /// Cost of a `move` action (paper: 0.5).
+    pub move_cost: f64,
+    /// Cost of a `perceive` action (paper: 0.1).
+    pub perceive_cost: f64,
+    /// r_c: reward of committing to an object's true location, per step.
+    pub commit_reward: f64,
+    /// β: commit(l) is chosen iff b(l) > β (paper: 0.9); r_i = r_c·β/(1 − β).
+    pub beta: f64,
+    /// Discount factor γ.
+    pub discount: f64,
+    /// Largest model the builder accepts (number of states).
+    pub max_states: usize,
+    /// Solver time limit per room (seconds).
+    pub solve_timeout: f64,
+    /// The solver stops when its bounds at the initial belief are this close.
+    pub target_gap: f64,
+    /// Longest run (domain actions) the controller executes before stopping.
+    pub max_steps: usize,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            move_cost: 0.5,
+            perceive_cost: 0.1,
+            commit_reward: 1.0,
+            beta: 0.9,
+            discount: 0.95,
+            max_states: 200_000,
+            solve_timeout: 0.9,
+            target_gap: 0.01,
+            max_steps: 40,
+        }
+    }
+}
+
+/// What an action does, decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RoomAction {
+    /// Go to waypoint `w`.
+    Move(usize),
+    /// Look at the place in view.
+    Perceive,
+    /// End the run.
+    DoNothing,
+}
+
+/// A decoded state.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RoomState {
+    /// The robot's waypoint.
+    pub waypoint: usize,
+    /// Bit k set: viewpoint k (index into [`RoomModel::viewpoints`]) was already looked from.
+    pub viewed: u32,
+    /// The last action was a new view (its observation is informative).
+    pub fresh: bool,
+    /// Location index of every object.
+    pub locations: Vec<usize>,
+}
+
+/// A room's POMDP-IR with its state encoding.
+pub struct RoomPomdp {
+    /// The model (with its information-reward variables and initial belief).
+    pub model: Pomdp,
+    /// The room it was built from.
+    pub room: RoomModel,
+    codec: StateCodec,
+}
+
+impl RoomPomdp {
+    /// Number of states the room's model would have (checked before building).
+    pub fn state_count(room: &RoomModel) -> f64 {
+        let v = room.viewpoints().len() as f64;
+        room.waypoints.len() as f64
+            * 2f64.powf(v)
+            * 2.0
+            * ((room.places.len() + 1) as f64).powi(room.objects.len() as i32)
+    }
+
+    /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, and the object
+    /// locations distributed as `joint_prior` (mixed radix over [`RoomModel::location_names`], first object
+    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it).
+    pub fn build(
+        room: &RoomModel,
+        cfg: &PlannerConfig,
+        joint_prior: &[f64],
+    ) -> Result<RoomPomdp, Error> {
+        let n = Self::state_count(room);
+        if n > cfg.max_states as f64 {
+            return Err(Error::Pomdp(format!(
+                "room {}: {n:.3e} states exceed the limit of {} (max_states)",
+                room.name, cfg.max_states
+            )));
+        }
+        if !(cfg.beta > 0.0 && cfg.beta < 1.0) || cfg.commit_reward <= 0.0 {
+            return Err(Error::Pomdp(format!(
+                "need 0 < beta < 1 and commit_reward > 0 (beta {}, commit_reward {})",
+                cfg.beta, cfg.commit_reward
+            )));
+        }
+        let viewpoints = room.viewpoints();
+        if viewpoints.len() > 24 {
+            return Err(Error::Pomdp(format!(
+                "room {}: too many viewpoints ({})",
+                room.name,
+                viewpoints.len()
+            )));
+        }
+        let n_loc = room.places.len() + 1;
+        let m = room.objects.len();
+        let n_combos = n_loc.pow(m as u32);
+        if joint_prior.len() != n_combos {
+            return Err(Error::Pomdp(format!(
+                "prior has {} entries, the room needs {n_combos}",
+                joint_prior.len()
+            )));
+        }
+        let codec = StateCodec {
+            viewpoints,
+            n_loc,
+            n_combos,
+            n_objects: m,
+        };
+        let ns = n as usize;
+        let n_obs = (1usize << m) + 1;
+        let nothing_new = n_obs - 1;
+        let mut actions: Vec<String> = room
+            .waypoints
+            .iter()
+            .map(|w| format!("move({})", w.name))
+            .collect();
+        actions.push("perceive".into());
+        actions.push("doNothing".into());
+        let mut observations: Vec<String> = (0..(1usize << m))
+            .map(|bits| {
+                let seen: Vec<&str> = (0..m)
+                    .filter(|i| bits >> i & 1 == 1)
+                    .map(|i| room.objects[i].name.as_str())
+                    .collect();
+                format!("seen[{}]", seen.join(","))
+            })
+            .collect();
+        observations.push("nothing_new".into());
+        let states: Vec<String> = (0..ns).map(|s| state_name(room, &codec, s)).collect();
+        let decoded: Vec<RoomState> = (0..ns).map(|s| codec.decode(s)).collect();
+        let mut transitions = Vec::with_capacity(actions.len());
+        let mut observation_probs = Vec::with_capacity(actions.len());
+        let mut rewards = Vec::with_capacity(actions.len());
+        for a in 0..actions.len() {
+            let act = decode_action(room, a);
+            let mut t = Vec::with_capacity(ns);
+            let mut o = Vec::with_capacity(ns);
+            for st in &decoded {
+                let mut next = st.clone();
+                next.fresh = false;
+                match act {
+                    RoomAction::Move(w) => next.waypoint = w,
+                    RoomAction::Perceive => {
+                        if let Some(k) = codec.viewpoints.iter().position(|&v| v == st.waypoint) {
+                            if st.viewed >> k & 1 == 0 {
+                                next.viewed |= 1 << k;
+                                next.fresh = true;
+                            }
+                        }
+                    }
+                    RoomAction::DoNothing => {}
+                }
+                t.push(vec![(codec.encode(&next), 1.0)]);
+                // O(o | s' = st, a).
+                let view = room.waypoints[st.waypoint].views.filter(|_| st.fresh);
+                if let (RoomAction::Perceive, Some(place)) = (act, view) {
+                    let p: Vec<f64> = (0..m)
+                        .map(|i| room.detection_probability(i, place, &st.locations))
+                        .collect();
+                    let row: Vec<(usize, f64)> = (0..(1usize << m))
+                        .map(|bits| {
+                            let q: f64 = (0..m)
+                                .map(|i| if bits >> i & 1 == 1 { p[i] } else { 1.0 - p[i] })
+                                .product();
+                            (bits, q)
+                        })
+                        .filter(|&(_, q)| q > 0.0)
+                        .collect();
+                    o.push(row);
+                } else {
+                    o.push(vec![(nothing_new, 1.0)]);
+                }
+            }
+            let cost = match act {
+                RoomAction::Move(_) => -cfg.move_cost,
+                RoomAction::Perceive => -cfg.perceive_cost,
+                RoomAction::DoNothing => 0.0,
+            };
+            transitions.push(t);
+            observation_probs.push(o);
+            rewards.push(vec![cost; ns]);
+        }
+        let spec = PomdpSpec {
+            states,
+            actions,
+            observations,
+            discount: cfg.discount,
+            transitions,
+            observation_probs,
+            rewards,
+            initial: None,
+        };
+        let penalty = cfg.commit_reward * cfg.beta / (1.0 - cfg.beta);
+        let info: Vec<InfoVariable> = (0..m)
+            .map(|i| InfoVariable {
+                name: room.objects[i].name.clone(),
+                value_names: room.location_names(),
+                state_value: decoded.iter().map(|s| s.locations[i] as u32).collect(),
+                reward_correct: cfg.commit_reward,
+                penalty_incorrect: penalty,
+            })
+            .collect();
+        let start = RoomState {
+            waypoint: room.entrance,
+            viewed: 0,
+            fresh: false,
+            locations: vec![0; m],
+        };
+        let mut dense = vec![0.0; ns];
+        for (c, &p) in joint_prior.iter().enumerate() {
+            let mut st = start.clone();
+            st.locations = codec.combo_locations(c);
+            dense[codec.encode(&st)] = p;
+        }
+        let initial = Belief::from_dense(&dense)
+            .ok_or_else(|| Error::Pomdp("the prior is all zero".into()))?;
+        let model = Pomdp::new(spec)
+            .and_then(|p| p.with_info_variables(info))
+            .and_then(|p| p.with_initial(initial))
+            .map_err(|e| Error::Pomdp(e.to_string()))?;
+        Ok(RoomPomdp {
+            model,
+            room: room.clone(),
+            codec,
+        })
+    }
+
+    /// Decodes an action index.
+    pub fn action(&self, a: usize) -> RoomAction {
+        decode_action(&self.room, a)
+    }
+
+    /// The observation index of a view's detections (`seen[i]` = object i reported).
+    pub fn observation_index(seen: &[bool]) -> usize {
+        seen.iter()
+            .enumerate()
+            .filter(|(_, &s)| s)
+            .map(|(i, _)| 1usize << i)
+            .sum()
+    }
+
+    /// The "nothing new" observation (after moves, doNothing and repeated views).
+    pub fn nothing_new(&self) -> usize {
+        1usize << self.room.objects.len()
+    }
+
+    /// Index of waypoint `w` among the viewpoints, if it views a place.
+    pub fn viewpoint_index(&self, w: usize) -> Option<usize> {
+        self.codec.viewpoints.iter().position(|&v| v == w)
+    }
+
+    /// The state index of a decoded state.
+    pub fn encode(&self, s: &RoomState) -> usize {
+        self.codec.encode(s)
+    }
+
+    /// Decodes a state index.
+    pub fn decode(&self, s: usize) -> RoomState {
+        self.codec.decode(s)
+    }
+
+    /// The marginal of object `i`'s location under belief `b` (over [`RoomModel::location_names`]).
+    pub fn marginal(&self, b: &Belief, i: usize) -> Vec<f64> {
+        self.model.info_variables()[i].marginal(b)
+    }
+
+    /// The joint distribution of the object locations under `b` (same layout as the prior).
+    pub fn joint_locations(&self, b: &Belief) -> Vec<f64> {
+        let mut j = vec![0.0; self.codec.n_combos];
+        for (&s, &p) in b.idx.iter().zip(&b.p) {
+            j[s as usize % self.codec.n_combos] += p;
+        }
+        j
+    }
+}
+
+fn decode_action(room: &RoomModel, a: usize) -> RoomAction {
+    let nw = room.waypoints.len();
+    if a < nw {
+        RoomAction::Move(a)
+    } else if a == nw {
+        RoomAction::Perceive
+    } else {
+        RoomAction::DoNothing
+    }
+}
+
+/// The mixed-radix state layout: ((waypoint, viewed bits), fresh bit), then the location combination.
+struct StateCodec {
+    viewpoints: Vec<usize>,
+    n_loc: usize,
+    n_combos: usize,
+    n_objects: usize,
+}
+
+impl StateCodec {
+    fn combo_locations(&self, mut c: usize) -> Vec<usize> {
+        let m = self.n_objects;
+        let mut l = vec![0; m];
+        for i in (0..m).rev() {
+            l[i] = c % self.n_loc;
+            c /= self.n_loc;
+        }
+        l
+    }
+
+    fn encode(&self, s: &RoomState) -> usize {
+        let combo = s.locations.iter().fold(0, |acc, &l| acc * self.n_loc + l);
+        ((s.waypoint << self.viewpoints.len() | s.viewed as usize) * 2 + s.fresh as usize)
+            * self.n_combos
+            + combo
+    }
+
+    fn decode(&self, s: usize) -> RoomState {
+        let combo = s % self.n_combos;
+        let rest = s / self.n_combos;
+        let fresh = rest % 2 == 1;
+        let rest = rest / 2;
+        let nv = self.viewpoints.len();
+        RoomState {
+            waypoint: rest >> nv,
+            viewed: (rest & ((1 << nv) - 1)) as u32,
+            fresh,
+            locations: self.combo_locations(combo),
+        }
+    }
+}
+
+fn state_name(room: &RoomModel, codec: &StateCodec, s: usize) -> String {
+    let st = codec.decode(s);
+    let locs = room.location_names();
+    let l: Vec<String> = st
+        .locations
+        .iter()
+        .zip(&room.objects)
+        .map(|(&x, o)| format!("{}={}", o.name, locs[x]))
+        .collect();
+    format!(
+        "at={} viewed={:b} fresh={} {}",
+        room.waypoints[st.waypoint].name,
+        st.viewed,
+        st.fresh as u8,
+        l.join(" ")
+    )
+}

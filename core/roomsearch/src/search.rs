@@ -1,0 +1,248 @@
+//! One run of the loop of paper A's Fig. 1 in one room: the semantic map's posterior is the prior of the
+//! room's POMDP-IR, the controller perceives and moves until its policy says `doNothing`, and every new view
+//! becomes `seen/4` evidence in the map.
+
+use pomdp::ir::joint_action;
+use pomdp::{solve, SolverOptions};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use crate::kb::{KnowledgeBase, Observation};
+use crate::model::{PlannerConfig, RoomAction, RoomPomdp};
+use crate::room::RoomModel;
+use crate::world::World;
+use crate::Error;
+
+/// One step of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct StepRecord {
+    /// The domain action taken (`move(w)`, `perceive`, `doNothing`).
+    pub action: String,
+    /// The robot's waypoint after the action.
+    pub waypoint: String,
+    /// For a new view: which objects the detector reported.
+    pub detections: Option<Vec<bool>>,
+    /// Each object's belief over the room's locations after the step.
+    pub beliefs: Vec<Vec<f64>>,
+}
+
+/// Everything a run did and ended with.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunRecord {
+    /// The room searched.
+    pub room: String,
+    /// The run's time on the knowledge base's clock.
+    pub time: i64,
+    /// The objects, in belief order.
+    pub objects: Vec<String>,
+    /// The location values (the room's places, then `none`).
+    pub locations: Vec<String>,
+    /// Each object's belief at the start of the run (the map's posterior).
+    pub initial_beliefs: Vec<Vec<f64>>,
+    /// The steps (domain actions before `doNothing`).
+    pub steps: Vec<StepRecord>,
+    /// Waypoints visited, starting at the entrance.
+    pub path: Vec<String>,
+    /// The final committed answer per object (`None` = no location above β).
+    pub answer: Vec<Option<String>>,
+    /// Number of POMDP states.
+    pub n_states: usize,
+    /// Seconds spent solving the room's POMDP (by the solve this run's policy came from, maybe cached).
+    pub solve_seconds: f64,
+    /// Solver bounds at the initial belief.
+    pub bounds: (f64, f64),
+}
+
+impl RunRecord {
+    /// The belief of every object at the end of the run.
+    pub fn final_beliefs(&self) -> &[Vec<f64>] {
+        self.steps
+            .last()
+            .map_or(&self.initial_beliefs, |s| &s.beliefs)
+    }
+
+    /// P(object `object` is at `location`) at the end of the run.
+    pub fn final_probability(&self, object: &str, location: &str) -> f64 {
+        let (Some(i), Some(l)) = (
+            self.objects.iter().position(|o| o == object),
+            self.locations.iter().position(|x| x == location),
+        ) else {
+            return 0.0;
+        };
+        self.final_beliefs()[i][l]
+    }
+
+    /// The waypoints at which the robot perceived, in order.
+    pub fn perceived_at(&self) -> Vec<&str> {
+        self.steps
+            .iter()
+            .filter(|s| s.action == "perceive")
+            .map(|s| s.waypoint.as_str())
+            .collect()
+    }
+}
+
+/// A solved room policy with its solver bounds and solve time.
+struct Plan {
+    policy: pomdp::AlphaPolicy,
+    bounds: (f64, f64),
+    seconds: f64,
+}
+
+/// A plan's key: the room and the exact prior (bit patterns).
+type PlanKey = (String, Vec<u64>);
+
+/// Policies already computed, keyed by room and exact prior: runs that start from the same belief (every
+/// first run from the uniform prior) reuse one solve. Shareable between threads.
+#[derive(Default)]
+pub struct PlanCache {
+    plans: Mutex<HashMap<PlanKey, Arc<Plan>>>,
+}
+
+impl PlanCache {
+    /// An empty cache.
+    pub fn new() -> PlanCache {
+        PlanCache::default()
+    }
+
+    fn get_or_solve(
+        &self,
+        room: &str,
+        prior: &[f64],
+        rp: &RoomPomdp,
+        cfg: &PlannerConfig,
+    ) -> Arc<Plan> {
+        let key = (
+            room.to_string(),
+            prior.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        );
+        if let Some(p) = self.plans.lock().expect("plan cache lock").get(&key) {
+            return p.clone();
+        }
+        let plan = Arc::new(solve_room(rp, cfg));
+        self.plans
+            .lock()
+            .expect("plan cache lock")
+            .entry(key)
+            .or_insert(plan)
+            .clone()
+    }
+}
+
+fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
+    let started = Instant::now();
+    let opts = SolverOptions {
+        timeout: Duration::from_secs_f64(cfg.solve_timeout),
+        target_gap: cfg.target_gap,
+        target_lower: None,
+        progress_interval: Duration::from_secs(3600),
+    };
+    let solution = solve(&rp.model, &opts, &mut |_| {});
+    Plan {
+        policy: solution.policy,
+        bounds: (solution.progress.lower, solution.progress.upper),
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// Solves the room's POMDP-IR from `kb`'s posterior at the current time and runs it in `world`; every new
+/// view is added to `kb` as evidence (time = the knowledge base's clock). Policies come from `cache` when a
+/// run with the same room and prior was solved before. Returns the run and the final
+/// joint location belief (same layout as [`KnowledgeBase::joint_location_posterior`]).
+pub fn run_room(
+    kb: &mut KnowledgeBase,
+    room_name: &str,
+    world: &mut World,
+    cfg: &PlannerConfig,
+    cache: &PlanCache,
+) -> Result<(RunRecord, Vec<f64>), Error> {
+    let room = RoomModel::from_kb(kb, room_name)?;
+    let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
+    let locations = room.location_names();
+    let prior = kb.joint_location_posterior(room_name, &names, &locations, kb.now())?;
+    let rp = RoomPomdp::build(&room, cfg, &prior)?;
+    let plan = cache.get_or_solve(room_name, &prior, &rp, cfg);
+    world.start_run();
+    let marginals = |b: &pomdp::Belief| {
+        (0..names.len())
+            .map(|i| rp.marginal(b, i))
+            .collect::<Vec<_>>()
+    };
+    let mut b = rp.model.initial().clone();
+    let mut record = RunRecord {
+        room: room_name.to_string(),
+        time: kb.now(),
+        objects: names.clone(),
+        locations: locations.clone(),
+        initial_beliefs: marginals(&b),
+        steps: Vec::new(),
+        path: vec![room.waypoints[room.entrance].name.clone()],
+        answer: Vec::new(),
+        n_states: rp.model.n_states(),
+        solve_seconds: plan.seconds,
+        bounds: plan.bounds,
+    };
+    let mut at = room.entrance;
+    let mut viewed = 0u32;
+    let mut last = None;
+    for _ in 0..cfg.max_steps {
+        let a = plan
+            .policy
+            .action(&b)
+            .ok_or_else(|| Error::Pomdp("the solver returned an empty policy".into()))?;
+        last = Some(a);
+        let mut detections = None;
+        let o = match rp.action(a) {
+            RoomAction::DoNothing => break,
+            // An action that changes nothing leaves the belief where it is, so a stationary policy would
+            // repeat it forever: it means the same as doNothing, and the run ends.
+            RoomAction::Move(w) if w == at => break,
+            RoomAction::Move(w) => {
+                at = w;
+                record.path.push(room.waypoints[w].name.clone());
+                rp.nothing_new()
+            }
+            RoomAction::Perceive => {
+                let Some(k) = rp.viewpoint_index(at).filter(|&k| viewed >> k & 1 == 0) else {
+                    // A repeated view (or none) shows nothing new.
+                    break;
+                };
+                viewed |= 1 << k;
+                let seen = world
+                    .view(&room, at)
+                    .ok_or_else(|| Error::Room("a viewpoint views no place".into()))?;
+                for (o, &s) in names.iter().zip(&seen) {
+                    kb.add_observation(Observation {
+                        object: o.clone(),
+                        viewpoint: room.waypoints[at].name.clone(),
+                        time: kb.now(),
+                        seen: s,
+                    });
+                }
+                let o = RoomPomdp::observation_index(&seen);
+                detections = Some(seen);
+                o
+            }
+        };
+        b = rp
+            .model
+            .update(&b, a, o)
+            .ok_or_else(|| Error::Pomdp("an observation of probability zero".into()))?
+            .0;
+        record.steps.push(StepRecord {
+            action: rp.model.action_names()[a].clone(),
+            waypoint: room.waypoints[at].name.clone(),
+            detections,
+            beliefs: marginals(&b),
+        });
+    }
+    let commits = joint_action(&rp.model, last.unwrap_or(0), &b).commits;
+    record.answer = commits
+        .iter()
+        .map(|c| c.map(|l| locations[l].clone()))
+        .collect();
+    let joint = rp.joint_locations(&b);
+    Ok((record, joint))
+}

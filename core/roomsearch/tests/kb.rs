@@ -1,0 +1,193 @@
+//! The knowledge base on disk: round trip, missing and corrupted files, write-new-then-rename.
+
+use std::path::PathBuf;
+
+use roomsearch::{Error, KnowledgeBase, Observation, RoomModel};
+
+fn kitchen_map() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/kitchen.pl"
+    ))
+    .unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("roomsearch-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn kb_with_evidence() -> KnowledgeBase {
+    let mut kb = KnowledgeBase::from_program(&kitchen_map()).unwrap();
+    for (object, viewpoint, seen) in [
+        ("coke", "table_1_north", true),
+        ("cereal", "table_1_north", true),
+        ("coke", "table_2_west", false),
+    ] {
+        kb.add_observation(Observation {
+            object: object.into(),
+            viewpoint: viewpoint.into(),
+            time: 0,
+            seen,
+        });
+    }
+    kb.set_now(3).unwrap();
+    kb
+}
+
+fn names() -> (Vec<String>, Vec<String>) {
+    (
+        vec!["cereal".into(), "coke".into()],
+        vec!["table_1".into(), "table_2".into(), "none".into()],
+    )
+}
+
+#[test]
+fn saved_knowledge_base_reloads_with_the_same_posterior() {
+    let dir = temp_dir("roundtrip");
+    let path = dir.join("kb.pl");
+    let kb = kb_with_evidence();
+    kb.save(&path).unwrap();
+    let back = KnowledgeBase::load(&path).unwrap();
+    assert_eq!(back.observations(), kb.observations());
+    assert_eq!(back.now(), 3);
+    let (objects, values) = names();
+    let a = kb
+        .joint_location_posterior("kitchen", &objects, &values, 3)
+        .unwrap();
+    let b = back
+        .joint_location_posterior("kitchen", &objects, &values, 3)
+        .unwrap();
+    assert_eq!(a, b);
+    // The evidence moved the belief: coke is now most likely on table_1.
+    let coke_t1: f64 = (0..3).map(|c| a[c * 3]).sum();
+    assert!(coke_t1 > 0.6, "P(coke at table_1) = {coke_t1}");
+    // The saved file is itself a ProbLog program with the evidence.
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("evidence(seen(coke,table_1_north,3,0),true)."));
+}
+
+#[test]
+fn old_evidence_is_weaker() {
+    let kb = kb_with_evidence();
+    let (objects, values) = names();
+    let fresh = kb
+        .joint_location_posterior("kitchen", &objects, &values, 0)
+        .unwrap();
+    let old = kb
+        .joint_location_posterior("kitchen", &objects, &values, 100)
+        .unwrap();
+    let p = |j: &[f64]| (0..3).map(|c| j[c * 3]).sum::<f64>();
+    assert!(
+        p(&old) < p(&fresh) && p(&old) > 1.0 / 3.0,
+        "fresh {} old {}",
+        p(&fresh),
+        p(&old)
+    );
+}
+
+#[test]
+fn a_missing_file_is_a_clear_error() {
+    let path = temp_dir("missing").join("nope.pl");
+    match KnowledgeBase::load(&path) {
+        Err(Error::KbMissing(p)) => assert!(p.ends_with("nope.pl")),
+        other => panic!("expected KbMissing, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_corrupted_file_names_its_line_and_is_left_alone() {
+    let dir = temp_dir("corrupt");
+    let path = dir.join("kb.pl");
+    kb_with_evidence().save(&path).unwrap();
+    let good = std::fs::read_to_string(&path).unwrap();
+    let n_lines = good.lines().count();
+    // A damaged evidence line.
+    let bad = format!("{good}evidence(seen(coke,table_1_north,3,0),maybe).\n");
+    std::fs::write(&path, &bad).unwrap();
+    match KnowledgeBase::load(&path) {
+        Err(Error::KbCorrupt { line, msg, .. }) => {
+            assert_eq!(line, n_lines + 1, "{msg}");
+        }
+        other => panic!("expected KbCorrupt, got {other:?}"),
+    }
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        bad,
+        "loading must not touch the file"
+    );
+    // A truncated file (the evidence section cut off).
+    std::fs::write(&path, &good[..good.len() / 3]).unwrap();
+    assert!(matches!(
+        KnowledgeBase::load(&path),
+        Err(Error::KbCorrupt { .. })
+    ));
+    // Broken ProbLog in the program part.
+    std::fs::write(&path, good.replacen("room(kitchen).", "room(kitchen", 1)).unwrap();
+    let err = KnowledgeBase::load(&path).unwrap_err().to_string();
+    assert!(err.contains("kb.pl"), "{err}");
+}
+
+#[test]
+fn a_failed_save_keeps_the_last_good_file() {
+    let dir = temp_dir("save");
+    let path = dir.join("kb.pl");
+    let kb = kb_with_evidence();
+    kb.save(&path).unwrap();
+    let good = std::fs::read_to_string(&path).unwrap();
+    // Saving where the new file cannot be renamed into place (the target is a non-empty directory).
+    let blocked = dir.join("blocked");
+    std::fs::create_dir_all(blocked.join("inside")).unwrap();
+    assert!(matches!(kb.save(&blocked), Err(Error::KbIo { .. })));
+    assert!(blocked.join("inside").is_dir());
+    // No temporary file is left behind, and the good file is intact.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".new-"))
+        .collect();
+    assert!(leftovers.is_empty());
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), good);
+    // A save to a directory that does not exist fails cleanly.
+    assert!(KnowledgeBase::load(&path).is_ok());
+    assert!(matches!(
+        kb.save(&dir.join("no/such/dir/kb.pl")),
+        Err(Error::KbIo { .. })
+    ));
+}
+
+#[test]
+fn the_room_model_comes_from_the_map() {
+    let kb = KnowledgeBase::from_program(&kitchen_map()).unwrap();
+    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    assert_eq!(room.places, vec!["table_1", "table_2"]);
+    assert_eq!(room.waypoints.len(), 5);
+    assert_eq!(room.waypoints[room.entrance].name, "entrance");
+    assert_eq!(room.viewpoints().len(), 4);
+    let names: Vec<&str> = room.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, vec!["cereal", "coke"]);
+    // Only the larger cereal box hides the coke: p = 0.2 (1 − 6.6/16.6).
+    assert_eq!(room.occlusions.len(), 1);
+    let (z, x, p) = room.occlusions[0];
+    assert_eq!(
+        (room.objects[z].name.as_str(), room.objects[x].name.as_str()),
+        ("cereal", "coke")
+    );
+    assert!((p - 0.2 * (1.0 - 6.6 / 16.6)).abs() < 1e-12);
+    assert!((room.objects[1].true_positive - 0.95).abs() < 1e-12);
+    assert!((room.objects[1].false_positive - 0.02).abs() < 1e-12);
+}
+
+#[test]
+fn a_place_seen_from_one_side_only_is_rejected() {
+    let map = kitchen_map().replace("views(table_2_east, table_2).", "");
+    let kb = KnowledgeBase::from_program(&map).unwrap();
+    let err = RoomModel::from_kb(&kb, "kitchen").unwrap_err().to_string();
+    assert!(
+        err.contains("table_2") && err.contains("at least two"),
+        "{err}"
+    );
+    let err = RoomModel::from_kb(&kb, "garage").unwrap_err().to_string();
+    assert!(err.contains("garage"), "{err}");
+}
