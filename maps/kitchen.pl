@@ -61,6 +61,7 @@ P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), hidden(X,Y,W,T), A is N-T, detection
 P::seen(X,W,N,T) :- views(W,Y), object(X), \+ is_in(X,Y), A is N-T, detection(X,A,_,P).
 
 % ---- where an object is, seen from one room: a place of the room, or none (not in this room) ----
+scope(R) :- room(R).
 located(X, R, P) :- place(P), in_room(P, R), is_in(X, P).
-located(X, R, none) :- object(X), room(R), \+ in_some_place(X, R).
+located(X, R, none) :- object(X), scope(R), \+ in_some_place(X, R).
 in_some_place(X, R) :- place(P), in_room(P, R), is_in(X, P).

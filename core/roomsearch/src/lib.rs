@@ -9,6 +9,7 @@
 //! next run starts from the map's posterior) → [`house`] (many rooms: the map ranks rooms, one small POMDP per
 //! room, compared with one flat POMDP over the whole house).
 
+pub mod house;
 pub mod kb;
 pub mod kitchen;
 pub mod model;
@@ -19,7 +20,7 @@ pub mod world;
 pub use kb::{KnowledgeBase, Observation};
 pub use model::{PlannerConfig, RoomPomdp};
 pub use room::RoomModel;
-pub use search::{run_room, PlanCache, RunRecord, StepRecord};
+pub use search::{run_room, solve_and_run, PlanCache, RunRecord, StepRecord};
 pub use world::World;
 
 /// Everything that can go wrong, each with a message naming the problem.

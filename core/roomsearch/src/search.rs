@@ -160,10 +160,48 @@ pub fn run_room(
 ) -> Result<(RunRecord, Vec<f64>), Error> {
     let room = RoomModel::from_kb(kb, room_name)?;
     let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
-    let locations = room.location_names();
-    let prior = kb.joint_location_posterior(room_name, &names, &locations, kb.now())?;
+    let prior = kb.joint_location_posterior(room_name, &names, &room.location_names(), kb.now())?;
     let rp = RoomPomdp::build(&room, cfg, &prior)?;
     let plan = cache.get_or_solve(room_name, &prior, &rp, cfg);
+    let time = kb.now();
+    let mut record_view = |viewpoint: &str, seen: &[bool]| {
+        for (o, &s) in names.iter().zip(seen) {
+            kb.add_observation(Observation {
+                object: o.clone(),
+                viewpoint: viewpoint.to_string(),
+                time,
+                seen: s,
+            });
+        }
+    };
+    let (mut record, joint) = execute(&rp, &plan, world, cfg, &mut record_view)?;
+    record.time = time;
+    Ok((record, joint))
+}
+
+/// Solves a POMDP-IR that is not tied to the knowledge base (e.g. one flat model over several rooms) and
+/// runs it in `world`. Returns the run and its final joint location belief.
+pub fn solve_and_run(
+    rp: &RoomPomdp,
+    world: &mut World,
+    cfg: &PlannerConfig,
+) -> Result<(RunRecord, Vec<f64>), Error> {
+    let plan = solve_room(rp, cfg);
+    execute(rp, &plan, world, cfg, &mut |_, _| {})
+}
+
+/// Runs a solved policy in `world` until it says doNothing; `on_view(viewpoint, detections)` is called for
+/// every new view.
+fn execute(
+    rp: &RoomPomdp,
+    plan: &Plan,
+    world: &mut World,
+    cfg: &PlannerConfig,
+    on_view: &mut dyn FnMut(&str, &[bool]),
+) -> Result<(RunRecord, Vec<f64>), Error> {
+    let room = &rp.room;
+    let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
+    let locations = room.location_names();
     world.start_run();
     let marginals = |b: &pomdp::Belief| {
         (0..names.len())
@@ -172,8 +210,8 @@ pub fn run_room(
     };
     let mut b = rp.model.initial().clone();
     let mut record = RunRecord {
-        room: room_name.to_string(),
-        time: kb.now(),
+        room: room.name.clone(),
+        time: 0,
         objects: names.clone(),
         locations: locations.clone(),
         initial_beliefs: marginals(&b),
@@ -211,16 +249,9 @@ pub fn run_room(
                 };
                 viewed |= 1 << k;
                 let seen = world
-                    .view(&room, at)
+                    .view(room, at)
                     .ok_or_else(|| Error::Room("a viewpoint views no place".into()))?;
-                for (o, &s) in names.iter().zip(&seen) {
-                    kb.add_observation(Observation {
-                        object: o.clone(),
-                        viewpoint: room.waypoints[at].name.clone(),
-                        time: kb.now(),
-                        seen: s,
-                    });
-                }
+                on_view(&room.waypoints[at].name, &seen);
                 let o = RoomPomdp::observation_index(&seen);
                 detections = Some(seen);
                 o
