@@ -10,7 +10,7 @@ pub struct Args {
     /// Folder holding the benchmark models (GPL data, not shipped with objsearch).
     #[arg(long, default_value = "../shared/data/pomdp")]
     data: PathBuf,
-    /// Time limit per model in seconds.
+    /// Time limit per model in CPU seconds (the solver is single-threaded: one core).
     #[arg(long, default_value_t = 60.0)]
     timeout: f64,
     /// Only run the models whose file name contains this.
@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let reached = sol
             .reached_target_at
             .map_or(format!(">{:.0} (not reached)", args.timeout), |t| {
-                format!("{t:.2}")
+                format!("{t:.3}")
             });
         println!(
             "{:<24} {:>12.4} {:>10} {:>14} {:>12.4} {:>12.4} {:>9}",
