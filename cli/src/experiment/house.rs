@@ -117,9 +117,10 @@ pub fn run(args: Args) -> Result<(), String> {
         "walk m",
         "answer (flat)"
     );
-    let cache = PlanCache::new();
     let mut rows = Vec::new();
     for k in 1..=house.rooms.len() {
+        // A fresh cache per house size: each hierarchy's planning time is its own.
+        let cache = PlanCache::new();
         let mut planner = PlannerConfig::default();
         let mut kb = kb0.clone();
         let mut world = World::new(&truth_refs, args.seed);

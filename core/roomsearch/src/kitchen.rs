@@ -66,7 +66,7 @@ impl Default for ExperimentConfig {
     fn default() -> Self {
         ExperimentConfig {
             planner: PlannerConfig::default(),
-            run_interval: 5,
+            run_interval: 10,
         }
     }
 }

@@ -15,6 +15,10 @@
 //! opposite side, a hidden object may be visible: this is what makes the planner walk around a table.
 //! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
 //! posterior agree exactly.
+//!
+//! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot: they are
+//! declared to the solver as observed classes (SARSOP's MOMDP grouping), so only the object locations are
+//! uncertain at any belief.
 
 use pomdp::ir::InfoVariable;
 use pomdp::{Belief, Pomdp, PomdpSpec};
@@ -37,7 +41,9 @@ pub struct PlannerConfig {
     pub discount: f64,
     /// Largest model the builder accepts (number of states).
     pub max_states: usize,
-    /// Solver time limit per room (seconds).
+    /// Solver time limit per room (CPU seconds of the solving thread, robust to a loaded machine). The
+    /// solver is anytime: when the budget, not `target_gap`, stops it, the work done within the budget
+    /// varies a little between runs, and so may the policy.
     pub solve_timeout: f64,
     /// The solver stops when its bounds at the initial belief are this close.
     pub target_gap: f64,
@@ -256,8 +262,11 @@ impl RoomPomdp {
         }
         let initial = Belief::from_dense(&dense)
             .ok_or_else(|| Error::Pomdp("the prior is all zero".into()))?;
+        // The robot's waypoint, the views taken and the fresh bit are always known: one observed class each.
+        let classes: Vec<u32> = (0..ns).map(|s| (s / codec.n_combos) as u32).collect();
         let model = Pomdp::new(spec)
             .and_then(|p| p.with_info_variables(info))
+            .and_then(|p| p.with_observed_classes(classes))
             .and_then(|p| p.with_initial(initial))
             .map_err(|e| Error::Pomdp(e.to_string()))?;
         Ok(RoomPomdp {

@@ -3,9 +3,11 @@
 //! becomes `seen/4` evidence in the map.
 
 use pomdp::ir::joint_action;
+use pomdp::solver::Clock;
 use pomdp::{solve, SolverOptions};
 use serde::Serialize;
 use std::collections::HashMap;
+use std::panic::AssertUnwindSafe;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -53,6 +55,8 @@ pub struct RunRecord {
     pub solve_seconds: f64,
     /// Solver bounds at the initial belief.
     pub bounds: (f64, f64),
+    /// The solver failed with observed classes and the policy comes from a solve without them.
+    pub solver_fallback: bool,
 }
 
 impl RunRecord {
@@ -89,6 +93,7 @@ struct Plan {
     policy: pomdp::AlphaPolicy,
     bounds: (f64, f64),
     seconds: f64,
+    fallback: bool,
 }
 
 /// A plan's key: the room and the exact prior (bit patterns).
@@ -135,15 +140,27 @@ fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
     let started = Instant::now();
     let opts = SolverOptions {
         timeout: Duration::from_secs_f64(cfg.solve_timeout),
+        clock: Clock::ThreadCpu,
         target_gap: cfg.target_gap,
         target_lower: None,
         progress_interval: Duration::from_secs(3600),
     };
-    let solution = solve(&rp.model, &opts, &mut |_| {});
+    let solved = std::panic::catch_unwind(AssertUnwindSafe(|| solve(&rp.model, &opts, &mut |_| {})));
+    let (solution, fallback) = match solved {
+        Ok(s) => (s, false),
+        Err(_) => {
+            // Works around a bug of the pomdp crate (an index out of bounds in its backup when an observed
+            // class has no α-vector left): solve again with a single class, i.e. without the grouping.
+            let single = rp.model.clone().with_observed_classes(vec![0; rp.model.n_states()]);
+            let model = single.as_ref().unwrap_or(&rp.model);
+            (solve(model, &opts, &mut |_| {}), true)
+        }
+    };
     Plan {
         policy: solution.policy,
         bounds: (solution.progress.lower, solution.progress.upper),
         seconds: started.elapsed().as_secs_f64(),
+        fallback,
     }
 }
 
@@ -221,6 +238,7 @@ fn execute(
         n_states: rp.model.n_states(),
         solve_seconds: plan.seconds,
         bounds: plan.bounds,
+        solver_fallback: plan.fallback,
     };
     let mut at = room.entrance;
     let mut viewed = 0u32;
