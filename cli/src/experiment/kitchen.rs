@@ -4,7 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use rayon::prelude::*;
-use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
+use roomsearch::kitchen::{
+    run_experiment, run_once, ExperimentConfig, ExperimentRecord, KitchenExperiment,
+};
 use roomsearch::PlanCache;
 
 use super::plot;
@@ -33,6 +35,10 @@ pub struct Args {
     /// The world's seed (the first seed with --seeds).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Run only this run (1 or 2) of one experiment: run 1 starts from the map, run 2 continues from the
+    /// knowledge base run 1 saved in --out (e.g. in a second process).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with = "seeds")]
+    run: Option<u8>,
     /// Run this many seeds and print the acceptance summary instead of the per-step trace.
     #[arg(long)]
     seeds: Option<u64>,
@@ -81,6 +87,19 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let cache = PlanCache::new();
     let started = Instant::now();
+    if let Some(run) = args.run {
+        let [exp] = exps.as_slice() else {
+            return Err("--run needs one experiment (--exp a|b|c|d)".into());
+        };
+        let kb = args.out.join(format!("kb_{}.pl", exp.name()));
+        let k = run as usize - 1;
+        let (rec, gap) =
+            run_once(*exp, &map, args.seed, k, &kb, &cfg, &cache).map_err(|e| e.to_string())?;
+        println!("=== Exp. {} (seed {}) ===", exp.name(), args.seed);
+        print_run(*exp, k, &rec, gap);
+        println!("saved {}", kb.display());
+        return Ok(());
+    }
     match args.seeds {
         None => {
             for &exp in &exps {
@@ -192,63 +211,74 @@ fn beliefs_line(rec: &roomsearch::RunRecord, beliefs: &[Vec<f64>]) -> String {
 fn print_trace(rec: &ExperimentRecord) {
     println!("=== Exp. {} (seed {}) ===", rec.experiment.name(), rec.seed);
     for (k, run) in rec.runs.iter().enumerate() {
-        let truth: Vec<String> = rec
-            .experiment
-            .truth(k)
-            .iter()
-            .map(|(o, p)| format!("{o}@{}", p.unwrap_or("none")))
-            .collect();
-        println!(
-            "run {} (time {}, truth {}): {} steps, path {}",
-            k + 1,
-            run.time,
-            truth.join(" "),
-            run.steps.len(),
-            run.path.join(" -> ")
-        );
-        println!(
-            "  solve {:.3} s, {} states, bounds [{:.3}, {:.3}]",
-            run.solve_seconds, run.n_states, run.bounds.0, run.bounds.1
-        );
-        println!(
-            "  step  0 {:<22} {}",
-            "(map posterior)",
-            beliefs_line(run, &run.initial_beliefs)
-        );
-        for (t, s) in run.steps.iter().enumerate() {
-            let what = match &s.detections {
-                Some(d) => {
-                    let seen: Vec<&str> = run
-                        .objects
-                        .iter()
-                        .zip(d)
-                        .filter(|(_, &x)| x)
-                        .map(|(o, _)| o.as_str())
-                        .collect();
-                    format!("{} sees [{}]", s.action, seen.join(","))
-                }
-                None => format!("{} ", s.action),
-            };
-            println!(
-                "  step {:>2} {:<22} {}",
-                t + 1,
-                what,
-                beliefs_line(run, &s.beliefs)
-            );
-        }
-        let answer: Vec<String> = run
-            .objects
-            .iter()
-            .zip(&run.answer)
-            .map(|(o, a)| format!("{o} = {}", a.as_deref().unwrap_or("(not sure)")))
-            .collect();
-        println!(
-            "  answer: {}; |map − controller| = {:.1e}",
-            answer.join(", "),
-            rec.map_vs_controller[k]
-        );
+        print_run(rec.experiment, k, run, rec.map_vs_controller[k]);
     }
     for (what, ok) in &rec.checks {
         println!("  [{}] {what}", if *ok { "pass" } else { "FAIL" });
     }
+}
+
+fn print_run(exp: KitchenExperiment, k: usize, run: &roomsearch::RunRecord, gap: f64) {
+    let truth: Vec<String> = exp
+        .truth(k)
+        .iter()
+        .map(|(o, p)| format!("{o}@{}", p.unwrap_or("none")))
+        .collect();
+    println!(
+        "run {} (time {}, truth {}): {} steps, path {}",
+        k + 1,
+        run.time,
+        truth.join(" "),
+        run.steps.len(),
+        run.path.join(" -> ")
+    );
+    println!(
+        "  solve {:.3} s CPU ({:.3} s wall), {} states, bounds [{:.3}, {:.3}]{}",
+        run.solve_seconds,
+        run.solve_wall_seconds,
+        run.n_states,
+        run.bounds.0,
+        run.bounds.1,
+        if run.solver_fallback {
+            " (solved again without observed classes)"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "  step  0 {:<22} {}",
+        "(map posterior)",
+        beliefs_line(run, &run.initial_beliefs)
+    );
+    for (t, s) in run.steps.iter().enumerate() {
+        let what = match &s.detections {
+            Some(d) => {
+                let seen: Vec<&str> = run
+                    .objects
+                    .iter()
+                    .zip(d)
+                    .filter(|(_, &x)| x)
+                    .map(|(o, _)| o.as_str())
+                    .collect();
+                format!("{} sees [{}]", s.action, seen.join(","))
+            }
+            None => format!("{} ", s.action),
+        };
+        println!(
+            "  step {:>2} {:<22} {}",
+            t + 1,
+            what,
+            beliefs_line(run, &s.beliefs)
+        );
+    }
+    let answer: Vec<String> = run
+        .objects
+        .iter()
+        .zip(&run.answer)
+        .map(|(o, a)| format!("{o} = {}", a.as_deref().unwrap_or("(not sure)")))
+        .collect();
+    println!(
+        "  answer: {}; |map − controller| = {gap:.1e}",
+        answer.join(", ")
+    );
 }

@@ -87,8 +87,43 @@ pub struct ExperimentRecord {
     pub checks: Vec<(String, bool)>,
 }
 
-/// Runs experiment `exp`: a fresh knowledge base from `map_program` is saved to `kb_path`, then each run
-/// loads it from disk, searches, and saves it again. Policies are shared through `cache`.
+/// One run of experiment `exp` (`run` = 0 or 1): run 0 starts a fresh knowledge base from `map_program`,
+/// run 1 loads the one run 0 saved at `kb_path` (so it can be a second process). The run searches the
+/// kitchen of its ground truth and saves the knowledge base again. Returns the run and the largest
+/// difference between the map's posterior after the run and the controller's final belief.
+pub fn run_once(
+    exp: KitchenExperiment,
+    map_program: &str,
+    seed: u64,
+    run: usize,
+    kb_path: &Path,
+    cfg: &ExperimentConfig,
+    cache: &PlanCache,
+) -> Result<(RunRecord, f64), Error> {
+    let mut kb = if run == 0 {
+        KnowledgeBase::from_program(map_program)?
+    } else {
+        KnowledgeBase::load(kb_path)?
+    };
+    kb.set_now(run as i64 * cfg.run_interval)?;
+    // The world of each run has its own seed, so a run does not depend on the process that ran the others.
+    let mut world = World::new(
+        &exp.truth(run),
+        seed.wrapping_mul(2).wrapping_add(run as u64),
+    );
+    let (record, joint) = run_room(&mut kb, KITCHEN, &mut world, &cfg.planner, cache)?;
+    let map = kb.joint_location_posterior(KITCHEN, &record.objects, &record.locations, kb.now())?;
+    let gap = map
+        .iter()
+        .zip(&joint)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    kb.save(kb_path)?;
+    Ok((record, gap))
+}
+
+/// Runs experiment `exp`: both runs, the knowledge base saved to `kb_path` after each and loaded from there
+/// by the next. Policies are shared through `cache`.
 pub fn run_experiment(
     exp: KitchenExperiment,
     map_program: &str,
@@ -97,27 +132,12 @@ pub fn run_experiment(
     cfg: &ExperimentConfig,
     cache: &PlanCache,
 ) -> Result<ExperimentRecord, Error> {
-    KnowledgeBase::from_program(map_program)?.save(kb_path)?;
-    let mut world = World::new(&exp.truth(0), seed);
     let mut runs = Vec::new();
     let mut agreement = Vec::new();
     for run in 0..2 {
-        for (o, p) in exp.truth(run) {
-            world.move_object(o, p)?;
-        }
-        let mut kb = KnowledgeBase::load(kb_path)?;
-        kb.set_now(run as i64 * cfg.run_interval)?;
-        let (record, joint) = run_room(&mut kb, KITCHEN, &mut world, &cfg.planner, cache)?;
-        let map =
-            kb.joint_location_posterior(KITCHEN, &record.objects, &record.locations, kb.now())?;
-        agreement.push(
-            map.iter()
-                .zip(&joint)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max),
-        );
-        kb.save(kb_path)?;
+        let (record, gap) = run_once(exp, map_program, seed, run, kb_path, cfg, cache)?;
         runs.push(record);
+        agreement.push(gap);
     }
     let checks = acceptance(exp, &runs);
     Ok(ExperimentRecord {

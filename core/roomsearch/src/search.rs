@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::collections::HashMap;
 use std::panic::AssertUnwindSafe;
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use crate::kb::{KnowledgeBase, Observation};
 use crate::model::{PlannerConfig, RoomAction, RoomPomdp};
@@ -51,8 +51,10 @@ pub struct RunRecord {
     pub answer: Vec<Option<String>>,
     /// Number of POMDP states.
     pub n_states: usize,
-    /// Seconds spent solving the room's POMDP (by the solve this run's policy came from, maybe cached).
+    /// CPU seconds spent solving the room's POMDP (by the solve this run's policy came from, maybe cached).
     pub solve_seconds: f64,
+    /// Wall-clock seconds of that solve.
+    pub solve_wall_seconds: f64,
     /// Solver bounds at the initial belief.
     pub bounds: (f64, f64),
     /// The solver failed with observed classes and the policy comes from a solve without them.
@@ -93,6 +95,7 @@ struct Plan {
     policy: pomdp::AlphaPolicy,
     bounds: (f64, f64),
     seconds: f64,
+    wall_seconds: f64,
     fallback: bool,
 }
 
@@ -137,7 +140,6 @@ impl PlanCache {
 }
 
 fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
-    let started = Instant::now();
     let opts = SolverOptions {
         timeout: Duration::from_secs_f64(cfg.solve_timeout),
         clock: Clock::ThreadCpu,
@@ -145,13 +147,17 @@ fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
         target_lower: None,
         progress_interval: Duration::from_secs(3600),
     };
-    let solved = std::panic::catch_unwind(AssertUnwindSafe(|| solve(&rp.model, &opts, &mut |_| {})));
+    let solved =
+        std::panic::catch_unwind(AssertUnwindSafe(|| solve(&rp.model, &opts, &mut |_| {})));
     let (solution, fallback) = match solved {
         Ok(s) => (s, false),
         Err(_) => {
             // Works around a bug of the pomdp crate (an index out of bounds in its backup when an observed
             // class has no α-vector left): solve again with a single class, i.e. without the grouping.
-            let single = rp.model.clone().with_observed_classes(vec![0; rp.model.n_states()]);
+            let single = rp
+                .model
+                .clone()
+                .with_observed_classes(vec![0; rp.model.n_states()]);
             let model = single.as_ref().unwrap_or(&rp.model);
             (solve(model, &opts, &mut |_| {}), true)
         }
@@ -159,7 +165,8 @@ fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
     Plan {
         policy: solution.policy,
         bounds: (solution.progress.lower, solution.progress.upper),
-        seconds: started.elapsed().as_secs_f64(),
+        seconds: solution.progress.elapsed,
+        wall_seconds: solution.progress.wall,
         fallback,
     }
 }
@@ -237,6 +244,7 @@ fn execute(
         answer: Vec::new(),
         n_states: rp.model.n_states(),
         solve_seconds: plan.seconds,
+        solve_wall_seconds: plan.wall_seconds,
         bounds: plan.bounds,
         solver_fallback: plan.fallback,
     };

@@ -17,7 +17,11 @@ fn required(what: &str, seeds: usize) -> usize {
 
 #[test]
 fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
-    let map = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/kitchen.pl")).unwrap();
+    let map = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/kitchen.pl"
+    ))
+    .unwrap();
     let dir = std::env::temp_dir().join(format!("roomsearch-kitchen-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let cfg = ExperimentConfig::default();
@@ -26,19 +30,41 @@ fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
     for exp in KitchenExperiment::ALL {
         let recs: Vec<ExperimentRecord> = (0..seeds as u64)
             .into_par_iter()
-            .map(|seed| run_experiment(exp, &map, seed, &dir.join(format!("kb_{}_{seed}.pl", exp.name())), &cfg, &cache).unwrap())
+            .map(|seed| {
+                run_experiment(
+                    exp,
+                    &map,
+                    seed,
+                    &dir.join(format!("kb_{}_{seed}.pl", exp.name())),
+                    &cfg,
+                    &cache,
+                )
+                .unwrap()
+            })
             .collect();
         for rec in &recs {
             for gap in &rec.map_vs_controller {
-                assert!(*gap < 1e-9, "exp {} seed {}: map and controller differ by {gap}", exp.name(), rec.seed);
+                assert!(
+                    *gap < 1e-9,
+                    "exp {} seed {}: map and controller differ by {gap}",
+                    exp.name(),
+                    rec.seed
+                );
             }
             // Run 2 starts from the map's posterior after run 1, aged by the time between the runs.
             assert_eq!(rec.runs[1].time, cfg.run_interval);
-            assert!(rec.runs[0].initial_beliefs.iter().all(|b| b.iter().all(|p| (p - 1.0 / 3.0).abs() < 1e-9)));
+            assert!(rec.runs[0]
+                .initial_beliefs
+                .iter()
+                .all(|b| b.iter().all(|p| (p - 1.0 / 3.0).abs() < 1e-9)));
         }
         for (k, (what, _)) in recs[0].checks.iter().enumerate() {
             let passed = recs.iter().filter(|r| r.checks[k].1).count();
-            assert!(passed >= required(what, seeds), "exp {}: '{what}' held in {passed}/{seeds} seeds", exp.name());
+            assert!(
+                passed >= required(what, seeds),
+                "exp {}: '{what}' held in {passed}/{seeds} seeds",
+                exp.name()
+            );
         }
     }
 }
