@@ -8,6 +8,18 @@
 //! controller: perceive/move in a [`world`] simulator, observations become `seen/4` evidence in the map, the
 //! next run starts from the map's posterior) → [`house`] (many rooms: the map ranks rooms, one small POMDP per
 //! room, compared with one flat POMDP over the whole house).
+//!
+//! How the map and the POMDP stay consistent (paper A §IV-B: run 2 starts from run 1's posterior): the map's
+//! `seen/4` rules (maps/kitchen.pl) encode the same observation model as the POMDP (detector rates of a
+//! fresh view, occlusion by a larger object drawn per view), and every view of a run becomes
+//! `evidence(seen(Object, Viewpoint, Now, Time), true|false)` with `Time` the run's time. At the end of a run
+//! (`Now` = `Time`) the map's joint posterior over the object locations equals the controller's final belief
+//! (checked by the tests to 1e-9); the next run, `run_interval` later, starts from the map's posterior at its
+//! own `Now`, where older evidence counts less according to the object's mobility (the paper's
+//! `0.6 + 0.1·e^{-(T1-T2)/(10M)}` form).
+//!
+//! Commands: `objsearch experiment kitchen --exp a|b|c|d|all [--seed N] [--seeds K] [--run 1|2] [--out DIR]`
+//! and `objsearch experiment house [--out DIR]`.
 
 pub mod house;
 pub mod kb;

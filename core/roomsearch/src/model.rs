@@ -16,9 +16,9 @@
 //! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
 //! posterior agree exactly.
 //!
-//! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot: they are
-//! declared to the solver as observed classes (SARSOP's MOMDP grouping), so only the object locations are
-//! uncertain at any belief.
+//! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
+//! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors); the
+//! finer grouping by (waypoint, views, fresh) makes the pomdp crate panic (see `search::solve_room`).
 
 use pomdp::ir::InfoVariable;
 use pomdp::{Belief, Pomdp, PomdpSpec};
@@ -262,8 +262,8 @@ impl RoomPomdp {
         }
         let initial = Belief::from_dense(&dense)
             .ok_or_else(|| Error::Pomdp("the prior is all zero".into()))?;
-        // The robot's waypoint, the views taken and the fresh bit are always known: one observed class each.
-        let classes: Vec<u32> = (0..ns).map(|s| (s / codec.n_combos) as u32).collect();
+        // The robot always knows its waypoint: one observed class per waypoint.
+        let classes: Vec<u32> = (0..ns).map(|s| codec.decode(s).waypoint as u32).collect();
         let model = Pomdp::new(spec)
             .and_then(|p| p.with_info_variables(info))
             .and_then(|p| p.with_observed_classes(classes))
