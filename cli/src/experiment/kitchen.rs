@@ -102,11 +102,19 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     match args.seeds {
         None => {
-            for &exp in &exps {
+            // The experiments are independent: run them in parallel, then print them in order.
+            let recs: Vec<ExperimentRecord> = exps
+                .par_iter()
+                .map(|&exp| {
+                    let kb = args.out.join(format!("kb_{}.pl", exp.name()));
+                    run_experiment(exp, &map, args.seed, &kb, &cfg, &cache)
+                        .map_err(|e| e.to_string())
+                })
+                .collect::<Result<_, _>>()?;
+            for rec in &recs {
+                let exp = rec.experiment;
                 let kb = args.out.join(format!("kb_{}.pl", exp.name()));
-                let rec = run_experiment(exp, &map, args.seed, &kb, &cfg, &cache)
-                    .map_err(|e| e.to_string())?;
-                print_trace(&rec);
+                print_trace(rec);
                 let png = args.out.join(format!("belief_{}.png", exp.name()));
                 plot::belief_evolution(
                     &png,
@@ -114,7 +122,7 @@ pub fn run(args: Args) -> Result<(), String> {
                     &rec.runs,
                 )?;
                 let json = args.out.join(format!("exp_{}.json", exp.name()));
-                write_json(&json, &rec)?;
+                write_json(&json, rec)?;
                 println!(
                     "wrote {}, {}, {}\n",
                     png.display(),

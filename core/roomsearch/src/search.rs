@@ -8,7 +8,7 @@ use pomdp::{solve, SolverOptions};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::panic::AssertUnwindSafe;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
 use crate::kb::{KnowledgeBase, Observation};
@@ -106,7 +106,7 @@ type PlanKey = (String, Vec<u64>);
 /// first run from the uniform prior) reuse one solve. Shareable between threads.
 #[derive(Default)]
 pub struct PlanCache {
-    plans: Mutex<HashMap<PlanKey, Arc<Plan>>>,
+    plans: Mutex<HashMap<PlanKey, Arc<OnceLock<Arc<Plan>>>>>,
 }
 
 impl PlanCache {
@@ -126,16 +126,16 @@ impl PlanCache {
             room.to_string(),
             prior.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
         );
-        if let Some(p) = self.plans.lock().expect("plan cache lock").get(&key) {
-            return p.clone();
-        }
-        let plan = Arc::new(solve_room(rp, cfg));
-        self.plans
+        // One slot per key, filled once: threads asking for the same plan wait for a single solve, while
+        // different plans are solved in parallel.
+        let slot = self
+            .plans
             .lock()
             .expect("plan cache lock")
             .entry(key)
-            .or_insert(plan)
-            .clone()
+            .or_default()
+            .clone();
+        slot.get_or_init(|| Arc::new(solve_room(rp, cfg))).clone()
     }
 }
 
