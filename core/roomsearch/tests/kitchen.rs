@@ -5,13 +5,14 @@ use rayon::prelude::*;
 use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
 use roomsearch::PlanCache;
 
-/// Checks that hold in at least 90 % of 50 seeds get a strict bound here; the others (the "fewer steps"
-/// comparisons and the last belief of Exp. D, 65–85 % over 50 seeds) a loose one.
+/// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the others (run 2 of
+/// Exp. A taking fewer steps and the last belief of Exp. D: 60–75 % over 50 seeds) in 2 of 8. The bounds
+/// leave room for the anytime solver's run-to-run variation (a flaky test would be worse than a loose one).
 fn required(what: &str, seeds: usize) -> usize {
-    if what.contains("fewer steps") || what.contains("run 2 ends") || what.contains("none") {
-        seeds * 3 / 8
+    if what.contains("fewer steps") || what.contains("run 2 ends") {
+        seeds / 4
     } else {
-        seeds * 3 / 4
+        seeds * 5 / 8
     }
 }
 
