@@ -2,6 +2,14 @@
 //! with motion costs and hot-spot paths against greedy (go to the most probable cell) and random search; the
 //! prior is 70 % uniform + 30 % Gaussian around the true target; each trial runs until a travel budget is
 //! spent, and the most probable cell is the answer.
+//!
+//! **Sensing** (paper B Eq. 16): every method's analyses report detections with their global location, as
+//! the paper's camera does (robot pose + range + bearing): a true detection updates the belief as if the
+//! target's own cell had been analysed and the target seen, a false positive as if a cell in view drawn
+//! uniformly had; a miss is the Eq. 4 update at the analysed cell. With Eq. 3 detections alone, a hit only
+//! says "somewhere within range of the analysed cell" (the answer stays on the analysed cell, often not the
+//! target's) while a miss near the prior's peak moves the answer off it, so the first looks near the peak
+//! made the answer worse on balance than not looking at all.
 
 use super::vs_common::{self, SensorArgs, TrainArgs};
 use indicatif::ParallelProgressIterator;
@@ -319,8 +327,10 @@ impl Setup {
             looks += 1;
             robot = cell;
             let view = View::at(cell);
-            let obs = self.model.sample(grid, view, target, &mut rng);
-            belief.update(grid, &self.model, view, obs);
+            let sensed = self.model.sample_located(grid, view, target, &mut rng);
+            belief
+                .update_sensed(grid, &self.model, view, sensed)
+                .map_err(|e| e.to_string())?;
         }
         Ok(scores)
     }
@@ -506,4 +516,64 @@ pub fn run(args: Args) -> Result<(), String> {
         args.out.join("fig4-weighted.png").display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vsearch::{train_baseline, TrainConfig};
+
+    /// The Fig. 4 ordering on 400 trials per method (the experiment's setup and seeds): CC is below random at
+    /// every budget from 10 on, significantly (paired z < −1.96) from 20 on (400 trials are too few at 10),
+    /// ends below greedy, and reaches greedy's final error in clearly fewer steps.
+    #[test]
+    fn fig4_cc_beats_random_and_needs_fewer_steps_than_greedy() {
+        let model = ObservationModel::default();
+        let grid7 = SearchGrid::open(7, 7).unwrap();
+        let (baseline, _) = train_baseline(&grid7, &model, &TrainConfig::default()).unwrap();
+        let kernel = Kernel::extract(&baseline, 5, true).unwrap();
+        let setup = Setup::open(15, &kernel, model).unwrap();
+        let budgets = [10.0, 20.0, 40.0, 60.0, 80.0];
+        let trials = 400u64;
+        let runs: Vec<Vec<TrialScores>> = Method::ALL
+            .iter()
+            .enumerate()
+            .map(|(stream, &method)| {
+                (0..trials)
+                    .into_par_iter()
+                    .map(|t| {
+                        let placement = vs_common::trial_seed(1, 1000, t);
+                        let seed = vs_common::trial_seed(1, stream as u64, t);
+                        setup.run_trial(method, &budgets, placement, seed).unwrap()
+                    })
+                    .collect()
+            })
+            .collect();
+        let mean =
+            |m: usize, k: usize| mean_se(&runs[m].iter().map(|s| s.error[k]).collect::<Vec<_>>()).0;
+        for (k, &budget) in budgets.iter().enumerate() {
+            let diff: Vec<f64> = (0..trials as usize)
+                .map(|t| runs[0][t].error[k] - runs[2][t].error[k])
+                .collect();
+            let (d, se) = mean_se(&diff);
+            let z_max = if budget < 20.0 { 0.0 } else { -1.96 };
+            assert!(
+                d / se < z_max,
+                "budget {budget}: CC - random = {d:.3} ± {se:.3}"
+            );
+        }
+        let cc: Vec<f64> = (0..budgets.len()).map(|k| mean(0, k)).collect();
+        let greedy: Vec<f64> = (0..budgets.len()).map(|k| mean(1, k)).collect();
+        let greedy_final = greedy[budgets.len() - 1];
+        assert!(
+            cc[budgets.len() - 1] < greedy_final,
+            "CC {cc:?}, greedy {greedy:?}"
+        );
+        let cc_at =
+            budget_to_reach(&budgets, &cc, greedy_final).expect("CC reaches greedy's final error");
+        assert!(
+            cc_at < 0.8 * 80.0,
+            "CC reaches {greedy_final:.3} at {cc_at:.1}; CC {cc:?}"
+        );
+    }
 }

@@ -2,7 +2,7 @@
 
 use crate::error::{check, Error};
 use crate::grid::SearchGrid;
-use crate::sensing::{Observation, ObservationModel, View};
+use crate::sensing::{Observation, ObservationModel, Sensed, View};
 
 /// How far from one a prior's sum may be.
 const PRIOR_TOLERANCE: f64 = 1e-6;
@@ -160,6 +160,22 @@ impl Belief {
         Ok(self.update(grid, model, View::at(detected_at), Observation::Present))
     }
 
+    /// The update for a located report ([`ObservationModel::sample_located`]): a miss by Eq. 4 at `view`, a
+    /// detection by Eq. 16 at its cell. Returns the probability of the update's observation as
+    /// [`Belief::update`] does.
+    pub fn update_sensed(
+        &mut self,
+        grid: &SearchGrid,
+        model: &ObservationModel,
+        view: View,
+        sensed: Sensed,
+    ) -> Result<f64, Error> {
+        match sensed {
+            Sensed::Absent => Ok(self.update(grid, model, view, Observation::Absent)),
+            Sensed::DetectedAt(cell) => self.update_detected_at(grid, model, cell),
+        }
+    }
+
     /// Shannon entropy H(B) = −Σ b log b (nats).
     pub fn entropy(&self) -> f64 {
         entropy_of(&self.probs)
@@ -250,6 +266,49 @@ mod tests {
         assert_eq!(b.argmax(), 30);
         assert!(b.entropy() < h0);
         assert!(b.update_detected_at(&g, &m, 49).is_err());
+    }
+
+    #[test]
+    fn located_detection_puts_the_answer_on_the_target_and_misses_use_eq4() {
+        use rand::SeedableRng;
+        let g = SearchGrid::open(9, 9).unwrap();
+        let m = ObservationModel::default();
+        let (view, target) = (View::at(g.index(4, 4)), g.index(5, 4));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (mut hits, n) = (0, 4000);
+        for _ in 0..n {
+            match m.sample_located(&g, view, target, &mut rng) {
+                Sensed::DetectedAt(c) => {
+                    assert_eq!(c, target, "a target in view is located at its cell");
+                    hits += 1;
+                }
+                Sensed::Absent => {}
+            }
+        }
+        let p = m.p_present(&g, view, target);
+        assert!(
+            (hits as f64 / n as f64 - p).abs() < 0.03,
+            "{hits}/{n} vs {p}"
+        );
+        // A target out of view: detections are false positives somewhere in view.
+        let far = g.index(0, 0);
+        for _ in 0..2000 {
+            if let Sensed::DetectedAt(c) = m.sample_located(&g, view, far, &mut rng) {
+                assert!(g.cell_distance(c, view.cell) <= m.range);
+            }
+        }
+        let mut b = Belief::uniform(&g);
+        b.update_sensed(&g, &m, view, Sensed::DetectedAt(target))
+            .unwrap();
+        assert_eq!(b.argmax(), target);
+        let mut miss = Belief::uniform(&g);
+        miss.update_sensed(&g, &m, view, Sensed::Absent).unwrap();
+        let mut eq4 = Belief::uniform(&g);
+        eq4.update(&g, &m, view, Observation::Absent);
+        assert_eq!(miss, eq4);
+        assert!(b
+            .update_sensed(&g, &m, view, Sensed::DetectedAt(81))
+            .is_err());
     }
 
     #[test]

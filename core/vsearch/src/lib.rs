@@ -34,4 +34,4 @@ pub use hotspot::{
 };
 pub use motion::{discount_by_distance, DistanceField, Traversability};
 pub use policy::{select_action, Policy, Selection, TabularPolicy};
-pub use sensing::{Observation, ObservationModel, View};
+pub use sensing::{Observation, ObservationModel, Sensed, View};

@@ -13,6 +13,15 @@ pub enum Observation {
     Absent,
 }
 
+/// What one analysis reports when detections carry a global location (paper B Eq. 16).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Sensed {
+    /// The target was not seen.
+    Absent,
+    /// The target was seen, located in this cell.
+    DetectedAt(usize),
+}
+
 /// One sensing action: the robot stands in `cell` facing `heading` (rad, counter-clockwise from +x) and
 /// analyses the scene. With the default 360° field of view the heading does not matter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,6 +175,37 @@ impl ObservationModel {
             Observation::Present
         } else {
             Observation::Absent
+        }
+    }
+
+    /// Draws what `view` reports when the target is in cell `target`, with the detection's global location
+    /// as a camera with range and bearing gives it (paper B Eq. 16): a true detection (the target in range,
+    /// field of view and line of sight; P(present) as in Eq. 3) is located at the target's cell; any other
+    /// detection (a false positive, P = `false_positive` out of view or `beta_block` behind an obstacle) at
+    /// a free cell in view drawn uniformly (the view cell if none).
+    pub fn sample_located(
+        &self,
+        grid: &SearchGrid,
+        view: View,
+        target: usize,
+        rng: &mut impl Rng,
+    ) -> Sensed {
+        if rng.gen::<f64>() >= self.p_present(grid, view, target) {
+            return Sensed::Absent;
+        }
+        let d = grid.cell_distance(view.cell, target);
+        if d <= self.range
+            && self.in_fov(grid, view, target)
+            && grid.line_of_sight(view.cell, target)
+        {
+            return Sensed::DetectedAt(target);
+        }
+        let mut in_view = Vec::new();
+        self.for_each_in_view(grid, view, |j, _| in_view.push(j));
+        if in_view.is_empty() {
+            Sensed::DetectedAt(view.cell)
+        } else {
+            Sensed::DetectedAt(in_view[rng.gen_range(0..in_view.len())])
         }
     }
 
