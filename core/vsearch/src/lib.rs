@@ -2,7 +2,9 @@
 //!
 //! - [`SearchGrid`]: search cells over an occupancy grid, with line of sight by ray casting.
 //! - [`ObservationModel`]: Eq. 3 (β_block when the line of sight is blocked, η·exp(−d²/2σ²) in range and field
-//!   of view, p_fp outside); [`Belief`]: Eq. 4 and the Eq. 16 detection-at-a-location update, entropy.
+//!   of view, p_fp outside); [`Belief`]: Eq. 4 and the Eq. 16 detection-at-a-location update, entropy;
+//!   [`ObservationModel::sample_located`] simulates reports ([`Sensed`]) whose detections carry the location
+//!   a camera gives them, and [`Belief::update_sensed`] applies Eq. 4 to misses and Eq. 16 to detections.
 //! - [`TabularPolicy`] and [`train_baseline`]: the stochastic weight matrix W\[state\]\[action\] of a small map,
 //!   optimised for expected entropy reduction by policy gradient.
 //! - [`Kernel`], [`ConvPolicy`]: kernel extraction (Eq. 8), default weights (Eq. 9, 9'), policy extension
