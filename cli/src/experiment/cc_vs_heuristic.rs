@@ -523,9 +523,9 @@ mod tests {
     use super::*;
     use vsearch::{train_baseline, TrainConfig};
 
-    /// The Fig. 4 ordering on 400 trials per method (the experiment's setup and seeds): CC is below random at
-    /// every budget from 10 on, significantly (paired z < −1.96) from 20 on (400 trials are too few at 10),
-    /// ends below greedy, and reaches greedy's final error in clearly fewer steps.
+    /// The Fig. 4 ordering on 400 trials per method (the experiment's setup and seeds): CC beats random
+    /// (paired z < −1.96) at budgets 10 to 80, ends below greedy, and reaches greedy's final error in clearly
+    /// fewer steps. (Budget 5, where random has analysed 0.2 cells on average, needs the full 1000 trials.)
     #[test]
     fn fig4_cc_beats_random_and_needs_fewer_steps_than_greedy() {
         let model = ObservationModel::default();
@@ -556,9 +556,8 @@ mod tests {
                 .map(|t| runs[0][t].error[k] - runs[2][t].error[k])
                 .collect();
             let (d, se) = mean_se(&diff);
-            let z_max = if budget < 20.0 { 0.0 } else { -1.96 };
             assert!(
-                d / se < z_max,
+                d / se < -1.96,
                 "budget {budget}: CC - random = {d:.3} ± {se:.3}"
             );
         }
@@ -572,7 +571,7 @@ mod tests {
         let cc_at =
             budget_to_reach(&budgets, &cc, greedy_final).expect("CC reaches greedy's final error");
         assert!(
-            cc_at < 0.8 * 80.0,
+            cc_at < 0.7 * 80.0,
             "CC reaches {greedy_final:.3} at {cc_at:.1}; CC {cc:?}"
         );
     }

@@ -55,25 +55,11 @@ pub fn hot_spots(
     rng: &mut impl Rng,
 ) -> Vec<usize> {
     let free: Vec<usize> = grid.free_cells().collect();
-    let (w, h) = (grid.width() as i64, grid.height() as i64);
     let mut found: Vec<usize> = Vec::new();
     for _ in 0..seeds {
         let mut cell = free[rng.gen_range(0..free.len())];
         loop {
-            let (x, y) = grid.coords(cell);
-            let mut best = cell;
-            for dy in -1..=1i64 {
-                for dx in -1..=1i64 {
-                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
-                        continue;
-                    }
-                    let n = grid.index(nx as usize, ny as usize);
-                    if !grid.is_blocked(n) && weights[n] > weights[best] {
-                        best = n;
-                    }
-                }
-            }
+            let best = steepest_neighbour(grid, weights, cell);
             if best == cell {
                 break;
             }
@@ -85,6 +71,27 @@ pub fn hot_spots(
     }
     found.sort_by(|&a, &b| weights[b].total_cmp(&weights[a]).then(a.cmp(&b)));
     found
+}
+
+/// The free 8-neighbour of `cell` with the largest weight if it is larger than `cell`'s own (the lower index
+/// among ties), else `cell`: one step of steepest ascent; `cell` is a local maximum when it is returned.
+fn steepest_neighbour(grid: &SearchGrid, weights: &[f64], cell: usize) -> usize {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let (x, y) = grid.coords(cell);
+    let mut best = cell;
+    for dy in -1..=1i64 {
+        for dx in -1..=1i64 {
+            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+            if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                continue;
+            }
+            let n = grid.index(nx as usize, ny as usize);
+            if !grid.is_blocked(n) && weights[n] > weights[best] {
+                best = n;
+            }
+        }
+    }
+    best
 }
 
 /// Eq. 10: the value of visiting `order` from `start`, Σ_n f(w(h_n), Σ_{j≤n} d(h_{j−1}, h_j)) with
@@ -180,7 +187,8 @@ pub fn best_hot_spot_path(
 }
 
 /// The motion-aware planner of §3.3: re-weights the policy's action weights by travel distance (Eq. 9b),
-/// finds hot spots on the result, and picks the best path through them (Eq. 10). Call it after every
+/// finds hot spots on the result (the robot's own cell only when it is a local maximum of the weights
+/// themselves, not merely of the re-weighted ones), and picks the best path through them (Eq. 10). Call it after every
 /// observation (replanning) and with the current [`Traversability`] (so map changes take effect at once).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HotSpotPlanner {
@@ -228,8 +236,15 @@ impl HotSpotPlanner {
         }
         let discounted = discount_by_distance(weights, field, self.params.gamma);
         let mut spots = hot_spots(grid, &discounted, self.params.seeds, rng);
-        spots.truncate(self.params.max_hot_spots);
         let robot = field.source();
+        // Eq. 9b divides the robot's own cell by 1 and its neighbours by 2, so that cell is a local maximum
+        // of w' wherever the robot stands. It is a hot spot only if it is one of w itself ("grid cells with
+        // sufficiently large beliefs", paper B §3.3); otherwise a look where the robot happens to be would
+        // always come first, however little the belief there.
+        if spots.len() > 1 && steepest_neighbour(grid, weights, robot) != robot {
+            spots.retain(|&c| c != robot);
+        }
+        spots.truncate(self.params.max_hot_spots);
         let distance = |a: usize, b: usize| {
             if a == robot {
                 field.get(b)
@@ -258,6 +273,31 @@ mod tests {
     /// Fig. 2 in a corridor: the robot at x = 6; two equal peaks (0.3) at x = 0 (distance 6) and x = 13
     /// (distance 7); a third peak (0.2) at x = 15, just past the farther one. Going to the nearer peak first
     /// (the best single cell by Eq. 9b) is worse than the path past the third peak.
+    /// On a gentle slope the robot's own cell is a local maximum of w' (Eq. 9b divides it by 1, its
+    /// neighbours by 2) but not of w, and going there first would have the larger Eq. 10 value (1.2 + 10/7
+    /// against 10/7 + 1.2/13): the planner heads for the real peak instead of looking where it stands;
+    /// standing on the peak, it looks there.
+    #[test]
+    fn robot_cell_is_a_hot_spot_only_on_a_peak_of_the_weights() {
+        let grid = SearchGrid::open(9, 1).unwrap();
+        let trav = Traversability::from_search_grid(&grid);
+        let mut w: Vec<f64> = (0..9).map(|x| 1.0 + 0.1 * x as f64).collect();
+        w[8] = 10.0;
+        let planner = HotSpotPlanner::new(HotSpotParams {
+            seeds: 30,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let field = DistanceField::new(&trav, 2).unwrap();
+        let discounted = discount_by_distance(&w, &field, 1.0);
+        assert!(hot_spots(&grid, &discounted, 30, &mut rng).contains(&2));
+        let path = planner.plan(&grid, &trav, &w, 2, &mut rng).unwrap();
+        assert_eq!(path.next(), Some(8), "{path:?}");
+        let path = planner.plan(&grid, &trav, &w, 8, &mut rng).unwrap();
+        assert_eq!(path.next(), Some(8), "{path:?}");
+    }
+
     #[test]
     fn nearer_of_two_equal_peaks_first_is_worse_than_the_path_past_a_third() {
         let grid = SearchGrid::open(17, 1).unwrap();
