@@ -1,0 +1,657 @@
+//! The team simulator: R robots search a grid with obstacles for K static targets, sharing beliefs over a
+//! link that drops packets, until every target is found or the travel budget is spent.
+//!
+//! Time runs in ticks. In each tick every robot in turn merges the packets that reached it, picks a target
+//! and a goal cell, moves one cell towards the goal (or stays and looks when it is there), analyses the scene
+//! from its new cell for every target (Eq. 3 sampled from the true target cells, Eq. 4 updates), and
+//! broadcasts its packet; each teammate receives it with probability CSR. A target is discovered when a
+//! robot's belief in some cell exceeds the threshold; it counts as localised when a robot discovered it at
+//! its true cell. Accuracy at a normalised covered distance d is the fraction of targets localised by the
+//! last tick at which the robots' mean travelled distance was at most d × map side.
+
+use crate::error::{check, TeamError};
+use crate::packet::GridInfo;
+use crate::path::{first_step, neighbours};
+use crate::state::{TargetChoice, TeamState};
+use gridmap::Pose2;
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use vsearch::{
+    Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, ObservationModel, Policy,
+    SearchGrid, Traversability, View,
+};
+
+/// How robots choose targets and cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Method {
+    /// Random target (when one is needed) and random goal cells (a new one on arrival).
+    Random,
+    /// The target whose belief peak is highest (Eq. 15 without distance) and the most probable cell of its
+    /// belief (ties at random), both re-chosen every tick.
+    Heuristic,
+    /// The paper's: Eq. 15 traded off against A* distance and teammates' targets; the convolutional policy's
+    /// action weights, discounted by travel distance (Eq. 9b), through the hot-spot planner (Eq. 10).
+    Proposed,
+}
+
+impl Method {
+    /// All methods, in the order of the paper's Table 1.
+    pub const ALL: [Method; 3] = [Method::Random, Method::Heuristic, Method::Proposed];
+
+    /// The name used in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Random => "Random",
+            Method::Heuristic => "Heuristic",
+            Method::Proposed => "Proposed",
+        }
+    }
+}
+
+/// The initial belief of every target (the same for every robot).
+///
+/// **Interpretation** of the paper's "Gaussian bias (20 %) … in a 3×3 area around every target" and "prior
+/// belief assigned to multiple areas in the map (including the target location)": a share `1 − bias` is
+/// uniform over the free cells; the share `bias` is split evenly over `areas` 3×3 Gaussian bumps (σ = 1
+/// cell, weights e^{−d²/2} on the free cells of the 3×3 window), one centred on the true target cell and
+/// `areas − 1` on other free cells drawn at random. `bias = 0` is the uninformed (uniform) prior.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PriorSpec {
+    /// Share of the belief in the bumps, in \[0, 1\].
+    pub bias: f64,
+    /// Number of bumps (at least 1; the first on the true cell).
+    pub areas: usize,
+}
+
+impl PriorSpec {
+    /// The prior of a target in `truth` with decoy bump centres `decoys`.
+    pub fn belief(
+        &self,
+        grid: &SearchGrid,
+        truth: usize,
+        decoys: &[usize],
+    ) -> Result<Belief, TeamError> {
+        let u = 1.0 / grid.free_count() as f64;
+        let mut values: Vec<f64> = (0..grid.len())
+            .map(|j| {
+                if grid.is_blocked(j) {
+                    0.0
+                } else {
+                    (1.0 - self.bias) * u
+                }
+            })
+            .collect();
+        let share = self.bias / (1 + decoys.len()) as f64;
+        for &c in std::iter::once(&truth).chain(decoys) {
+            let (cx, cy) = grid.coords(c);
+            let mut bump = Vec::with_capacity(9);
+            for y in cy.saturating_sub(1)..=(cy + 1).min(grid.height() - 1) {
+                for x in cx.saturating_sub(1)..=(cx + 1).min(grid.width() - 1) {
+                    let j = grid.index(x, y);
+                    if !grid.is_blocked(j) {
+                        let d2 = grid.cell_distance(j, c).powi(2);
+                        bump.push((j, (-d2 / 2.0).exp()));
+                    }
+                }
+            }
+            let total: f64 = bump.iter().map(|b| b.1).sum();
+            for (j, w) in bump {
+                values[j] += share * w / total;
+            }
+        }
+        let sum: f64 = values.iter().sum();
+        values.iter_mut().for_each(|v| *v /= sum);
+        Ok(Belief::from_prior(grid, values)?)
+    }
+}
+
+/// Everything about a team search but the layout.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TeamConfig {
+    /// Number of robots R.
+    pub robots: usize,
+    /// Number of targets K.
+    pub targets: usize,
+    /// How robots choose targets and cells.
+    pub method: Method,
+    /// Communication success rate: the probability that a teammate receives a broadcast.
+    pub csr: f64,
+    /// Normalised covered distances (mean distance travelled / map side) at which accuracy is recorded,
+    /// increasing; the last is the travel budget.
+    pub checkpoints: Vec<f64>,
+    /// A cell holds a target when its belief exceeds this (the paper: 0.8).
+    pub threshold: f64,
+    /// Distance charged for a tick spent looking again from the same cell (cells).
+    pub look_cost: f64,
+    /// The targets' prior.
+    pub prior: PriorSpec,
+    /// Target choice of [`Method::Proposed`].
+    pub choice: TargetChoice,
+    /// Hot-spot planning of [`Method::Proposed`].
+    pub hot_spots: HotSpotParams,
+    /// Action-map decay per tick (1 for static targets).
+    pub decay: f64,
+    /// Ticks after which a trial stops whatever the distance (a guard for robots that stay put).
+    pub max_ticks: usize,
+}
+
+impl Default for TeamConfig {
+    /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, checkpoints 0.5 … 2.0, threshold 0.8.
+    fn default() -> Self {
+        TeamConfig {
+            robots: 2,
+            targets: 2,
+            method: Method::Proposed,
+            csr: 0.5,
+            checkpoints: vec![0.5, 1.0, 1.5, 2.0],
+            threshold: 0.8,
+            look_cost: 1.0,
+            prior: PriorSpec {
+                bias: 0.2,
+                areas: 3,
+            },
+            choice: TargetChoice::default(),
+            hot_spots: HotSpotParams {
+                seeds: 10,
+                max_hot_spots: 4,
+                gamma: 1.0,
+            },
+            decay: 1.0,
+            max_ticks: 10_000,
+        }
+    }
+}
+
+impl TeamConfig {
+    /// Checks the parameters, naming the first out of range.
+    pub fn validate(&self) -> Result<(), TeamError> {
+        check(self.robots >= 1, "robots", || "need at least one".into())?;
+        check(self.targets >= 1, "targets", || "need at least one".into())?;
+        check((0.0..=1.0).contains(&self.csr), "csr", || {
+            format!("must be in [0, 1], got {}", self.csr)
+        })?;
+        check(
+            !self.checkpoints.is_empty()
+                && self.checkpoints.iter().all(|c| c.is_finite() && *c >= 0.0)
+                && self.checkpoints.windows(2).all(|w| w[0] < w[1]),
+            "checkpoints",
+            || {
+                format!(
+                    "must be increasing non-negative numbers, got {:?}",
+                    self.checkpoints
+                )
+            },
+        )?;
+        check(
+            self.threshold > 0.0 && self.threshold < 1.0,
+            "threshold",
+            || format!("must be in (0, 1), got {}", self.threshold),
+        )?;
+        check(
+            self.look_cost.is_finite() && self.look_cost > 0.0,
+            "look cost",
+            || format!("must be positive, got {}", self.look_cost),
+        )?;
+        check((0.0..=1.0).contains(&self.prior.bias), "prior bias", || {
+            format!("must be in [0, 1], got {}", self.prior.bias)
+        })?;
+        check(self.prior.areas >= 1, "prior areas", || {
+            "need at least the true one".into()
+        })?;
+        check(self.decay > 0.0 && self.decay <= 1.0, "decay", || {
+            format!("must be in (0, 1], got {}", self.decay)
+        })?;
+        check(self.max_ticks > 0, "max ticks", || {
+            "must be positive".into()
+        })?;
+        self.choice.validate()?;
+        self.hot_spots.validate()?;
+        Ok(())
+    }
+}
+
+/// The map, sensor and policy every robot shares.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// The search grid (unit cells: one move = one cell).
+    pub grid: SearchGrid,
+    /// Where robots can drive.
+    pub trav: Traversability,
+    /// Eq. 3, both for simulating detections and for the robots' belief updates.
+    pub model: ObservationModel,
+    /// The convolutional policy on `grid`.
+    pub policy: ConvPolicy,
+}
+
+impl World {
+    /// A world on `grid` (robots drive on its free cells).
+    pub fn new(
+        grid: SearchGrid,
+        model: ObservationModel,
+        policy: ConvPolicy,
+    ) -> Result<Self, TeamError> {
+        model.validate()?;
+        let trav = Traversability::from_search_grid(&grid);
+        Ok(World {
+            grid,
+            trav,
+            model,
+            policy,
+        })
+    }
+}
+
+/// Where robots start and targets are, and the targets' priors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Start cell of each robot.
+    pub robots: Vec<usize>,
+    /// True cell of each target.
+    pub targets: Vec<usize>,
+    /// Prior belief of each target.
+    pub priors: Vec<Belief>,
+}
+
+impl Scenario {
+    /// Distinct random free cells for robots and targets (no two in one cell, all reachable from the first
+    /// robot), and priors per `config.prior` with random decoy areas.
+    pub fn random(
+        world: &World,
+        config: &TeamConfig,
+        rng: &mut impl Rng,
+    ) -> Result<Self, TeamError> {
+        let free: Vec<usize> = world.grid.free_cells().collect();
+        let n = config.robots + config.targets;
+        check(free.len() >= n, "robots and targets", || {
+            format!("{n} do not fit in {} free cells", free.len())
+        })?;
+        let first = *free.choose(rng).expect("free cells exist");
+        let field = DistanceField::new(&world.trav, first)?;
+        let mut reachable: Vec<usize> = free
+            .into_iter()
+            .filter(|&c| c != first && field.get(c).is_finite())
+            .collect();
+        check(reachable.len() + 1 >= n, "robots and targets", || {
+            format!(
+                "{n} do not fit in the {} cells reachable from cell {first}",
+                reachable.len() + 1
+            )
+        })?;
+        reachable.shuffle(rng);
+        let mut cells = vec![first];
+        cells.extend_from_slice(&reachable[..n - 1]);
+        let targets = cells.split_off(config.robots);
+        let priors = targets
+            .iter()
+            .map(|&t| {
+                let others: Vec<usize> = world.grid.free_cells().filter(|&c| c != t).collect();
+                let decoys: Vec<usize> = others
+                    .choose_multiple(rng, config.prior.areas - 1)
+                    .copied()
+                    .collect();
+                config.prior.belief(&world.grid, t, &decoys)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Scenario {
+            robots: cells,
+            targets,
+            priors,
+        })
+    }
+
+    /// A fixed layout with priors per `config.prior` (decoys drawn from `rng`).
+    pub fn fixed(
+        world: &World,
+        config: &TeamConfig,
+        robots: Vec<usize>,
+        targets: Vec<usize>,
+        rng: &mut impl Rng,
+    ) -> Result<Self, TeamError> {
+        let mut cells = robots.clone();
+        cells.extend(&targets);
+        for (k, &c) in cells.iter().enumerate() {
+            world.grid.check_cell(c)?;
+            check(world.trav.is_traversable(c), "layout", || {
+                format!("cell {c} is an obstacle")
+            })?;
+            check(!cells[..k].contains(&c), "layout", || {
+                format!("cell {c} holds two robots or targets")
+            })?;
+        }
+        let priors = targets
+            .iter()
+            .map(|&t| {
+                let others: Vec<usize> = world.grid.free_cells().filter(|&c| c != t).collect();
+                let decoys: Vec<usize> = others
+                    .choose_multiple(rng, config.prior.areas - 1)
+                    .copied()
+                    .collect();
+                config.prior.belief(&world.grid, t, &decoys)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Scenario {
+            robots,
+            targets,
+            priors,
+        })
+    }
+}
+
+/// What happened in one trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialOutcome {
+    /// Targets localised (discovered at their true cell) by each checkpoint.
+    pub localised: Vec<usize>,
+    /// Cells each robot stood in after each tick (its start not included).
+    pub paths: Vec<Vec<usize>>,
+    /// Distance each robot travelled (cells; looks in place count `look_cost`).
+    pub distance: Vec<f64>,
+    /// Per target: the cell where it was first discovered, if it was.
+    pub discovered_at: Vec<Option<usize>>,
+    /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
+    pub all_chased_first_found: bool,
+    /// Ticks run.
+    pub ticks: usize,
+}
+
+/// One simulated robot.
+struct Robot {
+    state: TeamState,
+    cell: usize,
+    distance: f64,
+    goal: Option<usize>,
+    rng: ChaCha8Rng,
+    inbox: Vec<crate::TeamPacket>,
+    path: Vec<usize>,
+}
+
+/// The seed of stream `stream` of trial seed `seed` (SplitMix64 mixing).
+pub fn derive_seed(seed: u64, stream: u64) -> u64 {
+    let mut z = seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(stream.wrapping_mul(0xD1B5_4A32_D192_ED03))
+        .wrapping_add(0x2545_F491_4F6C_DD1D);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Runs one trial of `scenario`. Each robot draws from its own stream, keyed by `seed` and its start cell,
+/// and the link from another, so a robot that receives nothing (CSR = 0) moves and observes exactly as it
+/// would searching alone.
+pub fn run_trial(
+    world: &World,
+    config: &TeamConfig,
+    scenario: &Scenario,
+    seed: u64,
+) -> Result<TrialOutcome, TeamError> {
+    config.validate()?;
+    check(
+        scenario.robots.len() == config.robots && scenario.targets.len() == config.targets,
+        "scenario",
+        || {
+            format!(
+                "{} robots and {} targets, the config has {} and {}",
+                scenario.robots.len(),
+                scenario.targets.len(),
+                config.robots,
+                config.targets
+            )
+        },
+    )?;
+    let grid = &world.grid;
+    let info = GridInfo::of(grid);
+    let names: Vec<String> = (0..config.targets).map(|i| format!("target_{i}")).collect();
+    let mut robots = scenario
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(r, &cell)| {
+            Ok(Robot {
+                state: TeamState::new(
+                    format!("robot_{r}"),
+                    grid,
+                    info,
+                    names.clone(),
+                    scenario.priors.clone(),
+                    config.decay,
+                    r,
+                )?,
+                cell,
+                distance: 0.0,
+                goal: None,
+                rng: ChaCha8Rng::seed_from_u64(derive_seed(seed, 1 + cell as u64)),
+                inbox: Vec::new(),
+                path: Vec::new(),
+            })
+        })
+        .collect::<Result<Vec<_>, TeamError>>()?;
+    let mut link = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0));
+    let planner = HotSpotPlanner::new(config.hot_spots)?;
+    let side = grid.width().max(grid.height()) as f64;
+    let budget = config.checkpoints.last().copied().unwrap_or(0.0) * side;
+    let mut localised = vec![0; config.checkpoints.len()];
+    let mut discovered_at: Vec<Option<usize>> = vec![None; config.targets];
+    let mut correct = vec![false; config.targets];
+    let mut all_chased_first_found = false;
+    let mut weights = vec![0.0; grid.len()];
+    let mut ticks = 0;
+    let mean_distance =
+        |robots: &[Robot]| robots.iter().map(|r| r.distance).sum::<f64>() / robots.len() as f64;
+    while ticks < config.max_ticks
+        && discovered_at.iter().any(|d| d.is_none())
+        && mean_distance(&robots) < budget
+    {
+        ticks += 1;
+        for r in 0..robots.len() {
+            let mut events = Vec::new();
+            let robot = &mut robots[r];
+            for p in std::mem::take(&mut robot.inbox) {
+                robot.state.receive(&p)?;
+            }
+            events.extend(robot.state.update_discoveries(config.threshold));
+            if !robot.state.all_discovered() {
+                step_robot(
+                    world,
+                    config,
+                    &planner,
+                    robot,
+                    &mut weights,
+                    &scenario.targets,
+                )?;
+                events.extend(robot.state.update_discoveries(config.threshold));
+            }
+            let first_found = discovered_at.iter().all(|d| d.is_none()) && !events.is_empty();
+            for &(i, cell) in &events {
+                discovered_at[i].get_or_insert(cell);
+                correct[i] |= cell == scenario.targets[i];
+            }
+            if first_found && config.robots >= 2 {
+                let i = events[0].0;
+                all_chased_first_found = robots.iter().all(|q| q.state.current_target() == Some(i));
+            }
+            let robot = &mut robots[r];
+            let (x, y) = grid.cell_centre_world(robot.cell);
+            let packet = robot.state.packet(ticks as f64, Pose2 { x, y, yaw: 0.0 });
+            for (q, mate) in robots.iter_mut().enumerate() {
+                if q != r && config.csr > 0.0 && link.gen::<f64>() < config.csr {
+                    mate.inbox.push(packet.clone());
+                }
+            }
+        }
+        let mean = mean_distance(&robots);
+        let count = correct.iter().filter(|&&c| c).count();
+        for (slot, &c) in localised.iter_mut().zip(&config.checkpoints) {
+            if mean <= c * side + 1e-9 {
+                *slot = count;
+            }
+        }
+    }
+    Ok(TrialOutcome {
+        localised,
+        paths: robots
+            .iter_mut()
+            .map(|r| std::mem::take(&mut r.path))
+            .collect(),
+        distance: robots.iter().map(|r| r.distance).collect(),
+        discovered_at,
+        all_chased_first_found,
+        ticks,
+    })
+}
+
+/// One robot's turn: choose target and goal, move one cell (or look again), observe every target, update
+/// the action map.
+fn step_robot(
+    world: &World,
+    config: &TeamConfig,
+    planner: &HotSpotPlanner,
+    robot: &mut Robot,
+    weights: &mut [f64],
+    truth: &[usize],
+) -> Result<(), TeamError> {
+    let (grid, trav) = (&world.grid, &world.trav);
+    let field = DistanceField::new(trav, robot.cell)?;
+    let state = &mut robot.state;
+    let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
+    let target = match config.method {
+        Method::Random => pursued.or_else(|| {
+            let open: Vec<usize> = (0..config.targets)
+                .filter(|&t| !state.discovered()[t])
+                .collect();
+            open.choose(&mut robot.rng).copied()
+        }),
+        Method::Heuristic => state.choose_target(
+            trav,
+            &field,
+            &TargetChoice {
+                gamma: 0.0,
+                teammate_factor: 1.0,
+            },
+        ),
+        Method::Proposed => match pursued {
+            Some(t) if !state.current_target_contested(trav, &field) => Some(t),
+            _ => state.choose_target(trav, &field, &config.choice),
+        },
+    };
+    state.set_current_target(target);
+    let Some(target) = target else {
+        return Ok(());
+    };
+    let goal = match config.method {
+        Method::Random => match robot.goal {
+            Some(g) if g != robot.cell => g,
+            _ => {
+                let cells: Vec<usize> = grid
+                    .free_cells()
+                    .filter(|&c| c != robot.cell && field.get(c).is_finite())
+                    .collect();
+                *cells.choose(&mut robot.rng).unwrap_or(&robot.cell)
+            }
+        },
+        Method::Heuristic => {
+            let b = state.belief(target);
+            let top = b.get(b.argmax());
+            let ties: Vec<usize> = grid
+                .free_cells()
+                .filter(|&c| b.get(c) >= top * (1.0 - 1e-9) && field.get(c).is_finite())
+                .collect();
+            *ties.choose(&mut robot.rng).unwrap_or(&robot.cell)
+        }
+        Method::Proposed => {
+            world.policy.action_weights(state.belief(target), weights);
+            let path = planner.plan_with_field(grid, trav, weights, &field, &mut robot.rng)?;
+            match path.next() {
+                Some(g) => g,
+                None => robot.cell,
+            }
+        }
+    };
+    robot.goal = Some(goal);
+    let next = first_step(grid, trav, &field, goal).unwrap_or(robot.cell);
+    robot.distance += if next == robot.cell {
+        config.look_cost
+    } else {
+        neighbours(grid, trav, robot.cell)
+            .into_iter()
+            .find(|&(n, _)| n == next)
+            .map_or(1.0, |(_, step)| step)
+    };
+    robot.cell = next;
+    robot.path.push(next);
+    let view = View::at(next);
+    for (i, &t) in truth.iter().enumerate() {
+        let obs = world.model.sample(grid, view, t, &mut robot.rng);
+        state.observe(&world.model, view, i, obs);
+    }
+    state.record_view(&world.model, view);
+    state.decay_action_map();
+    Ok(())
+}
+
+/// Totals over many trials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Trials run.
+    pub trials: usize,
+    /// Fraction of targets localised at each checkpoint.
+    pub accuracy: Vec<f64>,
+    /// Per robot, per cell: how many ticks the robot ended in that cell, over all trials.
+    pub visits: Vec<Vec<u64>>,
+    /// Fraction of trials in which every robot was pursuing the first target found when it was found.
+    pub all_chased_first_found: f64,
+    /// Fraction of trials in which every target was discovered.
+    pub completed: f64,
+}
+
+/// Runs `trials` trials in parallel, trial t from seed `derive_seed(seed, t)`: random scenarios, or `fixed`
+/// robots and targets for every trial. Calls `progress` after each trial. Same seed, same summary.
+pub fn run_trials(
+    world: &World,
+    config: &TeamConfig,
+    fixed: Option<(&[usize], &[usize])>,
+    trials: usize,
+    seed: u64,
+    progress: impl Fn() + Sync,
+) -> Result<Summary, TeamError> {
+    config.validate()?;
+    let outcomes: Vec<TrialOutcome> = (0..trials as u64)
+        .into_par_iter()
+        .map(|t| {
+            let trial_seed = derive_seed(seed, t);
+            let mut rng = ChaCha8Rng::seed_from_u64(trial_seed);
+            let scenario = match fixed {
+                Some((r, k)) => Scenario::fixed(world, config, r.to_vec(), k.to_vec(), &mut rng)?,
+                None => Scenario::random(world, config, &mut rng)?,
+            };
+            let out = run_trial(world, config, &scenario, trial_seed);
+            progress();
+            out
+        })
+        .collect::<Result<_, _>>()?;
+    let n = outcomes.len().max(1) as f64;
+    let mut accuracy = vec![0.0; config.checkpoints.len()];
+    let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
+    let (mut chased, mut completed) = (0usize, 0usize);
+    for o in &outcomes {
+        for (a, &l) in accuracy.iter_mut().zip(&o.localised) {
+            *a += l as f64 / (config.targets as f64 * n);
+        }
+        for (v, path) in visits.iter_mut().zip(&o.paths) {
+            for &c in path {
+                v[c] += 1;
+            }
+        }
+        chased += o.all_chased_first_found as usize;
+        completed += o.discovered_at.iter().all(|d| d.is_some()) as usize;
+    }
+    Ok(Summary {
+        trials: outcomes.len(),
+        accuracy,
+        visits,
+        all_chased_first_found: chased as f64 / n,
+        completed: completed as f64 / n,
+    })
+}

@@ -1,0 +1,490 @@
+//! One robot's team state (Eq. 11, 12): a belief and a discovery flag per target, the action map; merging a
+//! teammate's packet (Eq. 13, 14) and choosing the next target (Eq. 15).
+
+use crate::error::{check, PacketError, TeamError};
+use crate::packet::{GridInfo, TeamPacket};
+use gridmap::Pose2;
+use std::collections::BTreeMap;
+use vsearch::{
+    Belief, DistanceField, Observation, ObservationModel, SearchGrid, Traversability, View,
+};
+
+/// What [`TeamState::receive`] did with a valid packet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Receipt {
+    /// The packet was merged: `targets` beliefs and flags were combined with the robot's own.
+    Merged {
+        /// How many of the receiver's targets the packet covered.
+        targets: usize,
+    },
+    /// The packet's sequence number is not newer than the last merged one from that sender (a duplicate or
+    /// a packet overtaken by a newer one): ignored. Sequence numbers are not expected to wrap.
+    Stale {
+        /// The last sequence number merged from the sender.
+        last: u32,
+    },
+}
+
+/// What the robot last heard from a teammate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Teammate {
+    /// The newest sequence number merged.
+    pub sequence: u32,
+    /// The teammate's current target (an index into the receiver's targets), if any.
+    pub current_target: Option<usize>,
+    /// The teammate's search cell when it sent the packet, if its pose is on the grid.
+    pub cell: Option<usize>,
+}
+
+/// How a robot picks its next target (Eq. 15 with a distance trade-off).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TargetChoice {
+    /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, peak_i))^γ_t,
+    /// peak_i = argmax_j B_i(j) (the Eq. 9b discount applied to Eq. 15). 0 gives the paper's plain Eq. 15.
+    pub gamma: f64,
+    /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues from no
+    /// farther away than this robot. 1 ignores teammates. **Interpretation:** the paper allows overlap on
+    /// purpose yet has robots "rarely go to the same target"; the packet's `current_target` and pose make
+    /// that possible without any negotiation.
+    pub teammate_factor: f64,
+}
+
+impl Default for TargetChoice {
+    fn default() -> Self {
+        TargetChoice {
+            gamma: 1.0,
+            teammate_factor: 0.25,
+        }
+    }
+}
+
+impl TargetChoice {
+    /// Checks the parameters, naming the first out of range.
+    pub fn validate(&self) -> Result<(), TeamError> {
+        check(
+            self.gamma.is_finite() && self.gamma >= 0.0,
+            "target gamma",
+            || format!("must be non-negative, got {}", self.gamma),
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.teammate_factor),
+            "teammate factor",
+            || format!("must be in [0, 1], got {}", self.teammate_factor),
+        )
+    }
+}
+
+/// One robot's view of the team search (paper B §3.5).
+///
+/// Holds {B_i, f_i} for every target of the target list (Eq. 11) and the action map M (Eq. 12): m_j counts
+/// the analyses whose view held cell j (the robot's visits and what it saw from them), multiplied by `decay`
+/// at every [`TeamState::decay_action_map`] (1 for static targets).
+#[derive(Clone, Debug)]
+pub struct TeamState {
+    robot_id: String,
+    grid: SearchGrid,
+    info: GridInfo,
+    targets: Vec<String>,
+    beliefs: Vec<Belief>,
+    discovered: Vec<bool>,
+    action_map: Vec<f64>,
+    decay: f64,
+    preference: usize,
+    next_sequence: u32,
+    current_target: Option<usize>,
+    teammates: BTreeMap<String, Teammate>,
+}
+
+impl TeamState {
+    /// A robot `robot_id` searching `grid` (geometry `info`) for `targets`, starting from `priors` (one per
+    /// target). `decay` ∈ (0, 1] scales the action map at each [`TeamState::decay_action_map`]; `preference`
+    /// breaks ties in target choice: tied targets are taken in the order preference, preference + 1, … (mod
+    /// the number of targets), so robots with identical beliefs (e.g. a uniform prior) spread over the targets
+    /// when each has a different preference (its index in the team).
+    pub fn new(
+        robot_id: impl Into<String>,
+        grid: &SearchGrid,
+        info: GridInfo,
+        targets: Vec<String>,
+        priors: Vec<Belief>,
+        decay: f64,
+        preference: usize,
+    ) -> Result<Self, TeamError> {
+        check(!targets.is_empty(), "targets", || {
+            "the list is empty".into()
+        })?;
+        for (i, t) in targets.iter().enumerate() {
+            check(!targets[..i].contains(t), "targets", || {
+                format!("{t:?} is listed twice")
+            })?;
+        }
+        check(priors.len() == targets.len(), "priors", || {
+            format!("{} priors for {} targets", priors.len(), targets.len())
+        })?;
+        for p in &priors {
+            check(p.probs().len() == grid.len(), "priors", || {
+                format!(
+                    "a prior has {} cells, the grid {}",
+                    p.probs().len(),
+                    grid.len()
+                )
+            })?;
+        }
+        check(
+            info.width as usize == grid.width() && info.height as usize == grid.height(),
+            "grid info",
+            || {
+                format!(
+                    "{}x{} does not describe the {}x{} grid",
+                    info.width,
+                    info.height,
+                    grid.width(),
+                    grid.height()
+                )
+            },
+        )?;
+        check(decay > 0.0 && decay <= 1.0, "decay", || {
+            format!("must be in (0, 1], got {decay}")
+        })?;
+        let k = targets.len();
+        Ok(TeamState {
+            robot_id: robot_id.into(),
+            grid: grid.clone(),
+            info,
+            targets,
+            beliefs: priors,
+            discovered: vec![false; k],
+            action_map: vec![0.0; grid.len()],
+            decay,
+            preference: preference % k,
+            next_sequence: 0,
+            current_target: None,
+            teammates: BTreeMap::new(),
+        })
+    }
+
+    /// This robot's id.
+    pub fn robot_id(&self) -> &str {
+        &self.robot_id
+    }
+
+    /// The target names.
+    pub fn targets(&self) -> &[String] {
+        &self.targets
+    }
+
+    /// The belief B_i of target `i`.
+    pub fn belief(&self, i: usize) -> &Belief {
+        &self.beliefs[i]
+    }
+
+    /// The discovery flags f_i.
+    pub fn discovered(&self) -> &[bool] {
+        &self.discovered
+    }
+
+    /// True when every target is discovered (by this robot or a teammate).
+    pub fn all_discovered(&self) -> bool {
+        self.discovered.iter().all(|&f| f)
+    }
+
+    /// The action map M (visit counts m_j).
+    pub fn action_map(&self) -> &[f64] {
+        &self.action_map
+    }
+
+    /// The target this robot pursues, if any.
+    pub fn current_target(&self) -> Option<usize> {
+        self.current_target
+    }
+
+    /// Sets the target this robot pursues (broadcast in its packets).
+    pub fn set_current_target(&mut self, target: Option<usize>) {
+        self.current_target = target.filter(|&t| t < self.targets.len());
+    }
+
+    /// What the robot last heard from each teammate, by robot id.
+    pub fn teammates(&self) -> &BTreeMap<String, Teammate> {
+        &self.teammates
+    }
+
+    /// Eq. 4: updates B_`target` with observation `obs` of `view`. Returns P(obs).
+    pub fn observe(
+        &mut self,
+        model: &ObservationModel,
+        view: View,
+        target: usize,
+        obs: Observation,
+    ) -> f64 {
+        self.beliefs[target].update(&self.grid, model, view, obs)
+    }
+
+    /// Counts one analysis from `view` in the action map: +1 for every cell in the sensor's view.
+    pub fn record_view(&mut self, model: &ObservationModel, view: View) {
+        let map = &mut self.action_map;
+        model.for_each_in_view(&self.grid, view, |j, _| map[j] += 1.0);
+    }
+
+    /// Multiplies the action map by the decay factor (call once per time step for moving targets).
+    pub fn decay_action_map(&mut self) {
+        if self.decay < 1.0 {
+            self.action_map.iter_mut().for_each(|m| *m *= self.decay);
+        }
+    }
+
+    /// Flags every undiscovered target whose belief exceeds `threshold` in some cell; returns the newly
+    /// discovered (target, most probable cell) pairs.
+    pub fn update_discoveries(&mut self, threshold: f64) -> Vec<(usize, usize)> {
+        let mut found = Vec::new();
+        for (i, b) in self.beliefs.iter().enumerate() {
+            if !self.discovered[i] {
+                let cell = b.argmax();
+                if b.get(cell) > threshold {
+                    self.discovered[i] = true;
+                    found.push((i, cell));
+                }
+            }
+        }
+        found
+    }
+
+    /// The packet to broadcast now (beliefs, flags, action map, current target), stamped `stamp` seconds with
+    /// the robot at `pose`; each call takes the next sequence number.
+    pub fn packet(&mut self, stamp: f64, pose: Pose2) -> TeamPacket {
+        let sequence = self.next_sequence;
+        self.next_sequence = self.next_sequence.wrapping_add(1);
+        TeamPacket {
+            stamp,
+            frame_id: "map".into(),
+            robot_id: self.robot_id.clone(),
+            sequence,
+            grid: self.info,
+            robot_pose: pose,
+            targets: self.targets.clone(),
+            beliefs: self
+                .beliefs
+                .iter()
+                .flat_map(|b| b.probs().iter().map(|&p| p as f32))
+                .collect(),
+            discovered: self.discovered.clone(),
+            action_map: self.action_map.iter().map(|&m| m as f32).collect(),
+            current_target: self.current_target.map_or(-1, |t| t as i32),
+        }
+    }
+
+    /// Merges a teammate's packet.
+    ///
+    /// - Eq. 13, for every target i of the packet and cell j:
+    ///   b ← (b_own · m_own + b_comm · m_comm) / (m_own + m_comm), the action-map counts as trust weights;
+    ///   a cell **neither robot has seen** (m_own = m_comm = 0) gets the mean of the two beliefs. Cells that are
+    ///   obstacles on this robot's grid get 0, then B_i is renormalised. The robot's own action map is kept.
+    /// - Eq. 14: f_i ← f_i ∨ f_i^comm.
+    /// - The sender's current target and cell are remembered for target choice.
+    ///
+    /// Packets are matched to targets by name and may cover a subset of this robot's targets. A packet from
+    /// this robot's own id, for an unknown target, with another grid size, arrays of the wrong length,
+    /// negative or non-finite values, or a belief with no mass on this robot's free cells is rejected with
+    /// the reason, and nothing of the state changes. A packet whose sequence number is not newer than the
+    /// last merged one from the same sender is ignored ([`Receipt::Stale`]).
+    pub fn receive(&mut self, p: &TeamPacket) -> Result<Receipt, PacketError> {
+        let robot = || p.robot_id.clone();
+        if p.robot_id == self.robot_id {
+            return Err(PacketError::OwnPacket { robot: robot() });
+        }
+        if let Some(mate) = self.teammates.get(&p.robot_id) {
+            if p.sequence <= mate.sequence {
+                return Ok(Receipt::Stale {
+                    last: mate.sequence,
+                });
+            }
+        }
+        let n = self.grid.len();
+        if p.grid.width as usize != self.grid.width()
+            || p.grid.height as usize != self.grid.height()
+        {
+            return Err(PacketError::GridSize {
+                robot: robot(),
+                got_width: p.grid.width,
+                got_height: p.grid.height,
+                width: self.grid.width(),
+                height: self.grid.height(),
+            });
+        }
+        let mut index = Vec::with_capacity(p.targets.len());
+        for (k, name) in p.targets.iter().enumerate() {
+            if p.targets[..k].contains(name) {
+                return Err(PacketError::DuplicateTarget {
+                    robot: robot(),
+                    target: name.clone(),
+                });
+            }
+            match self.targets.iter().position(|t| t == name) {
+                Some(i) => index.push(i),
+                None => {
+                    return Err(PacketError::UnknownTarget {
+                        robot: robot(),
+                        target: name.clone(),
+                        known: self.targets.clone(),
+                    })
+                }
+            }
+        }
+        let lengths = [
+            ("beliefs", p.beliefs.len(), p.targets.len() * n),
+            ("discovered", p.discovered.len(), p.targets.len()),
+            ("action_map", p.action_map.len(), n),
+        ];
+        for (what, got, expected) in lengths {
+            if got != expected {
+                return Err(PacketError::Length {
+                    robot: robot(),
+                    what,
+                    got,
+                    expected,
+                });
+            }
+        }
+        let bad = |v: f32| !(v.is_finite() && v >= 0.0);
+        if let Some((j, &v)) = p.action_map.iter().enumerate().find(|(_, &v)| bad(v)) {
+            return Err(PacketError::BadValue {
+                robot: robot(),
+                what: "action_map".into(),
+                index: j,
+                value: v,
+            });
+        }
+        if p.current_target < -1 || p.current_target >= p.targets.len() as i32 {
+            return Err(PacketError::CurrentTarget {
+                robot: robot(),
+                index: p.current_target,
+                count: p.targets.len(),
+            });
+        }
+        let mut merged = Vec::with_capacity(index.len());
+        for (k, &i) in index.iter().enumerate() {
+            let block = &p.beliefs[k * n..(k + 1) * n];
+            if let Some((j, &v)) = block.iter().enumerate().find(|(_, &v)| bad(v)) {
+                return Err(PacketError::BadValue {
+                    robot: robot(),
+                    what: format!("beliefs of {}", p.targets[k]),
+                    index: j,
+                    value: v,
+                });
+            }
+            let no_mass = || PacketError::NoMass {
+                robot: robot(),
+                target: p.targets[k].clone(),
+            };
+            let comm_sum: f64 = (0..n)
+                .filter(|&j| !self.grid.is_blocked(j))
+                .map(|j| block[j] as f64)
+                .sum();
+            if !(comm_sum > 0.0 && comm_sum.is_finite()) {
+                return Err(no_mass());
+            }
+            let own = self.beliefs[i].probs();
+            let mut values: Vec<f64> = (0..n)
+                .map(|j| {
+                    if self.grid.is_blocked(j) {
+                        return 0.0;
+                    }
+                    let (b_own, b_comm) = (own[j], block[j] as f64 / comm_sum);
+                    let (m_own, m_comm) = (self.action_map[j], p.action_map[j] as f64);
+                    if m_own + m_comm > 0.0 {
+                        (b_own * m_own + b_comm * m_comm) / (m_own + m_comm)
+                    } else {
+                        0.5 * (b_own + b_comm)
+                    }
+                })
+                .collect();
+            let sum: f64 = values.iter().sum();
+            if !(sum > 0.0 && sum.is_finite()) {
+                return Err(no_mass());
+            }
+            values.iter_mut().for_each(|v| *v /= sum);
+            merged.push(Belief::from_prior(&self.grid, values).map_err(|_| no_mass())?);
+        }
+        for ((k, &i), belief) in index.iter().enumerate().zip(merged) {
+            self.beliefs[i] = belief;
+            self.discovered[i] |= p.discovered[k];
+        }
+        let cell = self.grid.cell_at_world(p.robot_pose.x, p.robot_pose.y);
+        self.teammates.insert(
+            p.robot_id.clone(),
+            Teammate {
+                sequence: p.sequence,
+                current_target: usize::try_from(p.current_target).ok().map(|k| index[k]),
+                cell,
+            },
+        );
+        Ok(Receipt::Merged {
+            targets: index.len(),
+        })
+    }
+
+    /// The score of target `i` under Eq. 15 with the travel trade-off of `choice`, from the robot's distance
+    /// `field`; `None` for a discovered target or an unreachable peak.
+    pub fn target_score(
+        &self,
+        i: usize,
+        trav: &Traversability,
+        field: &DistanceField,
+        choice: &TargetChoice,
+    ) -> Option<f64> {
+        if self.discovered[i] {
+            return None;
+        }
+        let belief = &self.beliefs[i];
+        let peak = belief.argmax();
+        let d = field.get(peak);
+        if !d.is_finite() {
+            return None;
+        }
+        let mut score = belief.get(peak) / (1.0 + d).powf(choice.gamma);
+        if self.contested(i, trav, peak, d) {
+            score *= choice.teammate_factor;
+        }
+        Some(score)
+    }
+
+    /// Eq. 15: among undiscovered targets, the one with the best [`TeamState::target_score`]; ties (within a
+    /// relative 1e-9) go by the robot's preference order. `None` when every target is discovered or out of reach.
+    pub fn choose_target(
+        &self,
+        trav: &Traversability,
+        field: &DistanceField,
+        choice: &TargetChoice,
+    ) -> Option<usize> {
+        let k = self.targets.len();
+        let mut best: Option<(usize, f64)> = None;
+        for r in 0..k {
+            let i = (self.preference + r) % k;
+            if let Some(s) = self.target_score(i, trav, field, choice) {
+                if best.is_none_or(|(_, b)| s > b * (1.0 + 1e-9)) {
+                    best = Some((i, s));
+                }
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// True when a teammate's last packet says it pursues this robot's current target from no farther away
+    /// than this robot (then [`TeamState::choose_target`] may pick another target).
+    pub fn current_target_contested(&self, trav: &Traversability, field: &DistanceField) -> bool {
+        let Some(i) = self.current_target else {
+            return false;
+        };
+        let peak = self.beliefs[i].argmax();
+        self.contested(i, trav, peak, field.get(peak))
+    }
+
+    /// True when some teammate pursues target `i` and is no farther than `d` from its `peak` cell.
+    fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
+        self.teammates.values().any(|m| {
+            m.current_target == Some(i)
+                && m.cell
+                    .and_then(|c| trav.astar(c, peak))
+                    .is_some_and(|dm| dm <= d)
+        })
+    }
+}
