@@ -220,7 +220,7 @@ pub fn line_chart(
 }
 
 /// Registers the bundled DejaVu Sans (cli/assets, Bitstream Vera licence) as plotters' "sans-serif", once.
-fn register_font() {
+pub fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let bytes: &'static [u8] = include_bytes!("../../assets/DejaVuSans.ttf");

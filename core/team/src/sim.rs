@@ -3,7 +3,8 @@
 //!
 //! Time runs in ticks. In each tick every robot in turn merges the packets that reached it, picks a target
 //! and a goal cell, moves one cell towards the goal (or stays and looks when it is there), analyses the scene
-//! from its new cell for every target (Eq. 3 sampled from the true target cells, Eq. 4 updates), and
+//! from its new cell for every target (Eq. 3 sampled from the true target cells; an absence updates the belief
+//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target), and
 //! broadcasts its packet; each teammate receives it with probability CSR. A target is discovered when a
 //! robot's belief in some cell exceeds the threshold; it counts as localised when a robot discovered it at
 //! its true cell. Accuracy at a normalised covered distance d is the fraction of targets localised by the
@@ -19,8 +20,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use vsearch::{
-    Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, ObservationModel, Policy,
-    SearchGrid, Traversability, View,
+    Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
+    ObservationModel, Policy, SearchGrid, Traversability, View,
 };
 
 /// How robots choose targets and cells.
@@ -31,8 +32,9 @@ pub enum Method {
     /// The target whose belief peak is highest (Eq. 15 without distance) and the most probable cell of its
     /// belief (ties at random), both re-chosen every tick.
     Heuristic,
-    /// The paper's: Eq. 15 traded off against A* distance and teammates' targets; the convolutional policy's
-    /// action weights, discounted by travel distance (Eq. 9b), through the hot-spot planner (Eq. 10).
+    /// The paper's: Eq. 15 traded off against A* distance and teammates' targets and surroundings, re-chosen
+    /// every tick; the convolutional policy's action weights (less near teammates), discounted by travel
+    /// distance (Eq. 9b), through the hot-spot planner (Eq. 10).
     Proposed,
 }
 
@@ -52,39 +54,29 @@ impl Method {
 
 /// The initial belief of every target (the same for every robot).
 ///
-/// **Interpretation** of the paper's "Gaussian bias (20 %) … in a 3×3 area around every target" and "prior
-/// belief assigned to multiple areas in the map (including the target location)": a share `1 − bias` is
-/// uniform over the free cells; the share `bias` is split evenly over `areas` 3×3 Gaussian bumps (σ = 1
-/// cell, weights e^{−d²/2} on the free cells of the 3×3 window), one centred on the true target cell and
-/// `areas − 1` on other free cells drawn at random. `bias = 0` is the uninformed (uniform) prior.
+/// **Interpretation** of the paper's "a Gaussian bias (20 %) was added to initial belief in a 3×3 area around
+/// every target — the belief vector was then normalized" and, for Table 1, "prior belief was assigned to
+/// multiple areas in the map (including the target location)": every target's belief starts uniform over the
+/// free cells (total 1); for every target of the search (so the true one and the other targets' cells: the
+/// robots know where objects tend to be, not which is which) and for `extra_areas` further random free cells,
+/// a 3×3 Gaussian bump (σ = 1 cell, weights e^{−d²/2} on the free cells of the window) of total `bias` is
+/// added; then the belief is normalised. `bias = 0` is the uninformed (uniform) prior.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PriorSpec {
-    /// Share of the belief in the bumps, in \[0, 1\].
+    /// Mass added in each bump, relative to the uniform part's 1 (non-negative).
     pub bias: f64,
-    /// Number of bumps (at least 1; the first on the true cell).
-    pub areas: usize,
+    /// Bumps on random free cells besides those on the targets' cells.
+    pub extra_areas: usize,
 }
 
 impl PriorSpec {
-    /// The prior of a target in `truth` with decoy bump centres `decoys`.
-    pub fn belief(
-        &self,
-        grid: &SearchGrid,
-        truth: usize,
-        decoys: &[usize],
-    ) -> Result<Belief, TeamError> {
+    /// The prior with bumps centred on the cells `areas`.
+    pub fn belief(&self, grid: &SearchGrid, areas: &[usize]) -> Result<Belief, TeamError> {
         let u = 1.0 / grid.free_count() as f64;
         let mut values: Vec<f64> = (0..grid.len())
-            .map(|j| {
-                if grid.is_blocked(j) {
-                    0.0
-                } else {
-                    (1.0 - self.bias) * u
-                }
-            })
+            .map(|j| if grid.is_blocked(j) { 0.0 } else { u })
             .collect();
-        let share = self.bias / (1 + decoys.len()) as f64;
-        for &c in std::iter::once(&truth).chain(decoys) {
+        for &c in areas {
             let (cx, cy) = grid.coords(c);
             let mut bump = Vec::with_capacity(9);
             for y in cy.saturating_sub(1)..=(cy + 1).min(grid.height() - 1) {
@@ -98,12 +90,31 @@ impl PriorSpec {
             }
             let total: f64 = bump.iter().map(|b| b.1).sum();
             for (j, w) in bump {
-                values[j] += share * w / total;
+                values[j] += self.bias * w / total;
             }
         }
         let sum: f64 = values.iter().sum();
         values.iter_mut().for_each(|v| *v /= sum);
         Ok(Belief::from_prior(grid, values)?)
+    }
+
+    /// The priors of targets in cells `targets`: bumps on every target cell plus `extra_areas` random cells
+    /// (drawn from `rng`, one set per target).
+    pub fn priors(
+        &self,
+        grid: &SearchGrid,
+        targets: &[usize],
+        rng: &mut impl Rng,
+    ) -> Result<Vec<Belief>, TeamError> {
+        let others: Vec<usize> = grid.free_cells().filter(|c| !targets.contains(c)).collect();
+        targets
+            .iter()
+            .map(|_| {
+                let mut areas = targets.to_vec();
+                areas.extend(others.choose_multiple(rng, self.extra_areas));
+                self.belief(grid, &areas)
+            })
+            .collect()
     }
 }
 
@@ -150,7 +161,7 @@ impl Default for TeamConfig {
             look_cost: 1.0,
             prior: PriorSpec {
                 bias: 0.2,
-                areas: 3,
+                extra_areas: 0,
             },
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
@@ -194,12 +205,11 @@ impl TeamConfig {
             "look cost",
             || format!("must be positive, got {}", self.look_cost),
         )?;
-        check((0.0..=1.0).contains(&self.prior.bias), "prior bias", || {
-            format!("must be in [0, 1], got {}", self.prior.bias)
-        })?;
-        check(self.prior.areas >= 1, "prior areas", || {
-            "need at least the true one".into()
-        })?;
+        check(
+            self.prior.bias.is_finite() && self.prior.bias >= 0.0,
+            "prior bias",
+            || format!("must be non-negative, got {}", self.prior.bias),
+        )?;
         check(self.decay > 0.0 && self.decay <= 1.0, "decay", || {
             format!("must be in (0, 1], got {}", self.decay)
         })?;
@@ -256,7 +266,7 @@ pub struct Scenario {
 
 impl Scenario {
     /// Distinct random free cells for robots and targets (no two in one cell, all reachable from the first
-    /// robot), and priors per `config.prior` with random decoy areas.
+    /// robot), and priors per `config.prior`.
     pub fn random(
         world: &World,
         config: &TeamConfig,
@@ -283,17 +293,7 @@ impl Scenario {
         let mut cells = vec![first];
         cells.extend_from_slice(&reachable[..n - 1]);
         let targets = cells.split_off(config.robots);
-        let priors = targets
-            .iter()
-            .map(|&t| {
-                let others: Vec<usize> = world.grid.free_cells().filter(|&c| c != t).collect();
-                let decoys: Vec<usize> = others
-                    .choose_multiple(rng, config.prior.areas - 1)
-                    .copied()
-                    .collect();
-                config.prior.belief(&world.grid, t, &decoys)
-            })
-            .collect::<Result<_, _>>()?;
+        let priors = config.prior.priors(&world.grid, &targets, rng)?;
         Ok(Scenario {
             robots: cells,
             targets,
@@ -301,7 +301,7 @@ impl Scenario {
         })
     }
 
-    /// A fixed layout with priors per `config.prior` (decoys drawn from `rng`).
+    /// A fixed layout with priors per `config.prior` (extra areas drawn from `rng`).
     pub fn fixed(
         world: &World,
         config: &TeamConfig,
@@ -320,17 +320,7 @@ impl Scenario {
                 format!("cell {c} holds two robots or targets")
             })?;
         }
-        let priors = targets
-            .iter()
-            .map(|&t| {
-                let others: Vec<usize> = world.grid.free_cells().filter(|&c| c != t).collect();
-                let decoys: Vec<usize> = others
-                    .choose_multiple(rng, config.prior.areas - 1)
-                    .copied()
-                    .collect();
-                config.prior.belief(&world.grid, t, &decoys)
-            })
-            .collect::<Result<_, _>>()?;
+        let priors = config.prior.priors(&world.grid, &targets, rng)?;
         Ok(Scenario {
             robots,
             targets,
@@ -516,6 +506,7 @@ fn step_robot(
     let field = DistanceField::new(trav, robot.cell)?;
     let state = &mut robot.state;
     let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
+    let mut territory = Vec::new();
     let target = match config.method {
         Method::Random => pursued.or_else(|| {
             let open: Vec<usize> = (0..config.targets)
@@ -526,15 +517,17 @@ fn step_robot(
         Method::Heuristic => state.choose_target(
             trav,
             &field,
+            &vec![1.0; grid.len()],
             &TargetChoice {
                 gamma: 0.0,
                 teammate_factor: 1.0,
+                territory_factor: 1.0,
             },
         ),
-        Method::Proposed => match pursued {
-            Some(t) if !state.current_target_contested(trav, &field) => Some(t),
-            _ => state.choose_target(trav, &field, &config.choice),
-        },
+        Method::Proposed => {
+            territory = state.territory(trav, &field, &config.choice)?;
+            state.choose_target(trav, &field, &territory, &config.choice)
+        }
     };
     state.set_current_target(target);
     let Some(target) = target else {
@@ -562,6 +555,10 @@ fn step_robot(
         }
         Method::Proposed => {
             world.policy.action_weights(state.belief(target), weights);
+            weights
+                .iter_mut()
+                .zip(&territory)
+                .for_each(|(w, t)| *w *= t);
             let path = planner.plan_with_field(grid, trav, weights, &field, &mut robot.rng)?;
             match path.next() {
                 Some(g) => g,
@@ -583,12 +580,33 @@ fn step_robot(
     robot.path.push(next);
     let view = View::at(next);
     for (i, &t) in truth.iter().enumerate() {
-        let obs = world.model.sample(grid, view, t, &mut robot.rng);
-        state.observe(&world.model, view, i, obs);
+        match world.model.sample(grid, view, t, &mut robot.rng) {
+            Observation::Present => {
+                let at = detected_cell(world, view, t, &mut robot.rng);
+                state.observe_detected_at(&world.model, i, at)?;
+            }
+            Observation::Absent => {
+                state.observe(&world.model, view, i, Observation::Absent);
+            }
+        }
     }
     state.record_view(&world.model, view);
     state.decay_action_map();
     Ok(())
+}
+
+/// Where a detection of the target in `truth`, seen from `view`, places it (Eq. 16): range and bearing give
+/// the true cell when the target is within sensor range; a false positive (target out of range) appears in a
+/// cell of the view drawn at random.
+fn detected_cell(world: &World, view: View, truth: usize, rng: &mut impl Rng) -> usize {
+    if world.grid.cell_distance(view.cell, truth) <= world.model.range {
+        return truth;
+    }
+    let mut seen = Vec::new();
+    world
+        .model
+        .for_each_in_view(&world.grid, view, |j, _| seen.push(j));
+    *seen.choose(rng).unwrap_or(&view.cell)
 }
 
 /// Totals over many trials.

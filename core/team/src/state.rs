@@ -39,21 +39,28 @@ pub struct Teammate {
 /// How a robot picks its next target (Eq. 15 with a distance trade-off).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TargetChoice {
-    /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, peak_i))^γ_t,
-    /// peak_i = argmax_j B_i(j) (the Eq. 9b discount applied to Eq. 15). 0 gives the paper's plain Eq. 15.
+    /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, j))^γ_t (the
+    /// Eq. 9b discount applied to Eq. 15). 0 gives the paper's plain Eq. 15.
     pub gamma: f64,
-    /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues from no
-    /// farther away than this robot. 1 ignores teammates. **Interpretation:** the paper allows overlap on
-    /// purpose yet has robots "rarely go to the same target"; the packet's `current_target` and pose make
-    /// that possible without any negotiation.
+    /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues and has
+    /// precedence on: it is no farther from the target's best cell than this robot, or its robot id sorts
+    /// first. 1 ignores teammates. **Interpretation:** the paper allows overlap on purpose yet has robots
+    /// "rarely go to the same target"; the packet's `current_target` and pose make that possible without
+    /// negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
     pub teammate_factor: f64,
+    /// Factor (in \[0, 1\]) on the belief of cells nearer (by travel) to a teammate's last known cell than to
+    /// this robot, in target choice and in the action weights: robots leave each other's surroundings to each
+    /// other and spread over the map. 1 ignores teammates. **Interpretation** of "an additional cost is
+    /// included to trade-off distance of travel against expected likelihood of locating the target".
+    pub territory_factor: f64,
 }
 
 impl Default for TargetChoice {
     fn default() -> Self {
         TargetChoice {
             gamma: 1.0,
-            teammate_factor: 0.25,
+            teammate_factor: 0.02,
+            territory_factor: 0.02,
         }
     }
 }
@@ -70,6 +77,11 @@ impl TargetChoice {
             (0.0..=1.0).contains(&self.teammate_factor),
             "teammate factor",
             || format!("must be in [0, 1], got {}", self.teammate_factor),
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.territory_factor),
+            "territory factor",
+            || format!("must be in [0, 1], got {}", self.territory_factor),
         )
     }
 }
@@ -219,6 +231,17 @@ impl TeamState {
         self.beliefs[target].update(&self.grid, model, view, obs)
     }
 
+    /// Eq. 16: a detection of `target` whose global position falls in cell `at` updates B_`target` as if
+    /// that cell had been analysed and the target seen. Fails for a cell outside the grid or an obstacle.
+    pub fn observe_detected_at(
+        &mut self,
+        model: &ObservationModel,
+        target: usize,
+        at: usize,
+    ) -> Result<f64, TeamError> {
+        Ok(self.beliefs[target].update_detected_at(&self.grid, model, at)?)
+    }
+
     /// Counts one analysis from `view` in the action map: +1 for every cell in the sensor's view.
     pub fn record_view(&mut self, model: &ObservationModel, view: View) {
         let map = &mut self.action_map;
@@ -275,8 +298,15 @@ impl TeamState {
     /// Merges a teammate's packet.
     ///
     /// - Eq. 13, for every target i of the packet and cell j:
-    ///   b ← (b_own · m_own + b_comm · m_comm) / (m_own + m_comm), the action-map counts as trust weights;
-    ///   a cell **neither robot has seen** (m_own = m_comm = 0) gets the mean of the two beliefs. Cells that are
+    ///   b ← (b_own · m_own + b_comm · m_comm) / (m_own + m_comm), the action-map counts as trust weights,
+    ///   with the teammate's belief first brought to the robot's scale: multiplied so that both beliefs hold the
+    ///   same mass on the cells neither robot has seen (where neither has evidence, they differ only by how
+    ///   each robot's own evidence renormalised them; without this a robot that has just seen the target is
+    ///   diluted by a teammate's diffuse belief at every merge). **Interpretation**: the paper notes the merge
+    ///   "can be sensitive to processing order"; this keeps it from undoing discoveries.
+    ///   a cell **neither robot has seen** (m_own = m_comm = 0) keeps the robot's own belief (the mean of the
+    ///   two would pull a robot that has just seen the target back towards its teammate's diffuse belief over
+    ///   the whole unexplored map, and keep it from ever reaching the discovery threshold). Cells that are
     ///   obstacles on this robot's grid get 0, then B_i is renormalised. The robot's own action map is kept.
     /// - Eq. 14: f_i ← f_i ∨ f_i^comm.
     /// - The sender's current target and cell are remembered for target choice.
@@ -383,17 +413,27 @@ impl TeamState {
                 return Err(no_mass());
             }
             let own = self.beliefs[i].probs();
+            let unseen = |j: &usize| {
+                !self.grid.is_blocked(*j) && self.action_map[*j] == 0.0 && p.action_map[*j] == 0.0
+            };
+            let own_unseen: f64 = (0..n).filter(unseen).map(|j| own[j]).sum();
+            let comm_unseen: f64 = (0..n).filter(unseen).map(|j| block[j] as f64).sum();
+            let scale = if own_unseen > 0.0 && comm_unseen > 0.0 {
+                own_unseen / comm_unseen
+            } else {
+                1.0 / comm_sum
+            };
             let mut values: Vec<f64> = (0..n)
                 .map(|j| {
                     if self.grid.is_blocked(j) {
                         return 0.0;
                     }
-                    let (b_own, b_comm) = (own[j], block[j] as f64 / comm_sum);
+                    let (b_own, b_comm) = (own[j], block[j] as f64 * scale);
                     let (m_own, m_comm) = (self.action_map[j], p.action_map[j] as f64);
                     if m_own + m_comm > 0.0 {
                         (b_own * m_own + b_comm * m_comm) / (m_own + m_comm)
                     } else {
-                        0.5 * (b_own + b_comm)
+                        b_own
                     }
                 })
                 .collect();
@@ -422,29 +462,56 @@ impl TeamState {
         })
     }
 
-    /// The score of target `i` under Eq. 15 with the travel trade-off of `choice`, from the robot's distance
-    /// `field`; `None` for a discovered target or an unreachable peak.
+    /// The per-cell factors of [`TargetChoice::territory_factor`]: `territory_factor` on cells strictly nearer
+    /// (by travel) to some teammate's last known cell than to the robot (`field` is the robot's), 1 elsewhere.
+    pub fn territory(
+        &self,
+        trav: &Traversability,
+        field: &DistanceField,
+        choice: &TargetChoice,
+    ) -> Result<Vec<f64>, TeamError> {
+        let mut factors = vec![1.0; self.grid.len()];
+        if choice.territory_factor >= 1.0 {
+            return Ok(factors);
+        }
+        for cell in self.teammates.values().filter_map(|m| m.cell) {
+            if !trav.is_traversable(cell) {
+                continue;
+            }
+            let mate = DistanceField::new(trav, cell)?;
+            for (j, f) in factors.iter_mut().enumerate() {
+                if mate.get(j) < field.get(j) {
+                    *f = choice.territory_factor;
+                }
+            }
+        }
+        Ok(factors)
+    }
+
+    /// The score of target `i` under Eq. 15 traded off against travel, from the robot's distance `field`:
+    /// max_j B_i(j) · t_j / (1 + d_A*(robot, j))^γ_t (the Eq. 9b discount, t the [`TeamState::territory`]
+    /// factors; γ_t = 0 and t = 1 give the paper's plain Eq. 15), times `teammate_factor` when a teammate
+    /// with precedence pursues target i (see [`TargetChoice::teammate_factor`]). Returns the score and the best cell; `None` for a
+    /// discovered target or one with no reachable cell.
     pub fn target_score(
         &self,
         i: usize,
         trav: &Traversability,
         field: &DistanceField,
+        territory: &[f64],
         choice: &TargetChoice,
-    ) -> Option<f64> {
+    ) -> Option<(f64, usize)> {
         if self.discovered[i] {
             return None;
         }
-        let belief = &self.beliefs[i];
-        let peak = belief.argmax();
-        let d = field.get(peak);
-        if !d.is_finite() {
-            return None;
-        }
-        let mut score = belief.get(peak) / (1.0 + d).powf(choice.gamma);
-        if self.contested(i, trav, peak, d) {
-            score *= choice.teammate_factor;
-        }
-        Some(score)
+        let (score, peak) =
+            best_discounted(self.beliefs[i].probs(), territory, field, choice.gamma)?;
+        let factor = if self.contested(i, trav, peak, field.get(peak)) {
+            choice.teammate_factor
+        } else {
+            1.0
+        };
+        Some((score * factor, peak))
     }
 
     /// Eq. 15: among undiscovered targets, the one with the best [`TeamState::target_score`]; ties (within a
@@ -453,13 +520,14 @@ impl TeamState {
         &self,
         trav: &Traversability,
         field: &DistanceField,
+        territory: &[f64],
         choice: &TargetChoice,
     ) -> Option<usize> {
         let k = self.targets.len();
         let mut best: Option<(usize, f64)> = None;
         for r in 0..k {
             let i = (self.preference + r) % k;
-            if let Some(s) = self.target_score(i, trav, field, choice) {
+            if let Some((s, _)) = self.target_score(i, trav, field, territory, choice) {
                 if best.is_none_or(|(_, b)| s > b * (1.0 + 1e-9)) {
                     best = Some((i, s));
                 }
@@ -468,23 +536,35 @@ impl TeamState {
         best.map(|(i, _)| i)
     }
 
-    /// True when a teammate's last packet says it pursues this robot's current target from no farther away
-    /// than this robot (then [`TeamState::choose_target`] may pick another target).
-    pub fn current_target_contested(&self, trav: &Traversability, field: &DistanceField) -> bool {
-        let Some(i) = self.current_target else {
-            return false;
-        };
-        let peak = self.beliefs[i].argmax();
-        self.contested(i, trav, peak, field.get(peak))
-    }
-
-    /// True when some teammate pursues target `i` and is no farther than `d` from its `peak` cell.
+    /// True when some teammate pursues target `i` and has precedence: its id sorts before this robot's, or
+    /// it is no farther than `d` from the target's `peak` cell.
     fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
-        self.teammates.values().any(|m| {
+        self.teammates.iter().any(|(id, m)| {
             m.current_target == Some(i)
-                && m.cell
-                    .and_then(|c| trav.astar(c, peak))
-                    .is_some_and(|dm| dm <= d)
+                && (id.as_str() < self.robot_id.as_str()
+                    || m.cell
+                        .and_then(|c| trav.astar(c, peak))
+                        .is_some_and(|dm| dm <= d))
         })
     }
+}
+
+/// The best belief weighted by `factors` and discounted by travel, max_j b_j t_j / (1 + d_j)^γ, and its cell
+/// (the lowest index among ties); `None` when no cell with belief is reachable.
+fn best_discounted(
+    probs: &[f64],
+    factors: &[f64],
+    field: &DistanceField,
+    gamma: f64,
+) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for (j, (&b, &d)) in probs.iter().zip(field.distances()).enumerate() {
+        if b > 0.0 && d.is_finite() {
+            let s = b * factors[j] / (1.0 + d).powf(gamma);
+            if best.is_none_or(|(bs, _)| s > bs) {
+                best = Some((s, j));
+            }
+        }
+    }
+    best
 }

@@ -1,0 +1,105 @@
+//! `objsearch experiment team-table1`: paper B Table 1. Two robots localise two targets on an open 15×15
+//! map, random robot and target cells per trial, each target's prior biased towards several areas, one of
+//! them the true one; Random, Heuristic and Proposed at normalised covered distance 0.5, 1.0, 1.5, 2.0.
+
+use super::team_common::{self, Baseline, TeamArgs};
+use super::vs_common::{self, Series};
+use std::path::PathBuf;
+use team::Method;
+use vsearch::SearchGrid;
+
+/// The paper's Table 1, rows Random, Heuristic, Proposed.
+pub const PAPER: [[f64; 4]; 3] = [
+    [0.033, 0.171, 0.382, 0.537],
+    [0.079, 0.334, 0.549, 0.817],
+    [0.153, 0.544, 0.825, 0.957],
+];
+
+/// The normalised covered distances of Table 1.
+pub const DISTANCES: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
+
+/// Flags of `experiment team-table1`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Output folder for the CSV, PNG and the trained baseline.
+    #[arg(long, default_value = "results/team-table1")]
+    out: PathBuf,
+    /// Side of the open square map.
+    #[arg(long, default_value_t = 15)]
+    side: usize,
+    #[command(flatten)]
+    team: TeamArgs,
+}
+
+/// Runs the experiment.
+pub fn run(args: Args) -> Result<(), String> {
+    vs_common::create_out_dir(&args.out)?;
+    let baseline = Baseline::train(&args.team, &args.out)?;
+    let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
+    let world = baseline.world(grid)?;
+    let trials = args.team.trials_or(1000);
+    let mut rows = Vec::new();
+    let mut series = Vec::new();
+    println!(
+        "Table 1: 2 robots, 2 targets, {0}x{0}, CSR {1}, {2} trials per row; accuracy = fraction of targets localised",
+        args.side, args.team.csr, trials
+    );
+    println!(
+        "{:<10} {:>8} {:>15} {:>15} {:>15} {:>15}",
+        "algorithm", "secs", "0.5", "1.0", "1.5", "2.0"
+    );
+    for (m, method) in Method::ALL.into_iter().enumerate() {
+        let config = args.team.config(method, 2, 2, DISTANCES.to_vec())?;
+        let (summary, secs) =
+            team_common::run_point(&world, &config, None, trials, args.team.seed, method.name())?;
+        let cells: Vec<String> = summary
+            .accuracy
+            .iter()
+            .zip(PAPER[m])
+            .map(|(a, p)| format!("{a:.3} ({p:.3})"))
+            .collect();
+        println!(
+            "{:<10} {:>8.1} {:>15} {:>15} {:>15} {:>15}",
+            method.name(),
+            secs,
+            cells[0],
+            cells[1],
+            cells[2],
+            cells[3]
+        );
+        for (k, (&d, &a)) in DISTANCES.iter().zip(&summary.accuracy).enumerate() {
+            rows.push(vec![
+                method.name().to_string(),
+                d.to_string(),
+                format!("{a:.4}"),
+                PAPER[m][k].to_string(),
+            ]);
+        }
+        series.push(Series {
+            label: format!("{} (ours)", method.name()),
+            points: DISTANCES
+                .iter()
+                .copied()
+                .zip(summary.accuracy.iter().copied())
+                .collect(),
+        });
+        series.push(Series {
+            label: format!("{} (paper)", method.name()),
+            points: DISTANCES.iter().copied().zip(PAPER[m]).collect(),
+        });
+    }
+    println!("(in parentheses: the paper's numbers)");
+    let csv = args.out.join("table1.csv");
+    vs_common::write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
+    let png = args.out.join("table1.png");
+    vs_common::line_chart(
+        &png,
+        "Table 1: 2 robots, 2 targets, 15x15",
+        "normalised covered distance",
+        "fraction of targets localised",
+        &series,
+        false,
+    )?;
+    println!("wrote {} and {}", csv.display(), png.display());
+    Ok(())
+}
