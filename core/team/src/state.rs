@@ -568,3 +568,209 @@ fn best_discounted(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vsearch::SearchGrid;
+
+    fn grid() -> SearchGrid {
+        let mut blocked = vec![false; 16];
+        blocked[5] = true;
+        SearchGrid::from_blocked(4, 4, blocked).unwrap()
+    }
+
+    fn robot(id: &str, preference: usize) -> TeamState {
+        let g = grid();
+        let priors = vec![Belief::uniform(&g), Belief::uniform(&g)];
+        TeamState::new(
+            id,
+            &g,
+            GridInfo::of(&g),
+            vec!["coke".into(), "cereal".into()],
+            priors,
+            1.0,
+            preference,
+        )
+        .unwrap()
+    }
+
+    fn beliefs(s: &TeamState) -> Vec<Vec<f64>> {
+        (0..s.targets().len())
+            .map(|i| s.belief(i).probs().to_vec())
+            .collect()
+    }
+
+    #[test]
+    fn packet_round_trips_and_maps_onto_the_message() {
+        let mut a = robot("robot_0", 0);
+        a.set_current_target(Some(1));
+        let p = a.packet(3.0, Pose2::default());
+        assert_eq!(p.sequence, 0);
+        assert_eq!(a.packet(3.5, Pose2::default()).sequence, 1);
+        assert_eq!(p.beliefs.len(), 2 * 16);
+        assert_eq!(p.action_map.len(), 16);
+        assert_eq!(p.current_target, 1);
+        assert_eq!((p.grid.width, p.grid.height), (4, 4));
+        assert_eq!(TeamPacket::from_bytes(&p.to_bytes()).unwrap(), p);
+    }
+
+    #[test]
+    fn eq13_trusts_the_robot_that_looked_and_eq14_ors_the_flags() {
+        let model = ObservationModel::default();
+        let mut a = robot("robot_0", 0);
+        let mut b = robot("robot_1", 1);
+        // b looks at cell 15 and sees nothing; a has seen nothing there. After the merge, a's belief in cell
+        // 15 is b's (low), and its belief in cell 0 (seen by neither) keeps a's relative weight.
+        for _ in 0..3 {
+            b.observe(&model, View::at(15), 0, Observation::Absent);
+            b.record_view(&model, View::at(15));
+        }
+        b.update_discoveries(0.8);
+        let mut p = b.packet(1.0, Pose2::default());
+        p.discovered[1] = true;
+        let before = a.belief(0).probs().to_vec();
+        assert_eq!(a.receive(&p), Ok(Receipt::Merged { targets: 2 }));
+        let after = a.belief(0).probs();
+        assert!(
+            after[15] < 0.5 * before[15],
+            "{} vs {}",
+            after[15],
+            before[15]
+        );
+        assert!((after.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(after[5], 0.0, "obstacle cells stay empty");
+        assert!(after[0] > before[0]);
+        assert_eq!(a.discovered(), &[false, true]);
+        // Exactly Eq. 13 on a cell only b saw: b's value (on a's scale) since a's count there is 0.
+        assert!(b.belief(0).get(15) < b.belief(0).get(0));
+    }
+
+    #[test]
+    fn duplicate_and_out_of_order_packets_are_ignored() {
+        let mut a = robot("robot_0", 0);
+        let mut b = robot("robot_1", 1);
+        let p0 = b.packet(1.0, Pose2::default());
+        let mut p1 = b.packet(2.0, Pose2::default());
+        p1.discovered[0] = true;
+        assert!(matches!(a.receive(&p1), Ok(Receipt::Merged { .. })));
+        let snapshot = beliefs(&a);
+        assert_eq!(a.receive(&p1), Ok(Receipt::Stale { last: 1 }));
+        assert_eq!(a.receive(&p0), Ok(Receipt::Stale { last: 1 }));
+        assert_eq!(beliefs(&a), snapshot);
+        assert_eq!(a.teammates()["robot_1"].sequence, 1);
+    }
+
+    #[test]
+    fn bad_packets_are_rejected_with_the_reason_and_change_nothing() {
+        let model = ObservationModel::default();
+        let mut a = robot("robot_0", 0);
+        a.observe(&model, View::at(0), 0, Observation::Absent);
+        a.record_view(&model, View::at(0));
+        let good = robot("robot_1", 1).packet(1.0, Pose2::default());
+        let snapshot = (
+            beliefs(&a),
+            a.discovered().to_vec(),
+            a.action_map().to_vec(),
+        );
+        let mut cases: Vec<(TeamPacket, &str)> = Vec::new();
+        let mut p = good.clone();
+        p.targets[1] = "teapot".into();
+        cases.push((p, "unknown target \"teapot\""));
+        let mut p = good.clone();
+        p.grid.width = 5;
+        cases.push((p, "grid is 5x4"));
+        let mut p = good.clone();
+        p.beliefs[3] = f32::NAN;
+        cases.push((p, "beliefs of coke entry 3 is NaN"));
+        let mut p = good.clone();
+        p.beliefs[16 + 2] = f32::INFINITY;
+        cases.push((p, "beliefs of cereal entry 2 is inf"));
+        let mut p = good.clone();
+        p.beliefs[1] = -0.5;
+        cases.push((p, "entry 1 is -0.5"));
+        let mut p = good.clone();
+        p.action_map[7] = f32::NAN;
+        cases.push((p, "action_map entry 7"));
+        let mut p = good.clone();
+        p.beliefs.pop();
+        cases.push((p, "beliefs has 31 entries, expected 32"));
+        let mut p = good.clone();
+        p.beliefs[16..].iter_mut().for_each(|b| *b = 0.0);
+        cases.push((p, "no mass"));
+        let mut p = good.clone();
+        p.current_target = 2;
+        cases.push((p, "current_target 2"));
+        let mut p = good.clone();
+        p.targets[1] = "coke".into();
+        cases.push((p, "listed twice"));
+        let mut p = good.clone();
+        p.robot_id = "robot_0".into();
+        cases.push((p, "own id"));
+        for (p, reason) in cases {
+            let err = a.receive(&p).unwrap_err();
+            assert!(err.to_string().contains(reason), "{err} lacks {reason:?}");
+            assert!(err.to_string().contains(&p.robot_id), "{err}");
+            assert_eq!(
+                (
+                    beliefs(&a),
+                    a.discovered().to_vec(),
+                    a.action_map().to_vec()
+                ),
+                snapshot
+            );
+        }
+        // Nothing was recorded from the rejected packets: the good one is still new.
+        assert!(matches!(a.receive(&good), Ok(Receipt::Merged { .. })));
+    }
+
+    #[test]
+    fn eq15_prefers_the_certain_near_target_and_leaves_a_teammates_target() {
+        let g = SearchGrid::open(9, 1).unwrap();
+        let trav = Traversability::from_search_grid(&g);
+        let model = ObservationModel::default();
+        let names = vec!["coke".to_string(), "cereal".to_string()];
+        let make = |id: &str, pref: usize| {
+            TeamState::new(
+                id,
+                &g,
+                GridInfo::of(&g),
+                names.clone(),
+                vec![Belief::uniform(&g), Belief::uniform(&g)],
+                1.0,
+                pref,
+            )
+            .unwrap()
+        };
+        let mut a = make("robot_0", 0);
+        let field = DistanceField::new(&trav, 0).unwrap();
+        let ones = vec![1.0; 9];
+        let choice = TargetChoice::default();
+        // Uniform beliefs: a tie, settled by the preference.
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
+        assert_eq!(
+            make("robot_1", 1).choose_target(&trav, &field, &ones, &choice),
+            Some(1)
+        );
+        // Cereal seen at cell 1 (near), coke at cell 8 (far): cereal wins.
+        a.observe_detected_at(&model, 1, 1).unwrap();
+        a.observe_detected_at(&model, 0, 8).unwrap();
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // Once cereal is discovered, coke is the only choice; with both discovered, none.
+        a.discovered[1] = true;
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
+        a.discovered[0] = true;
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), None);
+        // A teammate with precedence (sorts first) pursuing target 0: robot_1 takes target 1 instead.
+        let mut b = make("robot_1", 0);
+        let mut c = make("robot_0", 0);
+        c.set_current_target(Some(0));
+        b.receive(&c.packet(0.0, Pose2::default())).unwrap();
+        assert_eq!(b.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // Territory: the cells nearer robot_0 (at x = 0) get the factor, robot_1 standing at x = 8.
+        let far = DistanceField::new(&trav, 8).unwrap();
+        let t = b.territory(&trav, &far, &choice).unwrap();
+        assert_eq!(t[0], choice.territory_factor);
+        assert_eq!(t[8], 1.0);
+    }
+}

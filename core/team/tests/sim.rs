@@ -1,0 +1,154 @@
+//! Team simulator properties, on few trials (release build): determinism, CSR = 0 equals independent robots,
+//! obstacles never visited, Table 1's ordering, Fig. 6's spread over targets.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use team::{run_trial, run_trials, Method, PriorSpec, Scenario, TeamConfig, World};
+use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
+
+/// A convolutional policy from a hand-made 5×5 baseline that looks where the belief is (W[s][a] falls off
+/// with the distance from s to a), so the tests need no policy training.
+fn world(grid: SearchGrid) -> World {
+    let base = SearchGrid::open(5, 5).unwrap();
+    let n = base.len();
+    let w: Vec<f64> = (0..n * n)
+        .map(|k| (-(base.cell_distance(k / n, k % n).powi(2)) / 0.5).exp())
+        .collect();
+    let kernel = Kernel::extract(&TabularPolicy::new(&base, w).unwrap(), 3, true).unwrap();
+    let policy = ConvPolicy::new(&kernel, &grid).unwrap();
+    World::new(grid, ObservationModel::default(), policy).unwrap()
+}
+
+/// A 20×20 map with walls and blocks, as in the Fig. 6 experiment.
+fn walled() -> SearchGrid {
+    let side = 20;
+    let mut blocked = vec![false; side * side];
+    for x in (2..=8).chain(12..=17) {
+        blocked[10 * side + x] = true;
+    }
+    for y in 1..=6 {
+        blocked[y * side + 10] = true;
+    }
+    for (x, y) in [
+        (4, 4),
+        (5, 4),
+        (6, 4),
+        (4, 5),
+        (5, 5),
+        (6, 5),
+        (13, 14),
+        (14, 14),
+        (14, 15),
+    ] {
+        blocked[y * side + x] = true;
+    }
+    SearchGrid::from_blocked(side, side, blocked).unwrap()
+}
+
+#[test]
+fn same_seed_same_numbers() {
+    let w = world(SearchGrid::open(10, 10).unwrap());
+    let config = TeamConfig::default();
+    let a = run_trials(&w, &config, None, 40, 7, || ()).unwrap();
+    let b = run_trials(&w, &config, None, 40, 7, || ()).unwrap();
+    assert_eq!(a, b);
+    let c = run_trials(&w, &config, None, 40, 8, || ()).unwrap();
+    assert_ne!(a.visits, c.visits);
+}
+
+#[test]
+fn with_csr_zero_each_robot_searches_exactly_as_alone() {
+    let w = world(SearchGrid::open(12, 12).unwrap());
+    let team = TeamConfig {
+        csr: 0.0,
+        ..TeamConfig::default()
+    };
+    let alone = TeamConfig {
+        robots: 1,
+        ..team.clone()
+    };
+    for trial in 0..10u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(trial);
+        let s = Scenario::random(&w, &team, &mut rng).unwrap();
+        let together = run_trial(&w, &team, &s, trial).unwrap();
+        for r in 0..2 {
+            let solo = Scenario {
+                robots: vec![s.robots[r]],
+                ..s.clone()
+            };
+            let out = run_trial(&w, &alone, &solo, trial).unwrap();
+            let n = together.paths[r].len();
+            assert!(out.paths[0].len() >= n);
+            assert_eq!(
+                out.paths[0][..n],
+                together.paths[r][..],
+                "trial {trial} robot {r}"
+            );
+        }
+    }
+}
+
+#[test]
+fn fig6_obstacles_never_visited_visits_near_targets_robots_split_targets() {
+    let grid = walled();
+    let w = world(grid.clone());
+    let config = TeamConfig {
+        checkpoints: vec![10.0],
+        prior: PriorSpec {
+            bias: 0.0,
+            extra_areas: 0,
+        },
+        ..TeamConfig::default()
+    };
+    let robots = [grid.index(1, 1), grid.index(18, 18)];
+    let targets = [grid.index(16, 4), grid.index(3, 14)];
+    let s = run_trials(&w, &config, Some((&robots, &targets)), 100, 3, || ()).unwrap();
+    let total: Vec<u64> = (0..grid.len())
+        .map(|j| s.visits.iter().map(|v| v[j]).sum())
+        .collect();
+    for (j, &visits) in total.iter().enumerate() {
+        if grid.is_blocked(j) {
+            assert_eq!(visits, 0, "obstacle cell {j} visited");
+        }
+    }
+    let near = |j: usize| targets.iter().any(|&t| grid.cell_distance(j, t) <= 2.0);
+    let mean = |f: &dyn Fn(usize) -> bool| {
+        let cells: Vec<usize> = grid.free_cells().filter(|&j| f(j)).collect();
+        cells.iter().map(|&j| total[j] as f64).sum::<f64>() / cells.len() as f64
+    };
+    let ratio = mean(&|j| near(j)) / mean(&|j| !near(j));
+    assert!(ratio > 1.5, "visits near targets / elsewhere = {ratio}");
+    assert!(s.completed > 0.9, "completed {}", s.completed);
+    assert!(
+        s.all_chased_first_found < 0.1,
+        "both robots chased the first target in {} of the trials",
+        s.all_chased_first_found
+    );
+}
+
+#[test]
+fn table1_proposed_beats_heuristic_beats_random() {
+    let w = world(SearchGrid::open(15, 15).unwrap());
+    let acc = |method| {
+        let config = TeamConfig {
+            method,
+            ..TeamConfig::default()
+        };
+        run_trials(&w, &config, None, 300, 1, || ())
+            .unwrap()
+            .accuracy
+    };
+    let (r, h, p) = (
+        acc(Method::Random),
+        acc(Method::Heuristic),
+        acc(Method::Proposed),
+    );
+    for k in 0..4 {
+        assert!(
+            p[k] + 0.02 >= h[k],
+            "distance {k}: proposed {p:?} heuristic {h:?}"
+        );
+        assert!(h[k] >= r[k], "distance {k}: heuristic {h:?} random {r:?}");
+    }
+    assert!(p[3] > h[3] + 0.03, "proposed {p:?} heuristic {h:?}");
+}
