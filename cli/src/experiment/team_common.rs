@@ -43,13 +43,13 @@ pub struct TeamArgs {
     #[arg(long, default_value_t = TargetChoice::default().territory_factor)]
     pub territory_factor: f64,
     /// Random seeds of the hot-spot hill climbing.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = TeamConfig::default().hot_spots.seeds)]
     pub hot_spot_seeds: usize,
-    /// Hot spots in the path search (all orders are tried).
-    #[arg(long, default_value_t = 4)]
+    /// Hot spots in the Eq. 10 path search (all orders are tried); 1 goes to the best hot spot.
+    #[arg(long, default_value_t = TeamConfig::default().hot_spots.max_hot_spots)]
     pub max_hot_spots: usize,
     /// Exponent γ of the action weights' distance discount (Eq. 9b).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = TeamConfig::default().hot_spots.gamma)]
     pub gamma: f64,
     /// Side of the open map whose trained baseline policy gives the kernel.
     #[arg(long, default_value_t = 7)]

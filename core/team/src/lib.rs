@@ -7,6 +7,21 @@
 //!   refused ([`Receipt`], [`PacketError`]), target choice (Eq. 15) traded off against A* distance.
 //! - [`TeamPacket`]: field for field `objsearch_msgs/TeamBelief`, with a compact binary encoding.
 //! - [`run_trial`], [`run_trials`]: the team simulator (R robots, K targets, CSR, travel budget, seeded).
+//!
+//! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
+//! - Sensing: vsearch's Eq. 3 defaults (η = 0.9, σ = 1 cell, range 2 cells, β_block = 0.05, false
+//!   positives 0.01) both to simulate and to update; every tick a robot analyses the scene from its cell for
+//!   every target (targets are distinguishable, observations independent); a miss updates by Eq. 4, a
+//!   detection by Eq. 16 at the cell where range and bearing put the target.
+//! - Prior ([`PriorSpec`]): "prior belief assigned to several areas including the true one" and "a Gaussian
+//!   bias (20 %) in a 3×3 area around every target": uniform plus a 3×3 Gaussian bump of mass 0.2 on every
+//!   target's cell, normalised (so each target's belief also points at the other targets' cells).
+//! - Distance: all robots move at the same speed, one cell per tick (diagonals √2, a look in place costs
+//!   one cell); normalised covered distance = the robots' mean travelled distance / map side.
+//! - Accuracy: the fraction of targets localised, i.e. discovered (belief > 0.8 in a cell) by some robot
+//!   at the true cell, by the last tick within the distance.
+//! - Baselines: see [`Method`]. CSR 0.5 in Table 1; CSR = 0 makes every robot search exactly as it would
+//!   alone (tested), so "the team with CSR 0" is "independent robots".
 
 mod error;
 mod packet;

@@ -24,17 +24,25 @@ use vsearch::{
     ObservationModel, Policy, SearchGrid, Traversability, View,
 };
 
-/// How robots choose targets and cells.
+/// How robots choose targets and cells (the rows of the paper's Table 1).
+///
+/// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
+/// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
+/// belief". All three share the same sensing, belief updates, packets and merging; they differ only in how a
+/// robot picks its target and its goal cell (it then walks the A* path one cell per tick, analysing as it
+/// goes, and picks again every tick).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
-    /// Random target (when one is needed) and random goal cells (a new one on arrival).
+    /// A target assigned at random (when the robot has none or it was found); the goal an action drawn at
+    /// random from the distribution that target's belief defines (p(a) = B(a), no motion cost), kept until
+    /// reached. (Uniformly random cells localise almost nothing: a passing robot rarely stays long enough.)
     Random,
-    /// The target whose belief peak is highest (Eq. 15 without distance) and the most probable cell of its
-    /// belief (ties at random), both re-chosen every tick.
+    /// The target whose belief peak is highest (Eq. 15 without distance; the lowest index among ties, so
+    /// robots with equal beliefs pick the same target) and the most probable cell of its belief as goal.
     Heuristic,
-    /// The paper's: Eq. 15 traded off against A* distance and teammates' targets and surroundings, re-chosen
-    /// every tick; the convolutional policy's action weights (less near teammates), discounted by travel
-    /// distance (Eq. 9b), through the hot-spot planner (Eq. 10).
+    /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
+    /// the convolutional policy's action weights (less near teammates), discounted by travel distance
+    /// (Eq. 9b), through the hot-spot planner (Eq. 10).
     Proposed,
 }
 
@@ -165,8 +173,8 @@ impl Default for TeamConfig {
             },
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
-                seeds: 10,
-                max_hot_spots: 4,
+                seeds: 60,
+                max_hot_spots: 1,
                 gamma: 1.0,
             },
             decay: 1.0,
@@ -514,16 +522,15 @@ fn step_robot(
                 .collect();
             open.choose(&mut robot.rng).copied()
         }),
-        Method::Heuristic => state.choose_target(
-            trav,
-            &field,
-            &vec![1.0; grid.len()],
-            &TargetChoice {
-                gamma: 0.0,
-                teammate_factor: 1.0,
-                territory_factor: 1.0,
-            },
-        ),
+        Method::Heuristic => {
+            let peak = |t: usize| state.belief(t).get(state.belief(t).argmax());
+            (0..config.targets)
+                .filter(|&t| !state.discovered()[t])
+                .fold(None, |best: Option<usize>, t| match best {
+                    Some(b) if peak(b) >= peak(t) => Some(b),
+                    _ => Some(t),
+                })
+        }
         Method::Proposed => {
             territory = state.territory(trav, &field, &config.choice)?;
             state.choose_target(trav, &field, &territory, &config.choice)
@@ -537,22 +544,21 @@ fn step_robot(
         Method::Random => match robot.goal {
             Some(g) if g != robot.cell => g,
             _ => {
-                let cells: Vec<usize> = grid
-                    .free_cells()
-                    .filter(|&c| c != robot.cell && field.get(c).is_finite())
+                let b = state.belief(target).probs();
+                let w: Vec<f64> = (0..grid.len())
+                    .map(|c| {
+                        if c != robot.cell && field.get(c).is_finite() {
+                            b[c]
+                        } else {
+                            0.0
+                        }
+                    })
                     .collect();
-                *cells.choose(&mut robot.rng).unwrap_or(&robot.cell)
+                vsearch::select_action(&w, vsearch::Selection::Sample, &mut robot.rng)
+                    .unwrap_or(robot.cell)
             }
         },
-        Method::Heuristic => {
-            let b = state.belief(target);
-            let top = b.get(b.argmax());
-            let ties: Vec<usize> = grid
-                .free_cells()
-                .filter(|&c| b.get(c) >= top * (1.0 - 1e-9) && field.get(c).is_finite())
-                .collect();
-            *ties.choose(&mut robot.rng).unwrap_or(&robot.cell)
-        }
+        Method::Heuristic => state.belief(target).argmax(),
         Method::Proposed => {
             world.policy.action_weights(state.belief(target), weights);
             weights

@@ -77,11 +77,13 @@ fn with_csr_zero_each_robot_searches_exactly_as_alone() {
                 ..s.clone()
             };
             let out = run_trial(&w, &alone, &solo, trial).unwrap();
-            let n = together.paths[r].len();
-            assert!(out.paths[0].len() >= n);
+            // Either run may stop first (the team when the union of discoveries is complete, each by its own
+            // mean distance); up to then the robot does exactly the same.
+            let n = together.paths[r].len().min(out.paths[0].len());
+            assert!(n > 0);
             assert_eq!(
                 out.paths[0][..n],
-                together.paths[r][..],
+                together.paths[r][..n],
                 "trial {trial} robot {r}"
             );
         }
