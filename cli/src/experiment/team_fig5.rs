@@ -31,10 +31,16 @@ pub struct Args {
         default_value = "0,0.05,0.1,0.2,0.3,0.5,0.7,1"
     )]
     csrs: Vec<f64>,
-    /// Robots and targets of (b), (c) and (d).
+    /// Robots of (c): communication matters most when several robots split an unknown map.
+    #[arg(long, default_value_t = 3)]
+    csr_robots: usize,
+    /// Prior bias of (c) (0: no prior knowledge).
+    #[arg(long, default_value_t = 0.0)]
+    csr_bias: f64,
+    /// Robots of (b) and (d).
     #[arg(long, default_value_t = 2)]
     robots: usize,
-    /// Targets of (b), (c) and (d).
+    /// Targets of (b), (c) and (d) (the paper's (c): "robot teams were asked to locate two targets").
     #[arg(long, default_value_t = 2)]
     targets: usize,
     /// Map sides of (d).
@@ -162,15 +168,17 @@ pub fn run(args: Args) -> Result<(), String> {
 
     // (c) CSR.
     println!(
-        "Fig. 5(c): {} robots, {} targets, CSR (rows) x distance (columns)",
-        args.robots, args.targets
+        "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots",
+        args.csr_robots, args.targets, args.csr_bias
     );
     print_header("CSR");
     let mut by_csr: Vec<Vec<f64>> = Vec::new();
     for &c in &args.csrs {
         let mut team_args = args.team.clone();
         team_args.csr = c;
-        let config = team_args.config(Method::Proposed, args.robots, args.targets, d.clone())?;
+        team_args.bias = args.csr_bias;
+        let config =
+            team_args.config(Method::Proposed, args.csr_robots, args.targets, d.clone())?;
         let (s, _) =
             team_common::run_point(&world, &config, None, trials, seed, &format!("(c) CSR {c}"))?;
         row(&format!("{c}"), &s.accuracy);
@@ -180,7 +188,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let series: Vec<Series> = d
         .iter()
         .enumerate()
-        .filter(|(_, &x)| [1.0, 1.5, 2.0].contains(&x))
+        .filter(|(_, &x)| [1.0, 2.0, 3.0].contains(&x))
         .map(|(k, &x)| Series {
             label: format!("distance {x}"),
             points: args

@@ -546,13 +546,7 @@ fn step_robot(
             _ => {
                 let b = state.belief(target).probs();
                 let w: Vec<f64> = (0..grid.len())
-                    .map(|c| {
-                        if c != robot.cell && field.get(c).is_finite() {
-                            b[c]
-                        } else {
-                            0.0
-                        }
-                    })
+                    .map(|c| if field.get(c).is_finite() { b[c] } else { 0.0 })
                     .collect();
                 vsearch::select_action(&w, vsearch::Selection::Sample, &mut robot.rng)
                     .unwrap_or(robot.cell)

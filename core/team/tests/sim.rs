@@ -154,3 +154,30 @@ fn table1_proposed_beats_heuristic_beats_random() {
     }
     assert!(p[3] > h[3] + 0.03, "proposed {p:?} heuristic {h:?}");
 }
+
+#[test]
+fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
+    let w = world(SearchGrid::open(12, 12).unwrap());
+    let acc = |csr| {
+        let config = TeamConfig {
+            robots: 3,
+            csr,
+            checkpoints: vec![3.0],
+            prior: PriorSpec {
+                bias: 0.0,
+                extra_areas: 0,
+            },
+            ..TeamConfig::default()
+        };
+        run_trials(&w, &config, None, 300, 5, || ())
+            .unwrap()
+            .accuracy[0]
+    };
+    let (none, low, high) = (acc(0.0), acc(0.3), acc(1.0));
+    eprintln!("Fig. 5(c) check: CSR 0 {none:.3}, 0.3 {low:.3}, 1 {high:.3}");
+    assert!(low > none + 0.04, "CSR 0: {none}, 0.3: {low}");
+    assert!(
+        high - low < low - none,
+        "CSR 0: {none}, 0.3: {low}, 1: {high}"
+    );
+}
