@@ -59,7 +59,7 @@ impl Default for TargetChoice {
     fn default() -> Self {
         TargetChoice {
             gamma: 1.0,
-            teammate_factor: 0.02,
+            teammate_factor: 0.005,
             territory_factor: 0.02,
         }
     }
