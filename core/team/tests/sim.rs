@@ -181,3 +181,38 @@ fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
         "CSR 0: {none}, 0.3: {low}, 1: {high}"
     );
 }
+
+#[test]
+fn table1_rows_near_the_papers() {
+    // The paper's Table 1: Random, Heuristic, Proposed at normalised covered distance 0.5, 1.0, 1.5, 2.0.
+    const PAPER: [[f64; 4]; 3] = [
+        [0.033, 0.171, 0.382, 0.537],
+        [0.079, 0.334, 0.549, 0.817],
+        [0.153, 0.544, 0.825, 0.957],
+    ];
+    // 400 trials (800 targets): a standard error of up to 0.018, so 0.04 of slack on top of the targets.
+    let w = world(SearchGrid::open(15, 15).unwrap());
+    let acc: Vec<Vec<f64>> = Method::ALL
+        .into_iter()
+        .map(|method| {
+            let config = TeamConfig {
+                method,
+                ..TeamConfig::default()
+            };
+            run_trials(&w, &config, None, 400, 11, || ())
+                .unwrap()
+                .accuracy
+        })
+        .collect();
+    eprintln!("Table 1 check (ours): {acc:.3?}");
+    for k in 0..4 {
+        assert!(acc[2][k] >= PAPER[2][k] - 0.04, "proposed {:?}", acc[2]);
+        for m in 0..2 {
+            assert!(
+                (acc[m][k] - PAPER[m][k]).abs() <= 0.1 + 0.04,
+                "row {m}: {:?}",
+                acc[m]
+            );
+        }
+    }
+}
