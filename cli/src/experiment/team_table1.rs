@@ -38,6 +38,10 @@ pub fn run(args: Args) -> Result<(), String> {
     let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
     let world = baseline.world(grid)?;
     let trials = args.team.trials_or(1000);
+    let configs = Method::ALL
+        .into_iter()
+        .map(|method| args.team.config(method, 2, 2, DISTANCES.to_vec()))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut rows = Vec::new();
     let mut series = Vec::new();
     println!(
@@ -48,8 +52,7 @@ pub fn run(args: Args) -> Result<(), String> {
         "{:<10} {:>8} {:>15} {:>15} {:>15} {:>15}",
         "algorithm", "secs", "0.5", "1.0", "1.5", "2.0"
     );
-    for (m, method) in Method::ALL.into_iter().enumerate() {
-        let config = args.team.config(method, 2, 2, DISTANCES.to_vec())?;
+    for (m, (method, config)) in Method::ALL.into_iter().zip(&configs).enumerate() {
         let (summary, secs) =
             team_common::run_point(&world, &config, None, trials, args.team.seed, method.name())?;
         let cells: Vec<String> = summary
