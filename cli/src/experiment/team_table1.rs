@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<(), String> {
     );
     for (m, (method, config)) in Method::ALL.into_iter().zip(&configs).enumerate() {
         let (summary, secs) =
-            team_common::run_point(&world, &config, None, trials, args.team.seed, method.name())?;
+            team_common::run_point(&world, config, None, trials, args.team.seed, method.name())?;
         let cells: Vec<String> = summary
             .accuracy
             .iter()
