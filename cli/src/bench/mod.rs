@@ -2,6 +2,7 @@
 
 mod pomdp;
 pub mod problog;
+mod team;
 mod vsearch;
 
 use clap::Subcommand;
@@ -15,6 +16,8 @@ pub enum Bench {
     Problog(problog::Args),
     /// Time for our POMDP solver to reach SARSOP's 60-second lower bound on the standard models.
     Pomdp(pomdp::Args),
+    /// Multirobot search: 1000 trials of one Table 1 column per method.
+    Team(team::Args),
 }
 
 /// Runs a benchmark.
@@ -23,5 +26,6 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Vsearch(args) => vsearch::run(args),
         Bench::Problog(args) => problog::run(args),
         Bench::Pomdp(args) => pomdp::run(args),
+        Bench::Team(args) => team::run(args),
     }
 }
