@@ -36,13 +36,22 @@ test: build venv
 	$(CARGO) test --release --workspace
 	@scripts/run-rostests.sh
 
-## demo: the main job (for now a stand-in: map_server through roslaunch, shown by rostopic).
+## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> simulated kitchen -> evidence) on the
+## simulated apartment's kitchen, after map_server through roslaunch. The ROS nodes of the loop are not built yet,
+## so the loop runs offline.
 demo: build
 	@scripts/demo-map.sh
+	@echo "demo: the kitchen search of paper A (experiments A-D, two runs each), offline:"
+	target/release/objsearch experiment kitchen --exp all --out build/demo/kitchen
+	@echo "demo: belief plots and raw numbers are in build/demo/kitchen/"
 
 ## bench: benchmarks, each side by side with its peer.
 bench: build venv
+	mkdir -p build/bench
 	target/release/objsearch bench problog --problog $(OBJSEARCH_PROBLOG)
+	target/release/objsearch bench pomdp --csv build/bench/pomdp.csv --png build/bench/pomdp.png
+	target/release/objsearch bench vsearch
+	target/release/objsearch bench team
 
 ## lint: formatting and clippy, as CI would want them.
 lint:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The stand-in for `make demo` until the apartment search exists: launches map.launch (map_server on the kitchen
+# The ROS half of `make demo`: launches map.launch (map_server on the kitchen
 # map) on a private master, prints what /map and /map_metadata hold as ROS tools see them, then shuts down.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -11,7 +11,7 @@ port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0));
 export ROS_MASTER_URI="http://localhost:$port"
 map="${1:-$root/maps/kitchen.yaml}"
 
-echo "demo: stand-in (the apartment search is not built yet): roslaunch objsearch map.launch map:=$map"
+echo "demo: roslaunch objsearch map.launch map:=$map"
 roslaunch -p "$port" objsearch map.launch map:="$map" > "$ROS_HOME/demo-roslaunch.log" 2>&1 &
 launch_pid=$!
 trap 'kill "$launch_pid" 2>/dev/null; wait "$launch_pid" 2>/dev/null || true' EXIT
