@@ -16,8 +16,6 @@ packages=(
   libpcl-dev libopencv-dev libopencv-contrib-dev liboctomap-dev clang libclang-dev pkg-config
   # Test data (box.png, graf1.png, ...) and the Python venv for the ProbLog oracle.
   opencv-doc python3-venv
-  # The font `objsearch bench pomdp --png` draws its text with.
-  fonts-dejavu-core
 )
 
 missing=()

@@ -2,6 +2,7 @@
 
 mod bench;
 mod experiment;
+mod font;
 mod map;
 mod pomdp;
 mod problog;

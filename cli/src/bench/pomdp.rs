@@ -117,17 +117,10 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// The font plotters draws text with: DejaVu Sans from the system (Debian package fonts-dejavu-core).
-const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
 /// One panel per model: our LB and UB against CPU seconds, SARSOP's 60-second bounds as dashed lines.
 fn plot(path: &std::path::Path, traces: &[Trace], timeout: f64) -> Result<(), String> {
     use plotters::prelude::*;
-    let bytes =
-        std::fs::read(FONT).map_err(|e| format!("{FONT}: {e} (needed to draw the plot's text)"))?;
-    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-        .map_err(|_| format!("{FONT}: not a usable font"))?;
+    crate::font::register();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let root = BitMapBackend::new(path, (1500, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;

@@ -3,12 +3,11 @@
 use std::path::Path;
 
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use roomsearch::RunRecord;
 
 /// Draws one panel per run into a PNG: for every object and location, its belief at every step.
 pub fn belief_evolution(path: &Path, title: &str, runs: &[RunRecord]) -> Result<(), String> {
-    register_font();
+    crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
     let width = 620 * runs.len().max(1) as u32;
     let root = BitMapBackend::new(path, (width, 480)).into_drawing_area();
@@ -88,7 +87,7 @@ pub fn log_chart(
     y_label: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<(), String> {
-    register_font();
+    crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
     let xs = series.iter().flat_map(|s| s.1.iter().map(|p| p.0));
     let ys: Vec<f64> = series
@@ -139,15 +138,4 @@ pub fn log_chart(
         .draw()
         .map_err(|e| err(e.to_string()))?;
     root.present().map_err(|e| err(e.to_string()))
-}
-
-/// Registers the bundled DejaVu Sans (cli/assets, Bitstream Vera licence) as plotters' "sans-serif", once.
-fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-        if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_err() {
-            eprintln!("warning: the bundled font could not be loaded; plots will have no text");
-        }
-    });
 }

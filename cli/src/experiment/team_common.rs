@@ -166,7 +166,7 @@ pub fn visit_heat_map(
     starts: &[usize],
     targets: &[usize],
 ) -> Result<(), String> {
-    vs_common::register_font();
+    crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
     let cell = 24i32;
     let (w, h) = (grid.width() as i32, grid.height() as i32);

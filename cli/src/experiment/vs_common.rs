@@ -160,7 +160,7 @@ pub fn line_chart(
     series: &[Series],
     legend_at_top: bool,
 ) -> Result<(), String> {
-    register_font();
+    crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for (x, y) in series.iter().flat_map(|s| s.points.iter()) {
@@ -217,15 +217,4 @@ pub fn line_chart(
         .draw()
         .map_err(|e| err(e.to_string()))?;
     root.present().map_err(|e| err(e.to_string()))
-}
-
-/// Registers the bundled DejaVu Sans (cli/assets, Bitstream Vera licence) as plotters' "sans-serif", once.
-pub fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-        if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_err() {
-            eprintln!("warning: the bundled font could not be loaded; plots will have no text");
-        }
-    });
 }
