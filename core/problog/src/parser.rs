@@ -408,6 +408,12 @@ impl Parser {
     }
 
     fn parse(&mut self, max: u32) -> PResult<(Term, u32)> {
+        // Nesting is bounded by MAX_NESTING; grow the stack on demand so that bound is safe on
+        // small thread stacks (and in unoptimised builds) too.
+        stacker::maybe_grow(64 * 1024, 2 * 1024 * 1024, || self.parse_nested(max))
+    }
+
+    fn parse_nested(&mut self, max: u32) -> PResult<(Term, u32)> {
         self.depth += 1;
         if self.depth > MAX_NESTING {
             return Err((

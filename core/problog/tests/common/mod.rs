@@ -18,7 +18,11 @@ pub const ORACLE_VAR: &str = "OBJSEARCH_PROBLOG";
 pub fn oracle_python(test: &str) -> Option<PathBuf> {
     match std::env::var_os(ORACLE_VAR) {
         None => {
-            println!("SKIP {test}: {ORACLE_VAR} is not set (run `make test` to create the ProbLog 2.3.0 venv)");
+            // Straight to the stream, so the line shows even though the harness captures output.
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIP {test}: {ORACLE_VAR} is not set (run `make test` to create the ProbLog 2.3.0 venv)"
+            );
             None
         }
         Some(p) => {
