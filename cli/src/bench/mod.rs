@@ -1,6 +1,8 @@
 //! `objsearch bench …`: speed benchmarks, one module each, every figure printed beside its peer.
 
+mod pomdp;
 pub mod problog;
+mod team;
 mod vsearch;
 
 use clap::Subcommand;
@@ -12,6 +14,10 @@ pub enum Bench {
     Vsearch(vsearch::Args),
     /// Our ProbLog engine vs ProbLog 2.3.0 on the paper's program and semantic-map programs.
     Problog(problog::Args),
+    /// Time for our POMDP solver to reach SARSOP's 60-second lower bound on the standard models.
+    Pomdp(pomdp::Args),
+    /// Multirobot search: 1000 trials of one Table 1 column per method.
+    Team(team::Args),
 }
 
 /// Runs a benchmark.
@@ -19,5 +25,7 @@ pub fn run(bench: Bench) -> Result<(), String> {
     match bench {
         Bench::Vsearch(args) => vsearch::run(args),
         Bench::Problog(args) => problog::run(args),
+        Bench::Pomdp(args) => pomdp::run(args),
+        Bench::Team(args) => team::run(args),
     }
 }

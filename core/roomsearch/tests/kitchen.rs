@@ -1,0 +1,71 @@
+//! The kitchen experiments: the map and the controller agree exactly, and the acceptance checks hold on
+//! most seeds (the 50-seed figures come from `objsearch experiment kitchen --seeds 50`).
+
+use rayon::prelude::*;
+use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
+use roomsearch::PlanCache;
+
+/// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the others (run 2 of
+/// Exp. A taking fewer steps and the last belief of Exp. D: 60–75 % over 50 seeds) in 2 of 8. The bounds
+/// leave room for the anytime solver's run-to-run variation (a flaky test would be worse than a loose one).
+fn required(what: &str, seeds: usize) -> usize {
+    if what.contains("fewer steps") || what.contains("run 2 ends") {
+        seeds / 4
+    } else {
+        seeds * 5 / 8
+    }
+}
+
+#[test]
+fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
+    let map = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/kitchen.pl"
+    ))
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("roomsearch-kitchen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = ExperimentConfig::default();
+    let cache = PlanCache::new();
+    let seeds = 8usize;
+    for exp in KitchenExperiment::ALL {
+        let recs: Vec<ExperimentRecord> = (0..seeds as u64)
+            .into_par_iter()
+            .map(|seed| {
+                run_experiment(
+                    exp,
+                    &map,
+                    seed,
+                    &dir.join(format!("kb_{}_{seed}.pl", exp.name())),
+                    &cfg,
+                    &cache,
+                )
+                .unwrap()
+            })
+            .collect();
+        for rec in &recs {
+            for gap in &rec.map_vs_controller {
+                assert!(
+                    *gap < 1e-9,
+                    "exp {} seed {}: map and controller differ by {gap}",
+                    exp.name(),
+                    rec.seed
+                );
+            }
+            // Run 2 starts from the map's posterior after run 1, aged by the time between the runs.
+            assert_eq!(rec.runs[1].time, cfg.run_interval);
+            assert!(rec.runs[0]
+                .initial_beliefs
+                .iter()
+                .all(|b| b.iter().all(|p| (p - 1.0 / 3.0).abs() < 1e-9)));
+        }
+        for (k, (what, _)) in recs[0].checks.iter().enumerate() {
+            let passed = recs.iter().filter(|r| r.checks[k].1).count();
+            assert!(
+                passed >= required(what, seeds),
+                "exp {}: '{what}' held in {passed}/{seeds} seeds",
+                exp.name()
+            );
+        }
+    }
+}

@@ -1,0 +1,776 @@
+//! One robot's team state (Eq. 11, 12): a belief and a discovery flag per target, the action map; merging a
+//! teammate's packet (Eq. 13, 14) and choosing the next target (Eq. 15).
+
+use crate::error::{check, PacketError, TeamError};
+use crate::packet::{GridInfo, TeamPacket};
+use gridmap::Pose2;
+use std::collections::BTreeMap;
+use vsearch::{
+    Belief, DistanceField, Observation, ObservationModel, SearchGrid, Traversability, View,
+};
+
+/// What [`TeamState::receive`] did with a valid packet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Receipt {
+    /// The packet was merged: `targets` beliefs and flags were combined with the robot's own.
+    Merged {
+        /// How many of the receiver's targets the packet covered.
+        targets: usize,
+    },
+    /// The packet's sequence number is not newer than the last merged one from that sender (a duplicate or
+    /// a packet overtaken by a newer one): ignored. Sequence numbers are not expected to wrap.
+    Stale {
+        /// The last sequence number merged from the sender.
+        last: u32,
+    },
+}
+
+/// What the robot last heard from a teammate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Teammate {
+    /// The newest sequence number merged.
+    pub sequence: u32,
+    /// The teammate's current target (an index into the receiver's targets), if any.
+    pub current_target: Option<usize>,
+    /// The teammate's search cell when it sent the packet, if its pose is on the grid.
+    pub cell: Option<usize>,
+}
+
+/// How a robot picks its next target (Eq. 15 with a distance trade-off).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TargetChoice {
+    /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, j))^γ_t (the
+    /// Eq. 9b discount applied to Eq. 15). 0 gives the paper's plain Eq. 15.
+    pub gamma: f64,
+    /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues and has
+    /// precedence on: it is no farther from the target's best cell than this robot, or its robot id sorts
+    /// first. 1 ignores teammates. **Interpretation:** the paper allows overlap on purpose yet has robots
+    /// "rarely go to the same target"; the packet's `current_target` and pose make that possible without
+    /// negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
+    pub teammate_factor: f64,
+    /// Factor (in \[0, 1\]) on the belief of cells nearer (by travel) to a teammate's last known cell than to
+    /// this robot, in target choice and in the action weights: robots leave each other's surroundings to each
+    /// other and spread over the map. 1 ignores teammates. **Interpretation** of "an additional cost is
+    /// included to trade-off distance of travel against expected likelihood of locating the target".
+    pub territory_factor: f64,
+}
+
+impl Default for TargetChoice {
+    fn default() -> Self {
+        TargetChoice {
+            gamma: 1.0,
+            teammate_factor: 0.005,
+            territory_factor: 0.02,
+        }
+    }
+}
+
+impl TargetChoice {
+    /// Checks the parameters, naming the first out of range.
+    pub fn validate(&self) -> Result<(), TeamError> {
+        check(
+            self.gamma.is_finite() && self.gamma >= 0.0,
+            "target gamma",
+            || format!("must be non-negative, got {}", self.gamma),
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.teammate_factor),
+            "teammate factor",
+            || format!("must be in [0, 1], got {}", self.teammate_factor),
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.territory_factor),
+            "territory factor",
+            || format!("must be in [0, 1], got {}", self.territory_factor),
+        )
+    }
+}
+
+/// One robot's view of the team search (paper B §3.5).
+///
+/// Holds {B_i, f_i} for every target of the target list (Eq. 11) and the action map M (Eq. 12): m_j counts
+/// the analyses whose view held cell j (the robot's visits and what it saw from them), multiplied by `decay`
+/// at every [`TeamState::decay_action_map`] (1 for static targets).
+#[derive(Clone, Debug)]
+pub struct TeamState {
+    robot_id: String,
+    grid: SearchGrid,
+    info: GridInfo,
+    targets: Vec<String>,
+    beliefs: Vec<Belief>,
+    discovered: Vec<bool>,
+    action_map: Vec<f64>,
+    decay: f64,
+    preference: usize,
+    next_sequence: u32,
+    current_target: Option<usize>,
+    teammates: BTreeMap<String, Teammate>,
+}
+
+impl TeamState {
+    /// A robot `robot_id` searching `grid` (geometry `info`) for `targets`, starting from `priors` (one per
+    /// target). `decay` ∈ (0, 1] scales the action map at each [`TeamState::decay_action_map`]; `preference`
+    /// breaks ties in target choice: tied targets are taken in the order preference, preference + 1, … (mod
+    /// the number of targets), so robots with identical beliefs (e.g. a uniform prior) spread over the targets
+    /// when each has a different preference (its index in the team).
+    pub fn new(
+        robot_id: impl Into<String>,
+        grid: &SearchGrid,
+        info: GridInfo,
+        targets: Vec<String>,
+        priors: Vec<Belief>,
+        decay: f64,
+        preference: usize,
+    ) -> Result<Self, TeamError> {
+        check(!targets.is_empty(), "targets", || {
+            "the list is empty".into()
+        })?;
+        for (i, t) in targets.iter().enumerate() {
+            check(!targets[..i].contains(t), "targets", || {
+                format!("{t:?} is listed twice")
+            })?;
+        }
+        check(priors.len() == targets.len(), "priors", || {
+            format!("{} priors for {} targets", priors.len(), targets.len())
+        })?;
+        for p in &priors {
+            check(p.probs().len() == grid.len(), "priors", || {
+                format!(
+                    "a prior has {} cells, the grid {}",
+                    p.probs().len(),
+                    grid.len()
+                )
+            })?;
+        }
+        check(
+            info.width as usize == grid.width() && info.height as usize == grid.height(),
+            "grid info",
+            || {
+                format!(
+                    "{}x{} does not describe the {}x{} grid",
+                    info.width,
+                    info.height,
+                    grid.width(),
+                    grid.height()
+                )
+            },
+        )?;
+        check(decay > 0.0 && decay <= 1.0, "decay", || {
+            format!("must be in (0, 1], got {decay}")
+        })?;
+        let k = targets.len();
+        Ok(TeamState {
+            robot_id: robot_id.into(),
+            grid: grid.clone(),
+            info,
+            targets,
+            beliefs: priors,
+            discovered: vec![false; k],
+            action_map: vec![0.0; grid.len()],
+            decay,
+            preference: preference % k,
+            next_sequence: 0,
+            current_target: None,
+            teammates: BTreeMap::new(),
+        })
+    }
+
+    /// This robot's id.
+    pub fn robot_id(&self) -> &str {
+        &self.robot_id
+    }
+
+    /// The target names.
+    pub fn targets(&self) -> &[String] {
+        &self.targets
+    }
+
+    /// The belief B_i of target `i`.
+    pub fn belief(&self, i: usize) -> &Belief {
+        &self.beliefs[i]
+    }
+
+    /// The discovery flags f_i.
+    pub fn discovered(&self) -> &[bool] {
+        &self.discovered
+    }
+
+    /// True when every target is discovered (by this robot or a teammate).
+    pub fn all_discovered(&self) -> bool {
+        self.discovered.iter().all(|&f| f)
+    }
+
+    /// The action map M (visit counts m_j).
+    pub fn action_map(&self) -> &[f64] {
+        &self.action_map
+    }
+
+    /// The target this robot pursues, if any.
+    pub fn current_target(&self) -> Option<usize> {
+        self.current_target
+    }
+
+    /// Sets the target this robot pursues (broadcast in its packets).
+    pub fn set_current_target(&mut self, target: Option<usize>) {
+        self.current_target = target.filter(|&t| t < self.targets.len());
+    }
+
+    /// What the robot last heard from each teammate, by robot id.
+    pub fn teammates(&self) -> &BTreeMap<String, Teammate> {
+        &self.teammates
+    }
+
+    /// Eq. 4: updates B_`target` with observation `obs` of `view`. Returns P(obs).
+    pub fn observe(
+        &mut self,
+        model: &ObservationModel,
+        view: View,
+        target: usize,
+        obs: Observation,
+    ) -> f64 {
+        self.beliefs[target].update(&self.grid, model, view, obs)
+    }
+
+    /// Eq. 16: a detection of `target` whose global position falls in cell `at` updates B_`target` as if
+    /// that cell had been analysed and the target seen. Fails for a cell outside the grid or an obstacle.
+    pub fn observe_detected_at(
+        &mut self,
+        model: &ObservationModel,
+        target: usize,
+        at: usize,
+    ) -> Result<f64, TeamError> {
+        Ok(self.beliefs[target].update_detected_at(&self.grid, model, at)?)
+    }
+
+    /// Counts one analysis from `view` in the action map: +1 for every cell in the sensor's view.
+    pub fn record_view(&mut self, model: &ObservationModel, view: View) {
+        let map = &mut self.action_map;
+        model.for_each_in_view(&self.grid, view, |j, _| map[j] += 1.0);
+    }
+
+    /// Multiplies the action map by the decay factor (call once per time step for moving targets).
+    pub fn decay_action_map(&mut self) {
+        if self.decay < 1.0 {
+            self.action_map.iter_mut().for_each(|m| *m *= self.decay);
+        }
+    }
+
+    /// Flags every undiscovered target whose belief exceeds `threshold` in some cell; returns the newly
+    /// discovered (target, most probable cell) pairs.
+    pub fn update_discoveries(&mut self, threshold: f64) -> Vec<(usize, usize)> {
+        let mut found = Vec::new();
+        for (i, b) in self.beliefs.iter().enumerate() {
+            if !self.discovered[i] {
+                let cell = b.argmax();
+                if b.get(cell) > threshold {
+                    self.discovered[i] = true;
+                    found.push((i, cell));
+                }
+            }
+        }
+        found
+    }
+
+    /// The packet to broadcast now (beliefs, flags, action map, current target), stamped `stamp` seconds with
+    /// the robot at `pose`; each call takes the next sequence number.
+    pub fn packet(&mut self, stamp: f64, pose: Pose2) -> TeamPacket {
+        let sequence = self.next_sequence;
+        self.next_sequence = self.next_sequence.wrapping_add(1);
+        TeamPacket {
+            stamp,
+            frame_id: "map".into(),
+            robot_id: self.robot_id.clone(),
+            sequence,
+            grid: self.info,
+            robot_pose: pose,
+            targets: self.targets.clone(),
+            beliefs: self
+                .beliefs
+                .iter()
+                .flat_map(|b| b.probs().iter().map(|&p| p as f32))
+                .collect(),
+            discovered: self.discovered.clone(),
+            action_map: self.action_map.iter().map(|&m| m as f32).collect(),
+            current_target: self.current_target.map_or(-1, |t| t as i32),
+        }
+    }
+
+    /// Merges a teammate's packet.
+    ///
+    /// - Eq. 13, for every target i of the packet and cell j:
+    ///   b ← (b_own · m_own + b_comm · m_comm) / (m_own + m_comm), the action-map counts as trust weights,
+    ///   with the teammate's belief first brought to the robot's scale: multiplied so that both beliefs hold the
+    ///   same mass on the cells neither robot has seen (where neither has evidence, they differ only by how
+    ///   each robot's own evidence renormalised them; without this a robot that has just seen the target is
+    ///   diluted by a teammate's diffuse belief at every merge). **Interpretation**: the paper notes the merge
+    ///   "can be sensitive to processing order"; this keeps it from undoing discoveries.
+    ///   a cell **neither robot has seen** (m_own = m_comm = 0) keeps the robot's own belief (the mean of the
+    ///   two would pull a robot that has just seen the target back towards its teammate's diffuse belief over
+    ///   the whole unexplored map, and keep it from ever reaching the discovery threshold). Cells that are
+    ///   obstacles on this robot's grid get 0, then B_i is renormalised. The robot's own action map is kept.
+    /// - Eq. 14: f_i ← f_i ∨ f_i^comm.
+    /// - The sender's current target and cell are remembered for target choice.
+    ///
+    /// Packets are matched to targets by name and may cover a subset of this robot's targets. A packet from
+    /// this robot's own id, for an unknown target, with another grid size, arrays of the wrong length,
+    /// negative or non-finite values, or a belief with no mass on this robot's free cells is rejected with
+    /// the reason, and nothing of the state changes. A packet whose sequence number is not newer than the
+    /// last merged one from the same sender is ignored ([`Receipt::Stale`]).
+    pub fn receive(&mut self, p: &TeamPacket) -> Result<Receipt, PacketError> {
+        let robot = || p.robot_id.clone();
+        if p.robot_id == self.robot_id {
+            return Err(PacketError::OwnPacket { robot: robot() });
+        }
+        if let Some(mate) = self.teammates.get(&p.robot_id) {
+            if p.sequence <= mate.sequence {
+                return Ok(Receipt::Stale {
+                    last: mate.sequence,
+                });
+            }
+        }
+        let n = self.grid.len();
+        if p.grid.width as usize != self.grid.width()
+            || p.grid.height as usize != self.grid.height()
+        {
+            return Err(PacketError::GridSize {
+                robot: robot(),
+                got_width: p.grid.width,
+                got_height: p.grid.height,
+                width: self.grid.width(),
+                height: self.grid.height(),
+            });
+        }
+        let mut index = Vec::with_capacity(p.targets.len());
+        for (k, name) in p.targets.iter().enumerate() {
+            if p.targets[..k].contains(name) {
+                return Err(PacketError::DuplicateTarget {
+                    robot: robot(),
+                    target: name.clone(),
+                });
+            }
+            match self.targets.iter().position(|t| t == name) {
+                Some(i) => index.push(i),
+                None => {
+                    return Err(PacketError::UnknownTarget {
+                        robot: robot(),
+                        target: name.clone(),
+                        known: self.targets.clone(),
+                    })
+                }
+            }
+        }
+        let lengths = [
+            ("beliefs", p.beliefs.len(), p.targets.len() * n),
+            ("discovered", p.discovered.len(), p.targets.len()),
+            ("action_map", p.action_map.len(), n),
+        ];
+        for (what, got, expected) in lengths {
+            if got != expected {
+                return Err(PacketError::Length {
+                    robot: robot(),
+                    what,
+                    got,
+                    expected,
+                });
+            }
+        }
+        let bad = |v: f32| !(v.is_finite() && v >= 0.0);
+        if let Some((j, &v)) = p.action_map.iter().enumerate().find(|(_, &v)| bad(v)) {
+            return Err(PacketError::BadValue {
+                robot: robot(),
+                what: "action_map".into(),
+                index: j,
+                value: v,
+            });
+        }
+        if p.current_target < -1 || p.current_target >= p.targets.len() as i32 {
+            return Err(PacketError::CurrentTarget {
+                robot: robot(),
+                index: p.current_target,
+                count: p.targets.len(),
+            });
+        }
+        let mut merged = Vec::with_capacity(index.len());
+        for (k, &i) in index.iter().enumerate() {
+            let block = &p.beliefs[k * n..(k + 1) * n];
+            if let Some((j, &v)) = block.iter().enumerate().find(|(_, &v)| bad(v)) {
+                return Err(PacketError::BadValue {
+                    robot: robot(),
+                    what: format!("beliefs of {}", p.targets[k]),
+                    index: j,
+                    value: v,
+                });
+            }
+            let no_mass = || PacketError::NoMass {
+                robot: robot(),
+                target: p.targets[k].clone(),
+            };
+            let comm_sum: f64 = (0..n)
+                .filter(|&j| !self.grid.is_blocked(j))
+                .map(|j| block[j] as f64)
+                .sum();
+            if !(comm_sum > 0.0 && comm_sum.is_finite()) {
+                return Err(no_mass());
+            }
+            let own = self.beliefs[i].probs();
+            let unseen = |j: &usize| {
+                !self.grid.is_blocked(*j) && self.action_map[*j] == 0.0 && p.action_map[*j] == 0.0
+            };
+            let own_unseen: f64 = (0..n).filter(unseen).map(|j| own[j]).sum();
+            let comm_unseen: f64 = (0..n).filter(unseen).map(|j| block[j] as f64).sum();
+            let scale = if own_unseen > 0.0 && comm_unseen > 0.0 {
+                own_unseen / comm_unseen
+            } else {
+                1.0 / comm_sum
+            };
+            let mut values: Vec<f64> = (0..n)
+                .map(|j| {
+                    if self.grid.is_blocked(j) {
+                        return 0.0;
+                    }
+                    let (b_own, b_comm) = (own[j], block[j] as f64 * scale);
+                    let (m_own, m_comm) = (self.action_map[j], p.action_map[j] as f64);
+                    if m_own + m_comm > 0.0 {
+                        (b_own * m_own + b_comm * m_comm) / (m_own + m_comm)
+                    } else {
+                        b_own
+                    }
+                })
+                .collect();
+            let sum: f64 = values.iter().sum();
+            if !(sum > 0.0 && sum.is_finite()) {
+                return Err(no_mass());
+            }
+            values.iter_mut().for_each(|v| *v /= sum);
+            merged.push(Belief::from_prior(&self.grid, values).map_err(|_| no_mass())?);
+        }
+        for ((k, &i), belief) in index.iter().enumerate().zip(merged) {
+            self.beliefs[i] = belief;
+            self.discovered[i] |= p.discovered[k];
+        }
+        let cell = self.grid.cell_at_world(p.robot_pose.x, p.robot_pose.y);
+        self.teammates.insert(
+            p.robot_id.clone(),
+            Teammate {
+                sequence: p.sequence,
+                current_target: usize::try_from(p.current_target).ok().map(|k| index[k]),
+                cell,
+            },
+        );
+        Ok(Receipt::Merged {
+            targets: index.len(),
+        })
+    }
+
+    /// The per-cell factors of [`TargetChoice::territory_factor`]: `territory_factor` on cells strictly nearer
+    /// (by travel) to some teammate's last known cell than to the robot (`field` is the robot's), 1 elsewhere.
+    pub fn territory(
+        &self,
+        trav: &Traversability,
+        field: &DistanceField,
+        choice: &TargetChoice,
+    ) -> Result<Vec<f64>, TeamError> {
+        let mut factors = vec![1.0; self.grid.len()];
+        if choice.territory_factor >= 1.0 {
+            return Ok(factors);
+        }
+        for cell in self.teammates.values().filter_map(|m| m.cell) {
+            if !trav.is_traversable(cell) {
+                continue;
+            }
+            let mate = DistanceField::new(trav, cell)?;
+            for (j, f) in factors.iter_mut().enumerate() {
+                if mate.get(j) < field.get(j) {
+                    *f = choice.territory_factor;
+                }
+            }
+        }
+        Ok(factors)
+    }
+
+    /// The score of target `i` under Eq. 15 traded off against travel, from the robot's distance `field`:
+    /// max_j B_i(j) · t_j / (1 + d_A*(robot, j))^γ_t (the Eq. 9b discount, t the [`TeamState::territory`]
+    /// factors; γ_t = 0 and t = 1 give the paper's plain Eq. 15), times `teammate_factor` when a teammate
+    /// with precedence pursues target i (see [`TargetChoice::teammate_factor`]). Returns the score and the best cell; `None` for a
+    /// discovered target or one with no reachable cell.
+    pub fn target_score(
+        &self,
+        i: usize,
+        trav: &Traversability,
+        field: &DistanceField,
+        territory: &[f64],
+        choice: &TargetChoice,
+    ) -> Option<(f64, usize)> {
+        if self.discovered[i] {
+            return None;
+        }
+        let (score, peak) =
+            best_discounted(self.beliefs[i].probs(), territory, field, choice.gamma)?;
+        let factor = if self.contested(i, trav, peak, field.get(peak)) {
+            choice.teammate_factor
+        } else {
+            1.0
+        };
+        Some((score * factor, peak))
+    }
+
+    /// Eq. 15: among undiscovered targets, the one with the best [`TeamState::target_score`]; ties (within a
+    /// relative 1e-9) go by the robot's preference order. `None` when every target is discovered or out of reach.
+    pub fn choose_target(
+        &self,
+        trav: &Traversability,
+        field: &DistanceField,
+        territory: &[f64],
+        choice: &TargetChoice,
+    ) -> Option<usize> {
+        let k = self.targets.len();
+        let mut best: Option<(usize, f64)> = None;
+        for r in 0..k {
+            let i = (self.preference + r) % k;
+            if let Some((s, _)) = self.target_score(i, trav, field, territory, choice) {
+                if best.is_none_or(|(_, b)| s > b * (1.0 + 1e-9)) {
+                    best = Some((i, s));
+                }
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// True when some teammate pursues target `i` and has precedence: its id sorts before this robot's, or
+    /// it is no farther than `d` from the target's `peak` cell.
+    fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
+        self.teammates.iter().any(|(id, m)| {
+            m.current_target == Some(i)
+                && (id.as_str() < self.robot_id.as_str()
+                    || m.cell
+                        .and_then(|c| trav.astar(c, peak))
+                        .is_some_and(|dm| dm <= d))
+        })
+    }
+}
+
+/// The best belief weighted by `factors` and discounted by travel, max_j b_j t_j / (1 + d_j)^γ, and its cell
+/// (the lowest index among ties); `None` when no cell with belief is reachable.
+fn best_discounted(
+    probs: &[f64],
+    factors: &[f64],
+    field: &DistanceField,
+    gamma: f64,
+) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for (j, (&b, &d)) in probs.iter().zip(field.distances()).enumerate() {
+        if b > 0.0 && d.is_finite() {
+            let s = b * factors[j] / (1.0 + d).powf(gamma);
+            if best.is_none_or(|(bs, _)| s > bs) {
+                best = Some((s, j));
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vsearch::SearchGrid;
+
+    fn grid() -> SearchGrid {
+        let mut blocked = vec![false; 16];
+        blocked[5] = true;
+        SearchGrid::from_blocked(4, 4, blocked).unwrap()
+    }
+
+    fn robot(id: &str, preference: usize) -> TeamState {
+        let g = grid();
+        let priors = vec![Belief::uniform(&g), Belief::uniform(&g)];
+        TeamState::new(
+            id,
+            &g,
+            GridInfo::of(&g),
+            vec!["coke".into(), "cereal".into()],
+            priors,
+            1.0,
+            preference,
+        )
+        .unwrap()
+    }
+
+    fn beliefs(s: &TeamState) -> Vec<Vec<f64>> {
+        (0..s.targets().len())
+            .map(|i| s.belief(i).probs().to_vec())
+            .collect()
+    }
+
+    #[test]
+    fn packet_round_trips_and_maps_onto_the_message() {
+        let mut a = robot("robot_0", 0);
+        a.set_current_target(Some(1));
+        let p = a.packet(3.0, Pose2::default());
+        assert_eq!(p.sequence, 0);
+        assert_eq!(a.packet(3.5, Pose2::default()).sequence, 1);
+        assert_eq!(p.beliefs.len(), 2 * 16);
+        assert_eq!(p.action_map.len(), 16);
+        assert_eq!(p.current_target, 1);
+        assert_eq!((p.grid.width, p.grid.height), (4, 4));
+        assert_eq!(TeamPacket::from_bytes(&p.to_bytes()).unwrap(), p);
+    }
+
+    #[test]
+    fn eq13_trusts_the_robot_that_looked_and_eq14_ors_the_flags() {
+        let model = ObservationModel::default();
+        let mut a = robot("robot_0", 0);
+        let mut b = robot("robot_1", 1);
+        // b looks at cell 15 and sees nothing; a has seen nothing there. After the merge, a's belief in cell
+        // 15 is b's (low), and its belief in cell 0 (seen by neither) keeps a's relative weight.
+        for _ in 0..3 {
+            b.observe(&model, View::at(15), 0, Observation::Absent);
+            b.record_view(&model, View::at(15));
+        }
+        b.update_discoveries(0.8);
+        let mut p = b.packet(1.0, Pose2::default());
+        p.discovered[1] = true;
+        let before = a.belief(0).probs().to_vec();
+        assert_eq!(a.receive(&p), Ok(Receipt::Merged { targets: 2 }));
+        let after = a.belief(0).probs();
+        assert!(
+            after[15] < 0.5 * before[15],
+            "{} vs {}",
+            after[15],
+            before[15]
+        );
+        assert!((after.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(after[5], 0.0, "obstacle cells stay empty");
+        assert!(after[0] > before[0]);
+        assert_eq!(a.discovered(), &[false, true]);
+        // Exactly Eq. 13 on a cell only b saw: b's value (on a's scale) since a's count there is 0.
+        assert!(b.belief(0).get(15) < b.belief(0).get(0));
+    }
+
+    #[test]
+    fn duplicate_and_out_of_order_packets_are_ignored() {
+        let mut a = robot("robot_0", 0);
+        let mut b = robot("robot_1", 1);
+        let p0 = b.packet(1.0, Pose2::default());
+        let mut p1 = b.packet(2.0, Pose2::default());
+        p1.discovered[0] = true;
+        assert!(matches!(a.receive(&p1), Ok(Receipt::Merged { .. })));
+        let snapshot = beliefs(&a);
+        assert_eq!(a.receive(&p1), Ok(Receipt::Stale { last: 1 }));
+        assert_eq!(a.receive(&p0), Ok(Receipt::Stale { last: 1 }));
+        assert_eq!(beliefs(&a), snapshot);
+        assert_eq!(a.teammates()["robot_1"].sequence, 1);
+    }
+
+    #[test]
+    fn bad_packets_are_rejected_with_the_reason_and_change_nothing() {
+        let model = ObservationModel::default();
+        let mut a = robot("robot_0", 0);
+        a.observe(&model, View::at(0), 0, Observation::Absent);
+        a.record_view(&model, View::at(0));
+        let good = robot("robot_1", 1).packet(1.0, Pose2::default());
+        let snapshot = (
+            beliefs(&a),
+            a.discovered().to_vec(),
+            a.action_map().to_vec(),
+        );
+        let mut cases: Vec<(TeamPacket, &str)> = Vec::new();
+        let mut p = good.clone();
+        p.targets[1] = "teapot".into();
+        cases.push((p, "unknown target \"teapot\""));
+        let mut p = good.clone();
+        p.grid.width = 5;
+        cases.push((p, "grid is 5x4"));
+        let mut p = good.clone();
+        p.beliefs[3] = f32::NAN;
+        cases.push((p, "beliefs of coke entry 3 is NaN"));
+        let mut p = good.clone();
+        p.beliefs[16 + 2] = f32::INFINITY;
+        cases.push((p, "beliefs of cereal entry 2 is inf"));
+        let mut p = good.clone();
+        p.beliefs[1] = -0.5;
+        cases.push((p, "entry 1 is -0.5"));
+        let mut p = good.clone();
+        p.action_map[7] = f32::NAN;
+        cases.push((p, "action_map entry 7"));
+        let mut p = good.clone();
+        p.beliefs.pop();
+        cases.push((p, "beliefs has 31 entries, expected 32"));
+        let mut p = good.clone();
+        p.beliefs[16..].iter_mut().for_each(|b| *b = 0.0);
+        cases.push((p, "no mass"));
+        let mut p = good.clone();
+        p.current_target = 2;
+        cases.push((p, "current_target 2"));
+        let mut p = good.clone();
+        p.targets[1] = "coke".into();
+        cases.push((p, "listed twice"));
+        let mut p = good.clone();
+        p.robot_id = "robot_0".into();
+        cases.push((p, "own id"));
+        for (p, reason) in cases {
+            let err = a.receive(&p).unwrap_err();
+            assert!(err.to_string().contains(reason), "{err} lacks {reason:?}");
+            assert!(err.to_string().contains(&p.robot_id), "{err}");
+            assert_eq!(
+                (
+                    beliefs(&a),
+                    a.discovered().to_vec(),
+                    a.action_map().to_vec()
+                ),
+                snapshot
+            );
+        }
+        // Nothing was recorded from the rejected packets: the good one is still new.
+        assert!(matches!(a.receive(&good), Ok(Receipt::Merged { .. })));
+    }
+
+    #[test]
+    fn eq15_prefers_the_certain_near_target_and_leaves_a_teammates_target() {
+        let g = SearchGrid::open(9, 1).unwrap();
+        let trav = Traversability::from_search_grid(&g);
+        let model = ObservationModel::default();
+        let names = vec!["coke".to_string(), "cereal".to_string()];
+        let make = |id: &str, pref: usize| {
+            TeamState::new(
+                id,
+                &g,
+                GridInfo::of(&g),
+                names.clone(),
+                vec![Belief::uniform(&g), Belief::uniform(&g)],
+                1.0,
+                pref,
+            )
+            .unwrap()
+        };
+        let mut a = make("robot_0", 0);
+        let field = DistanceField::new(&trav, 0).unwrap();
+        let ones = vec![1.0; 9];
+        let choice = TargetChoice::default();
+        // Uniform beliefs: a tie, settled by the preference.
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
+        assert_eq!(
+            make("robot_1", 1).choose_target(&trav, &field, &ones, &choice),
+            Some(1)
+        );
+        // Cereal seen at cell 1 (near), coke at cell 8 (far): cereal wins.
+        a.observe_detected_at(&model, 1, 1).unwrap();
+        a.observe_detected_at(&model, 0, 8).unwrap();
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // Once cereal is discovered, coke is the only choice; with both discovered, none.
+        a.discovered[1] = true;
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
+        a.discovered[0] = true;
+        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), None);
+        // A teammate with precedence (sorts first) pursuing target 0: robot_1 takes target 1 instead.
+        let mut b = make("robot_1", 0);
+        let mut c = make("robot_0", 0);
+        c.set_current_target(Some(0));
+        b.receive(&c.packet(0.0, Pose2::default())).unwrap();
+        assert_eq!(b.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // Territory: the cells nearer robot_0 (at x = 0) get the factor, robot_1 standing at x = 8.
+        let far = DistanceField::new(&trav, 8).unwrap();
+        let t = b.territory(&trav, &far, &choice).unwrap();
+        assert_eq!(t[0], choice.territory_factor);
+        assert_eq!(t[8], 1.0);
+    }
+}
