@@ -60,9 +60,12 @@ pub struct Args {
     /// POMDP-IR reward r_c for committing to the right location (per step).
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().commit_reward)]
     commit_reward: f64,
-    /// Solver time limit per room, seconds.
+    /// Safety cap on one room solve, CPU seconds (solves normally stop at the target gap).
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().solve_timeout)]
     solve_timeout: f64,
+    /// A room solve stops after this many sampling trials.
+    #[arg(long, default_value_t = roomsearch::PlannerConfig::default().max_trials)]
+    max_trials: usize,
 }
 
 /// Runs the experiment(s).
@@ -76,6 +79,7 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     cfg.planner.beta = args.beta;
     cfg.planner.solve_timeout = args.solve_timeout;
+    cfg.planner.max_trials = args.max_trials;
     cfg.planner.discount = args.discount;
     cfg.planner.commit_reward = args.commit_reward;
     let exps: Vec<KitchenExperiment> = match args.exp {
@@ -176,10 +180,15 @@ pub fn run(args: Args) -> Result<(), String> {
                     .iter()
                     .flat_map(|r| r.map_vs_controller.iter().copied())
                     .fold(0.0, f64::max);
-                println!("  mean steps: run 1 {:.2}, run 2 {:.2}; slowest room solve {:.3} s; max |map − controller| {:.1e}", mean(0), mean(1), max_solve, max_gap);
+                let capped = recs
+                    .iter()
+                    .flat_map(|r| &r.runs)
+                    .filter(|x| !x.within_work_limit)
+                    .count();
+                println!("  mean steps: run 1 {:.2}, run 2 {:.2}; slowest room solve {:.3} s; {capped} solves stopped by the time cap; max |map − controller| {:.1e}", mean(0), mean(1), max_solve, max_gap);
                 summary.push(serde_json::json!({
                     "experiment": exp.name(), "checks": rates, "mean_steps": [mean(0), mean(1)],
-                    "max_solve_seconds": max_solve, "max_map_vs_controller": max_gap,
+                    "max_solve_seconds": max_solve, "solves_stopped_by_cap": capped, "max_map_vs_controller": max_gap,
                 }));
             }
             let json = args.out.join("summary.json");
@@ -247,10 +256,10 @@ fn print_run(exp: KitchenExperiment, k: usize, run: &roomsearch::RunRecord, gap:
         run.n_states,
         run.bounds.0,
         run.bounds.1,
-        if run.solver_fallback {
-            " (solved again without observed classes)"
-        } else {
+        if run.within_work_limit {
             ""
+        } else {
+            " (stopped by the time cap before its work limit)"
         }
     );
     println!(

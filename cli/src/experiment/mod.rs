@@ -2,10 +2,10 @@
 
 mod cc_vs_baseline;
 pub(crate) mod cc_vs_heuristic;
-pub(crate) mod vs_common;
 mod house;
 mod kitchen;
 mod plot;
+pub(crate) mod vs_common;
 
 use clap::Subcommand;
 

@@ -58,6 +58,9 @@ pub struct SolverOptions {
     pub target_lower: Option<f64>,
     /// Minimum interval between progress reports.
     pub progress_interval: Duration,
+    /// Stop after this many sampling trials: a fixed amount of work, so the result does not depend on the
+    /// machine's speed (as long as `timeout` does not stop the solver first).
+    pub max_trials: Option<usize>,
 }
 
 impl Default for SolverOptions {
@@ -68,6 +71,7 @@ impl Default for SolverOptions {
             target_gap: 1e-3,
             target_lower: None,
             progress_interval: Duration::from_secs(1),
+            max_trials: None,
         }
     }
 }
@@ -500,6 +504,17 @@ impl<'m> Solver<'m> {
                     best = (x, k as usize);
                 }
             }
+            // A class whose vectors were all pruned (no tree belief of that class was left) and no global
+            // vector: every α-vector is a lower bound everywhere, so fall back to all of them instead of
+            // returning −∞ with a meaningless index.
+            if best.0 == f64::NEG_INFINITY {
+                for (k, al) in self.alphas.iter().enumerate() {
+                    let x = Self::dot_alpha(&al.values, idx, p);
+                    if x > best.0 {
+                        best = (x, k);
+                    }
+                }
+            }
         }
         best
     }
@@ -919,7 +934,10 @@ impl<'m> Solver<'m> {
             if reached.is_none() && opts.target_lower.is_some_and(|t| lb >= t) {
                 reached = Some(now);
             }
-            let done = ub - lb <= opts.target_gap || now >= limit || reached.is_some();
+            let done = ub - lb <= opts.target_gap
+                || now >= limit
+                || reached.is_some()
+                || opts.max_trials.is_some_and(|t| self.n_trials >= t);
             if self.wall() - last >= interval || done {
                 last = self.wall();
                 let p = self.snapshot();

@@ -17,8 +17,7 @@
 //! posterior agree exactly.
 //!
 //! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
-//! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors); the
-//! finer grouping by (waypoint, views, fresh) makes the pomdp crate panic (see `search::solve_room`).
+//! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
 
 use pomdp::ir::InfoVariable;
 use pomdp::{Belief, Pomdp, PomdpSpec};
@@ -41,12 +40,14 @@ pub struct PlannerConfig {
     pub discount: f64,
     /// Largest model the builder accepts (number of states).
     pub max_states: usize,
-    /// Solver time limit per room (CPU seconds of the solving thread, robust to a loaded machine). The
-    /// solver is anytime: when the budget, not `target_gap`, stops it, the work done within the budget
-    /// varies a little between runs, and so may the policy.
+    /// Safety cap on one solve (CPU seconds of the solving thread). Room solves stop after `max_trials`
+    /// trials or at `target_gap`, a fixed amount of work, so they are reproducible; only a solve stopped by
+    /// this cap (reported as `within_work_limit = false`) depends on the machine's speed.
     pub solve_timeout: f64,
     /// The solver stops when its bounds at the initial belief are this close.
     pub target_gap: f64,
+    /// The solver stops after this many sampling trials (a fixed amount of work: runs are reproducible).
+    pub max_trials: usize,
     /// Longest run (domain actions) the controller executes before stopping.
     pub max_steps: usize,
 }
@@ -60,8 +61,9 @@ impl Default for PlannerConfig {
             beta: 0.9,
             discount: 0.95,
             max_states: 200_000,
-            solve_timeout: 0.9,
+            solve_timeout: 10.0,
             target_gap: 0.01,
+            max_trials: 800,
             max_steps: 40,
         }
     }

@@ -7,7 +7,6 @@ use pomdp::solver::Clock;
 use pomdp::{solve, SolverOptions};
 use serde::Serialize;
 use std::collections::HashMap;
-use std::panic::AssertUnwindSafe;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
@@ -57,8 +56,10 @@ pub struct RunRecord {
     pub solve_wall_seconds: f64,
     /// Solver bounds at the initial belief.
     pub bounds: (f64, f64),
-    /// The solver failed with observed classes and the policy comes from a solve without them.
-    pub solver_fallback: bool,
+    /// The solve stopped at the target gap or after `max_trials` trials (a fixed amount of work,
+    /// reproducible); false when the time cap stopped it first (the policy then depends on the machine's
+    /// speed).
+    pub within_work_limit: bool,
 }
 
 impl RunRecord {
@@ -96,7 +97,7 @@ struct Plan {
     bounds: (f64, f64),
     seconds: f64,
     wall_seconds: f64,
-    fallback: bool,
+    within_work_limit: bool,
 }
 
 /// A plan's key: the room and the exact prior (bit patterns).
@@ -146,28 +147,17 @@ fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
         target_gap: cfg.target_gap,
         target_lower: None,
         progress_interval: Duration::from_secs(3600),
+        max_trials: Some(cfg.max_trials),
     };
-    let solved =
-        std::panic::catch_unwind(AssertUnwindSafe(|| solve(&rp.model, &opts, &mut |_| {})));
-    let (solution, fallback) = match solved {
-        Ok(s) => (s, false),
-        Err(_) => {
-            // Works around a bug of the pomdp crate (an index out of bounds in its backup when an observed
-            // class has no α-vector left): solve again with a single class, i.e. without the grouping.
-            let single = rp
-                .model
-                .clone()
-                .with_observed_classes(vec![0; rp.model.n_states()]);
-            let model = single.as_ref().unwrap_or(&rp.model);
-            (solve(model, &opts, &mut |_| {}), true)
-        }
-    };
+    let solution = solve(&rp.model, &opts, &mut |_| {});
+    let (lower, upper) = (solution.progress.lower, solution.progress.upper);
     Plan {
         policy: solution.policy,
-        bounds: (solution.progress.lower, solution.progress.upper),
+        bounds: (lower, upper),
         seconds: solution.progress.elapsed,
         wall_seconds: solution.progress.wall,
-        fallback,
+        within_work_limit: upper - lower <= cfg.target_gap
+            || solution.progress.n_trials >= cfg.max_trials,
     }
 }
 
@@ -246,7 +236,7 @@ fn execute(
         solve_seconds: plan.seconds,
         solve_wall_seconds: plan.wall_seconds,
         bounds: plan.bounds,
-        solver_fallback: plan.fallback,
+        within_work_limit: plan.within_work_limit,
     };
     let mut at = room.entrance;
     let mut viewed = 0u32;

@@ -5,9 +5,9 @@ use rayon::prelude::*;
 use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
 use roomsearch::PlanCache;
 
-/// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the others (run 2 of
-/// Exp. A taking fewer steps and the last belief of Exp. D: 60–75 % over 50 seeds) in 2 of 8. The bounds
-/// leave room for the anytime solver's run-to-run variation (a flaky test would be worse than a loose one).
+/// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the "fewer steps" and
+/// Exp. D's last belief (64–88 % over 50 seeds) in 2 of 8. Solves are a fixed amount of work
+/// (`max_trials`), so the outcome under a seed is reproducible; the margins cover other machines' floats.
 fn required(what: &str, seeds: usize) -> usize {
     if what.contains("fewer steps") || what.contains("run 2 ends") {
         seeds / 4
