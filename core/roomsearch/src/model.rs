@@ -63,7 +63,7 @@ impl Default for PlannerConfig {
             max_states: 200_000,
             solve_timeout: 10.0,
             target_gap: 0.01,
-            max_trials: 800,
+            max_trials: 600,
             max_steps: 40,
         }
     }

@@ -6,7 +6,7 @@ use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, Ki
 use roomsearch::PlanCache;
 
 /// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the "fewer steps" and
-/// Exp. D's last belief (64–88 % over 50 seeds) in 2 of 8. Solves are a fixed amount of work
+/// Exp. D's last belief (58–90 % over 50 seeds with the default 600 trials) in 2 of 8. Solves are a fixed amount of work
 /// (`max_trials`), so the outcome under a seed is reproducible; the margins cover other machines' floats.
 fn required(what: &str, seeds: usize) -> usize {
     if what.contains("fewer steps") || what.contains("run 2 ends") {
@@ -68,4 +68,33 @@ fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
             );
         }
     }
+}
+
+#[test]
+fn an_experiment_is_reproducible_under_its_seed() {
+    let map = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/kitchen.pl"
+    ))
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("roomsearch-repro-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = ExperimentConfig::default();
+    // Two independent solves (separate caches) of the same experiment and seed.
+    let trace = |k: usize| {
+        let rec = run_experiment(
+            KitchenExperiment::D,
+            &map,
+            3,
+            &dir.join(format!("kb_{k}.pl")),
+            &cfg,
+            &PlanCache::new(),
+        )
+        .unwrap();
+        rec.runs
+            .iter()
+            .map(|r| (r.path.clone(), r.final_beliefs().to_vec(), r.bounds))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(trace(0), trace(1));
 }
