@@ -335,6 +335,21 @@ impl<'m> Solver<'m> {
         self.start_wall.elapsed().as_secs_f64()
     }
 
+    /// The current lower-bound vectors as a policy.
+    fn policy(&self) -> AlphaPolicy {
+        AlphaPolicy {
+            n_states: self.ns,
+            vectors: self
+                .alphas
+                .iter()
+                .map(|a| AlphaVector {
+                    action: a.action as usize,
+                    values: a.values.clone(),
+                })
+                .collect(),
+        }
+    }
+
     fn snapshot(&mut self) -> Progress {
         let b0 = self.nodes[0].belief.clone();
         Progress {
@@ -966,17 +981,7 @@ impl<'m> Solver<'m> {
         self.prune();
         let progress = self.snapshot();
         Solution {
-            policy: AlphaPolicy {
-                n_states: self.ns,
-                vectors: self
-                    .alphas
-                    .iter()
-                    .map(|a| AlphaVector {
-                        action: a.action as usize,
-                        values: a.values.clone(),
-                    })
-                    .collect(),
-            },
+            policy: self.policy(),
             progress,
             reached_target_at: reached,
         }
@@ -997,17 +1002,7 @@ pub fn point_based_iteration(model: &Pomdp, beliefs: &[Belief], sweeps: usize) -
         let keep = s.maximal_set(beliefs, false);
         s.retain_alphas(&keep);
     }
-    AlphaPolicy {
-        n_states: s.ns,
-        vectors: s
-            .alphas
-            .iter()
-            .map(|a| AlphaVector {
-                action: a.action as usize,
-                values: a.values.clone(),
-            })
-            .collect(),
-    }
+    s.policy()
 }
 
 /// One point-based backup at `b` against the vectors of `policy` (which must be over the model's states):

@@ -282,16 +282,7 @@ impl Grounder {
                         r
                     })
                     .collect();
-                if changed {
-                    let app = crate::term::App {
-                        name: a.name,
-                        args: args.into_boxed_slice(),
-                        op: a.op,
-                    };
-                    (Term::App(Rc::new(app)), true)
-                } else {
-                    (t.clone(), false)
-                }
+                with_args(t, a, args, changed)
             }
             _ => (t.clone(), false),
         }
@@ -351,16 +342,7 @@ impl Grounder {
                     changed |= c;
                     args.push(r);
                 }
-                if changed {
-                    let app = crate::term::App {
-                        name: a.name,
-                        args: args.into_boxed_slice(),
-                        op: a.op,
-                    };
-                    (Term::App(Rc::new(app)), true)
-                } else {
-                    (t.clone(), false)
-                }
+                with_args(t, a, args, changed)
             }
             _ => (t.clone(), false),
         })
@@ -1065,5 +1047,20 @@ fn lit_term(l: &Lit) -> Term {
             Sym::new("c"),
             vec![Term::Int(g as i64), Term::Int(i as i64)],
         ),
+    }
+}
+
+/// `t` (an application `a`) with its arguments replaced by `args` when any of them `changed`, else `t` itself
+/// (ground subterms stay shared); the flag says which.
+fn with_args(t: &Term, a: &crate::term::App, args: Vec<Term>, changed: bool) -> (Term, bool) {
+    if changed {
+        let app = crate::term::App {
+            name: a.name,
+            args: args.into_boxed_slice(),
+            op: a.op,
+        };
+        (Term::App(Rc::new(app)), true)
+    } else {
+        (t.clone(), false)
     }
 }
