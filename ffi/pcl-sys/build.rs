@@ -38,18 +38,27 @@ fn main() {
         }
     }
 
+    // The shared error record and exception guard (ffi/shim-support).
+    let support = PathBuf::from(
+        std::env::var_os("DEP_OBJSEARCH_SHIM_SUPPORT_INCLUDE")
+            .expect("shim-support exports its include directory"),
+    );
     cc::Build::new()
         .cpp(true)
         .std("c++14")
         .file("shim/pcl_shim.cpp")
         .include("shim")
+        .include(&support)
         .includes(&include_paths)
         .compile("pcl_shim");
 
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     bindgen::Builder::default()
         .header("shim/pcl_shim.h")
+        .clang_arg(format!("-I{}", support.display()))
         .allowlist_function("pcl_shim_.*")
+        .blocklist_type("ObjsearchShim.*")
+        .raw_line("pub use shim_support::sys::ObjsearchShimError;")
         .allowlist_type("PclShim.*")
         .allowlist_var("PCL_SHIM_.*")
         .default_enum_style(bindgen::EnumVariation::Consts)

@@ -3,10 +3,12 @@
 // octomap reports problems by printing (OCTOMAP_ERROR to the C `stderr` stream, OCTOMAP_*_STR to std::cerr) and
 // returning false, and it trusts .bt files blindly: a truncated node stream makes readBinaryNode read
 // uninitialised bytes. So the shim checks arguments and files itself before handing them to octomap, and
-// captures octomap's console output (under one process-wide mutex) so that it reaches the error message instead
-// of the terminal.
+// captures octomap's console output (objsearch_shim_guard.hpp, shared with the other shims) so that it reaches the
+// error message instead of the terminal.
 
 #include "octomap_shim.h"
+
+#include "objsearch_shim_guard.hpp"
 
 #include <octomap/OcTree.h>
 #include <octomap/octomap.h>
@@ -34,90 +36,19 @@ struct OctoShimTree {
   octomap::OcTree tree;
 };
 
-// The console lock, one per process: the pcl-sys and octomap-sys shims both redirect the C `stderr` stream and
-// std::cerr, so they must not do it concurrently. Each shim has a weak definition; the linker keeps one.
-__attribute__((weak)) std::mutex objsearch_shim_console_mutex;
-
 namespace {
 
-/// A failure with a status and a message, thrown inside the shim and turned into an OctoShimError at the boundary.
-struct ShimFailure {
-  OctoShimStatus status;
-  std::string message;
-};
+using objsearch_shim::ConsoleCapture;
+using objsearch_shim::fail;
 
-[[noreturn]] void fail(OctoShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
-
-
-/// Redirects octomap's console (C stderr and std::cerr) into memory for the lifetime of the object.
-class ConsoleCapture {
- public:
-  ConsoleCapture() : lock_(objsearch_shim_console_mutex) {
-    saved_stderr_ = stderr;
-    memory_ = open_memstream(&buffer_, &size_);
-    if (memory_ != nullptr) stderr = memory_;
-    saved_cerr_ = std::cerr.rdbuf(cerr_text_.rdbuf());
-  }
-  ConsoleCapture(const ConsoleCapture &) = delete;
-  ConsoleCapture &operator=(const ConsoleCapture &) = delete;
-  ~ConsoleCapture() {
-    std::cerr.rdbuf(saved_cerr_);
-    stderr = saved_stderr_;
-    if (memory_ != nullptr) std::fclose(memory_);
-    std::free(buffer_);
-  }
-  /// Everything octomap printed so far, lines joined with "; ".
-  std::string text() {
-    std::string raw = cerr_text_.str();
-    if (memory_ != nullptr) {
-      std::fflush(memory_);
-      raw = std::string(buffer_, size_) + raw;
-    }
-    std::string joined;
-    std::istringstream lines(raw);
-    for (std::string line; std::getline(lines, line);)
-      if (!line.empty()) joined += (joined.empty() ? "" : "; ") + line;
-    return joined;
-  }
-
- private:
-  std::lock_guard<std::mutex> lock_;
-  FILE *saved_stderr_ = nullptr;
-  FILE *memory_ = nullptr;
-  char *buffer_ = nullptr;
-  std::size_t size_ = 0;
-  std::ostringstream cerr_text_;
-  std::streambuf *saved_cerr_ = nullptr;
-};
-
-/// Fills `err` (when given) and returns the status; allocates nothing, so it cannot throw.
-int32_t report(OctoShimError *err, OctoShimStatus status, const char *prefix, const char *text) noexcept {
-  if (err != nullptr) {
-    err->status = status;
-    std::snprintf(err->message, OCTO_SHIM_MESSAGE_LEN, "%s%s", prefix, text);
-  }
-  return status;
-}
-
-/// Runs `body`, turning every exception into a status and a message in `err`.
+/// Runs a shim body under the shared exception guard.
 template <typename Body>
-int32_t guarded(OctoShimError *err, Body body) noexcept {
-  try {
-    body();
-    return report(err, OCTO_SHIM_OK, "", "");
-  } catch (const ShimFailure &failure) {
-    return report(err, failure.status, "", failure.message.c_str());
-  } catch (const std::bad_alloc &) {
-    return report(err, OCTO_SHIM_INTERNAL, "out of memory", "");
-  } catch (const std::exception &e) {
-    return report(err, OCTO_SHIM_INTERNAL, "C++ exception: ", e.what());
-  } catch (...) {
-    return report(err, OCTO_SHIM_INTERNAL, "unknown C++ exception", "");
-  }
+int32_t guarded(ObjsearchShimError *err, Body body) noexcept {
+  return objsearch_shim::guarded(err, "octomap", body);
 }
 
 void require(const void *pointer, const char *what) {
-  if (pointer == nullptr) fail(OCTO_SHIM_INVALID_ARGUMENT, std::string(what) + " is NULL");
+  if (pointer == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string(what) + " is NULL");
 }
 
 std::string point_text(double x, double y, double z) {
@@ -134,7 +65,7 @@ octomap::OcTreeKey key_of(const octomap::OcTree &tree, double x, double y, doubl
     std::ostringstream text;
     text << what << " " << point_text(x, y, z) << " is outside the octree's range (|coordinate| < " << half_extent
          << " m at resolution " << tree.getResolution() << " m)";
-    fail(OCTO_SHIM_INVALID_ARGUMENT, text.str());
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, text.str());
   }
   return key;
 }
@@ -152,7 +83,7 @@ const char *const kBinaryFileHeader = "# Octomap OcTree binary file";
 BinaryHeader parse_binary_header(const std::string &bytes, const std::string &path) {
   const std::string first_line = bytes.substr(0, bytes.find('\n'));
   if (first_line.compare(0, std::strlen(kBinaryFileHeader), kBinaryFileHeader) != 0)
-    fail(OCTO_SHIM_FORMAT, "'" + path + "' is not an OctoMap binary tree: its first line is not \"" +
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is not an OctoMap binary tree: its first line is not \"" +
                                kBinaryFileHeader + "\"");
   std::istringstream s(bytes);
   std::string line;
@@ -167,20 +98,20 @@ BinaryHeader parse_binary_header(const std::string &bytes, const std::string &pa
     } else if (token == "id") {
       s >> header.id;
     } else if (token == "res") {
-      if (!(s >> header.resolution)) fail(OCTO_SHIM_FORMAT, "'" + path + "': header line 'res' has no number");
+      if (!(s >> header.resolution)) fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': header line 'res' has no number");
     } else if (token == "size") {
-      if (!(s >> header.size)) fail(OCTO_SHIM_FORMAT, "'" + path + "': header line 'size' has no number");
+      if (!(s >> header.size)) fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': header line 'size' has no number");
       size_found = true;
     } else {  // comments and unknown keywords: skip the rest of the line
       s.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
     }
   }
-  if (!data_found) fail(OCTO_SHIM_FORMAT, "'" + path + "': header has no 'data' line");
+  if (!data_found) fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': header has no 'data' line");
   if (header.id != "OcTree")
-    fail(OCTO_SHIM_FORMAT, "'" + path + "' holds a tree of type '" + header.id + "', expected 'OcTree'");
-  if (!size_found) fail(OCTO_SHIM_FORMAT, "'" + path + "': header has no 'size' line");
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' holds a tree of type '" + header.id + "', expected 'OcTree'");
+  if (!size_found) fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': header has no 'size' line");
   if (!(std::isfinite(header.resolution) && header.resolution > 0))
-    fail(OCTO_SHIM_FORMAT, "'" + path + "': header resolution must be positive, got " +
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': header resolution must be positive, got " +
                                std::to_string(header.resolution));
   if (!s.eof()) {
     header.data_offset = static_cast<std::size_t>(s.tellg());
@@ -195,7 +126,7 @@ BinaryHeader parse_binary_header(const std::string &bytes, const std::string &pa
 void scan_node(const std::string &bytes, std::size_t &offset, unsigned depth, unsigned long long &nodes,
                const std::string &path) {
   if (offset + 2 > bytes.size())
-    fail(OCTO_SHIM_FORMAT, "'" + path + "' is truncated: the node data ends after " + std::to_string(nodes) +
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is truncated: the node data ends after " + std::to_string(nodes) +
                                " nodes");
   const unsigned char codes[2] = {static_cast<unsigned char>(bytes[offset]),
                                   static_cast<unsigned char>(bytes[offset + 1])};
@@ -207,19 +138,19 @@ void scan_node(const std::string &bytes, std::size_t &offset, unsigned depth, un
     if (code == 3) ++inner;
   }
   if (inner > 0 && depth + 1 >= 16)
-    fail(OCTO_SHIM_FORMAT, "'" + path + "' is corrupt: its nodes nest deeper than octomap's 16 levels");
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is corrupt: its nodes nest deeper than octomap's 16 levels");
   for (unsigned i = 0; i < inner; ++i) scan_node(bytes, offset, depth + 1, nodes, path);
 }
 
 std::string read_whole_file(const std::string &path) {
   struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) fail(OCTO_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
-  if (S_ISDIR(info.st_mode)) fail(OCTO_SHIM_IO, "cannot read '" + path + "': it is a directory");
-  if (!S_ISREG(info.st_mode)) fail(OCTO_SHIM_IO, "cannot read '" + path + "': not a regular file");
+  if (::stat(path.c_str(), &info) != 0) fail(OBJSEARCH_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) fail(OBJSEARCH_SHIM_IO, "cannot read '" + path + "': it is a directory");
+  if (!S_ISREG(info.st_mode)) fail(OBJSEARCH_SHIM_IO, "cannot read '" + path + "': not a regular file");
   std::ifstream file(path, std::ios::binary);
-  if (!file) fail(OCTO_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
+  if (!file) fail(OBJSEARCH_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
   std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) fail(OCTO_SHIM_IO, "cannot read '" + path + "': " + std::strerror(errno));
+  if (file.bad()) fail(OBJSEARCH_SHIM_IO, "cannot read '" + path + "': " + std::strerror(errno));
   return bytes;
 }
 
@@ -227,12 +158,12 @@ std::string read_whole_file(const std::string &path) {
 
 extern "C" {
 
-int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, OctoShimError *err) {
+int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(out, "output pointer");
     *out = nullptr;
     if (!(std::isfinite(resolution) && resolution > 0))
-      fail(OCTO_SHIM_INVALID_ARGUMENT, "resolution must be finite and positive, got " + std::to_string(resolution));
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "resolution must be finite and positive, got " + std::to_string(resolution));
     *out = new OctoShimTree(resolution);
   });
 }
@@ -241,14 +172,14 @@ void octo_shim_tree_free(OctoShimTree *tree) { delete tree; }
 
 int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points,
                                      const double *origin, double max_range, size_t *inserted,
-                                     OctoShimError *err) {
+                                     ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(origin, "origin");
     require(inserted, "inserted count");
     *inserted = 0;
     if (num_points > 0) require(xyz, "xyz buffer");
-    if (std::isnan(max_range)) fail(OCTO_SHIM_INVALID_ARGUMENT, "max_range is NaN");
+    if (std::isnan(max_range)) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "max_range is NaN");
     key_of(tree->tree, origin[0], origin[1], origin[2], "sensor origin");
     octomap::Pointcloud scan;
     scan.reserve(num_points);
@@ -267,7 +198,7 @@ int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_
 }
 
 int32_t octo_shim_query(const OctoShimTree *tree, double x, double y, double z, OctoShimOccupancy *out,
-                        OctoShimError *err) {
+                        ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(out, "output pointer");
@@ -280,7 +211,7 @@ int32_t octo_shim_query(const OctoShimTree *tree, double x, double y, double z, 
   });
 }
 
-int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, OctoShimError *err) {
+int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(out, "output pointer");
@@ -305,7 +236,7 @@ void octo_shim_leaves_release(OctoShimLeaves *leaves) {
   *leaves = OctoShimLeaves{nullptr, 0};
 }
 
-int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, OctoShimError *err) {
+int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(out, "output pointer");
@@ -317,23 +248,23 @@ int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, OctoShimEr
   });
 }
 
-int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, OctoShimError *err) {
+int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(path, "path");
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    if (!file) fail(OCTO_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
+    if (!file) fail(OBJSEARCH_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
     ConsoleCapture console;
     const bool written = tree->tree.writeBinaryConst(file);
     file.close();
     if (!written || file.fail()) {
       const std::string why = console.text();
-      fail(OCTO_SHIM_IO, std::string("cannot write '") + path + "'" + (why.empty() ? "" : ": " + why));
+      fail(OBJSEARCH_SHIM_IO, std::string("cannot write '") + path + "'" + (why.empty() ? "" : ": " + why));
     }
   });
 }
 
-int32_t octo_shim_read_binary(const char *path_c, OctoShimTree **out, OctoShimError *err) {
+int32_t octo_shim_read_binary(const char *path_c, OctoShimTree **out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(path_c, "path");
     require(out, "output pointer");
@@ -348,14 +279,14 @@ int32_t octo_shim_read_binary(const char *path_c, OctoShimTree **out, OctoShimEr
       scan_node(bytes, offset, 0, nodes, path);
     }
     if (nodes != header.size)
-      fail(OCTO_SHIM_FORMAT, "'" + path + "' is corrupt: its header declares " + std::to_string(header.size) +
+      fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is corrupt: its header declares " + std::to_string(header.size) +
                                  " nodes, the data holds " + std::to_string(nodes));
     std::unique_ptr<OctoShimTree> tree(new OctoShimTree(header.resolution));
     std::istringstream stream(bytes);
     ConsoleCapture console;
     if (!tree->tree.readBinary(stream)) {
       const std::string why = console.text();
-      fail(OCTO_SHIM_FORMAT, "octomap rejected '" + path + "'" + (why.empty() ? "" : ": " + why));
+      fail(OBJSEARCH_SHIM_FORMAT, "octomap rejected '" + path + "'" + (why.empty() ? "" : ": " + why));
     }
     *out = tree.release();
   });

@@ -1,7 +1,8 @@
 /*
  * octomap_shim.h: the C ABI that objsearch's octomap-sys crate binds with bindgen.
  *
- * An OctoShimTree is an opaque octomap::OcTree. Every entry point returns an OctoShimStatus; on failure it fills
+ * An OctoShimTree is an opaque octomap::OcTree. Every entry point returns an ObjsearchShimStatus
+ * (objsearch_shim.h); on failure it fills
  * `err` with the status and a NUL-terminated message. No C++ exception ever leaves the shim.
  */
 #ifndef OBJSEARCH_OCTOMAP_SHIM_H
@@ -10,31 +11,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "objsearch_shim.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Outcome of a shim call. */
-typedef enum OctoShimStatus {
-  OCTO_SHIM_OK = 0,
-  /** A file could not be opened, read or written. */
-  OCTO_SHIM_IO = 1,
-  /** A file was read but is not a valid OctoMap binary (.bt) tree. */
-  OCTO_SHIM_FORMAT = 2,
-  /** An argument is out of its domain (e.g. a point outside the tree's range). */
-  OCTO_SHIM_INVALID_ARGUMENT = 3,
-  /** octomap threw an exception, or anything else went wrong (e.g. out of memory). */
-  OCTO_SHIM_INTERNAL = 4
-} OctoShimStatus;
-
-/** Size of the message buffer in OctoShimError. */
-#define OCTO_SHIM_MESSAGE_LEN 1024
-
-/** Error report filled by a failing call. */
-typedef struct OctoShimError {
-  int32_t status;
-  char message[OCTO_SHIM_MESSAGE_LEN];
-} OctoShimError;
 
 /** An opaque octomap::OcTree. */
 typedef struct OctoShimTree OctoShimTree;
@@ -73,7 +54,7 @@ typedef struct OctoShimStats {
 } OctoShimStats;
 
 /** Creates an empty tree with the given leaf resolution (metres, finite and positive). */
-int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, OctoShimError *err);
+int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, ObjsearchShimError *err);
 
 /** Frees a tree; NULL is ignored. */
 void octo_shim_tree_free(OctoShimTree *tree);
@@ -85,26 +66,26 @@ void octo_shim_tree_free(OctoShimTree *tree);
  */
 int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points,
                                      const double *origin, double max_range, size_t *inserted,
-                                     OctoShimError *err);
+                                     ObjsearchShimError *err);
 
 /** Occupancy of the voxel containing (x, y, z). */
 int32_t octo_shim_query(const OctoShimTree *tree, double x, double y, double z, OctoShimOccupancy *out,
-                        OctoShimError *err);
+                        ObjsearchShimError *err);
 
 /** All occupied leaves (pruned leaves are bigger than the resolution). */
-int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, OctoShimError *err);
+int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, ObjsearchShimError *err);
 
 /** Frees the array of octo_shim_occupied_leaves and zeroes it; safe on a zeroed value. */
 void octo_shim_leaves_release(OctoShimLeaves *leaves);
 
 /** Size figures of the tree. */
-int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, OctoShimError *err);
+int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, ObjsearchShimError *err);
 
 /** Writes the tree's maximum-likelihood map as an OctoMap binary file (.bt); the tree is not modified. */
-int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, OctoShimError *err);
+int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, ObjsearchShimError *err);
 
 /** Reads an OctoMap binary file (.bt) into a new tree, after checking its header and node stream. */
-int32_t octo_shim_read_binary(const char *path, OctoShimTree **out, OctoShimError *err);
+int32_t octo_shim_read_binary(const char *path, OctoShimTree **out, ObjsearchShimError *err);
 
 #ifdef __cplusplus
 }

@@ -1,6 +1,6 @@
 //! Ray casting, queries, leaf iteration and .bt files of the octomap shim.
 
-use octomap_sys::{OcTree, Occupancy, OctomapErrorKind};
+use octomap_sys::{OcTree, Occupancy, ShimErrorKind};
 
 const RESOLUTION: f64 = 0.05;
 /// A 21 × 21 wall of points at x ≈ 2.0 m, one per voxel (points at voxel centres), seen from the origin.
@@ -141,14 +141,14 @@ fn bt_round_trip_preserves_occupied_leaves() {
 fn bad_bt_files_give_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let missing = OcTree::read_bt(dir.path().join("missing.bt")).unwrap_err();
-    assert_eq!(missing.kind, OctomapErrorKind::Io);
+    assert_eq!(missing.kind, ShimErrorKind::Io);
     assert!(
         missing.message.contains("missing.bt") && missing.message.contains("No such file"),
         "{missing}"
     );
     assert_eq!(
         OcTree::read_bt(dir.path()).unwrap_err().kind,
-        OctomapErrorKind::Io
+        ShimErrorKind::Io
     );
 
     let good = dir.path().join("good.bt");
@@ -210,7 +210,7 @@ fn bad_bt_files_give_clear_errors() {
         std::fs::write(&path, content).unwrap();
         let err = OcTree::read_bt(&path).unwrap_err();
         println!("{name}: {err}");
-        assert_eq!(err.kind, OctomapErrorKind::Format, "{name}: {err}");
+        assert_eq!(err.kind, ShimErrorKind::Format, "{name}: {err}");
         assert!(
             err.message.contains(expected),
             "{name}: {err} should mention {expected:?}"
@@ -220,7 +220,7 @@ fn bad_bt_files_give_clear_errors() {
     let err = scanned_tree()
         .write_bt("/nonexistent-dir/x.bt")
         .unwrap_err();
-    assert_eq!(err.kind, OctomapErrorKind::Io);
+    assert_eq!(err.kind, ShimErrorKind::Io);
     assert!(err.message.contains("/nonexistent-dir/x.bt"), "{err}");
     let err = scanned_tree().write_bt("/dev/full").unwrap_err();
     assert!(err.message.starts_with("cannot write '/dev/full'"), "{err}");
@@ -233,13 +233,13 @@ fn bad_arguments_give_clear_errors() {
     for resolution in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         assert_eq!(
             OcTree::new(resolution).unwrap_err().kind,
-            OctomapErrorKind::InvalidArgument
+            ShimErrorKind::InvalidArgument
         );
     }
     let mut tree = scanned_tree();
     let leaves = tree.stats().unwrap().num_leaf_nodes;
     let err = tree.occupancy([1e6, 0.0, 0.0]).unwrap_err();
-    assert_eq!(err.kind, OctomapErrorKind::InvalidArgument);
+    assert_eq!(err.kind, ShimErrorKind::InvalidArgument);
     assert!(err.message.contains("outside the octree's range"), "{err}");
     let err = tree
         .insert_point_cloud(&[1.0, 0.0, 0.0, 5000.0, 0.0, 0.0], [0.0; 3], None)

@@ -1,11 +1,13 @@
 // pcl_shim.cpp: the C ABI of pcl_shim.h over PCL 1.13. All templates, Eigen and Boost stay in this file.
 //
-// Error reporting: PCL reports most failures by printing to the console (pcl::console::print writes to the C
-// `stderr` stream, the *_STREAM macros to std::cerr) and returning -1. While a shim call runs, both streams are
-// redirected into memory (under one process-wide mutex), so nothing reaches the terminal and the captured text
-// becomes the error message. Warnings and info are silenced for good with setVerbosityLevel(L_ERROR).
+// Error reporting (objsearch_shim_guard.hpp, shared with the other shims): PCL reports most failures by printing
+// to the console (pcl::console::print writes to the C `stderr` stream, the *_STREAM macros to std::cerr) and
+// returning -1. While PCL runs, both streams are captured into memory, so nothing reaches the terminal and the
+// captured text becomes the error message. Warnings and info are silenced for good with setVerbosityLevel(L_ERROR).
 
 #include "pcl_shim.h"
+
+#include "objsearch_shim_guard.hpp"
 
 #include <pcl/common/common.h>
 #include <pcl/common/point_tests.h>
@@ -34,79 +36,21 @@
 #include <string>
 #include <vector>
 
-// The console lock, one per process: the pcl-sys and octomap-sys shims both redirect the C `stderr` stream and
-// std::cerr, so they must not do it concurrently. Each shim has a weak definition; the linker keeps one.
-__attribute__((weak)) std::mutex objsearch_shim_console_mutex;
-
 namespace {
 
-/// A failure with a status and a message, thrown inside the shim and turned into a PclShimError at the boundary.
-struct ShimFailure {
-  PclShimStatus status;
-  std::string message;
-};
+using objsearch_shim::ConsoleCapture;
+using objsearch_shim::fail;
 
-[[noreturn]] void fail(PclShimStatus status, std::string message) { throw ShimFailure{status, std::move(message)}; }
-
-/// Drops ANSI colour sequences and surrounding whitespace, joins lines with "; ".
-std::string clean_console_text(const std::string &raw) {
-  std::string text;
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    if (raw[i] == '\x1b') {
-      while (i < raw.size() && raw[i] != 'm') ++i;
-      continue;
-    }
-    text += raw[i] == '\n' ? ';' : raw[i];
-  }
-  while (!text.empty() && (text.back() == ';' || text.back() == ' ')) text.pop_back();
-  std::size_t start = 0;
-  while (start < text.size() && (text[start] == ';' || text[start] == ' ')) ++start;
-  std::string joined;
-  for (std::size_t i = start; i < text.size(); ++i) {
-    joined += text[i];
-    if (text[i] == ';' && i + 1 < text.size() && text[i + 1] != ' ') joined += ' ';
-  }
-  return joined;
+/// Runs a shim body under the shared exception guard. PCL's warnings and info are silenced for good on first
+/// use, so that only its errors reach the captured console text.
+template <typename Body>
+int32_t guarded(ObjsearchShimError *err, Body body) noexcept {
+  static std::once_flag quiet;
+  return objsearch_shim::guarded(err, "PCL", [&] {
+    std::call_once(quiet, [] { pcl::console::setVerbosityLevel(pcl::console::L_ERROR); });
+    body();
+  });
 }
-
-/// Redirects PCL's console (C stderr and std::cerr) into memory for the lifetime of the object.
-class ConsoleCapture {
- public:
-  ConsoleCapture() : lock_(objsearch_shim_console_mutex) {
-    static std::once_flag verbosity_once;
-    std::call_once(verbosity_once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ERROR); });
-    saved_stderr_ = stderr;
-    memory_ = open_memstream(&buffer_, &size_);
-    if (memory_ != nullptr) stderr = memory_;
-    saved_cerr_ = std::cerr.rdbuf(cerr_text_.rdbuf());
-  }
-  ConsoleCapture(const ConsoleCapture &) = delete;
-  ConsoleCapture &operator=(const ConsoleCapture &) = delete;
-  ~ConsoleCapture() {
-    std::cerr.rdbuf(saved_cerr_);
-    stderr = saved_stderr_;
-    if (memory_ != nullptr) std::fclose(memory_);
-    std::free(buffer_);
-  }
-  /// Everything PCL printed so far, cleaned up; "" when it printed nothing.
-  std::string text() {
-    std::string raw = cerr_text_.str();
-    if (memory_ != nullptr) {
-      std::fflush(memory_);
-      raw = std::string(buffer_, size_) + raw;
-    }
-    return clean_console_text(raw);
-  }
-
- private:
-  std::lock_guard<std::mutex> lock_;
-  FILE *saved_stderr_ = nullptr;
-  FILE *memory_ = nullptr;
-  char *buffer_ = nullptr;
-  std::size_t size_ = 0;
-  std::ostringstream cerr_text_;
-  std::streambuf *saved_cerr_ = nullptr;
-};
 
 /// The message of a PCL exception, without the ": " that PCL puts first when it has no file name.
 const char *exception_text(const pcl::PCLException &e) noexcept {
@@ -115,44 +59,16 @@ const char *exception_text(const pcl::PCLException &e) noexcept {
   return text;
 }
 
-/// Fills `err` (when given) and returns the status; allocates nothing, so it cannot throw.
-int32_t report(PclShimError *err, PclShimStatus status, const char *prefix, const char *text) noexcept {
-  if (err != nullptr) {
-    err->status = status;
-    std::snprintf(err->message, PCL_SHIM_MESSAGE_LEN, "%s%s", prefix, text);
-  }
-  return status;
-}
-
-/// Runs `body`, turning every exception into a status and a message in `err`.
-template <typename Body>
-int32_t guarded(PclShimError *err, Body body) noexcept {
-  try {
-    body();
-    return report(err, PCL_SHIM_OK, "", "");
-  } catch (const ShimFailure &failure) {
-    return report(err, failure.status, "", failure.message.c_str());
-  } catch (const pcl::PCLException &e) {
-    return report(err, PCL_SHIM_PCL, "PCL exception: ", exception_text(e));
-  } catch (const std::bad_alloc &) {
-    return report(err, PCL_SHIM_INTERNAL, "out of memory", "");
-  } catch (const std::exception &e) {
-    return report(err, PCL_SHIM_PCL, "C++ exception: ", e.what());
-  } catch (...) {
-    return report(err, PCL_SHIM_INTERNAL, "unknown C++ exception", "");
-  }
-}
-
 void require_out(const void *out) {
-  if (out == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "output pointer is NULL");
+  if (out == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "output pointer is NULL");
 }
 
 void check_view(const PclShimCloudView *view) {
-  if (view == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "cloud pointer is NULL");
+  if (view == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "cloud pointer is NULL");
   if (static_cast<std::size_t>(view->width) * view->height != view->num_points)
-    fail(PCL_SHIM_INVALID_ARGUMENT, "cloud has " + std::to_string(view->num_points) + " points but width " +
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "cloud has " + std::to_string(view->num_points) + " points but width " +
                                         std::to_string(view->width) + " x height " + std::to_string(view->height));
-  if (view->num_points > 0 && view->xyz == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "cloud xyz buffer is NULL");
+  if (view->num_points > 0 && view->xyz == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "cloud xyz buffer is NULL");
 }
 
 void set_xyz(pcl::PointXYZ &p, const float *xyz, const uint8_t *) {
@@ -228,12 +144,12 @@ void from_pcl(const pcl::PointCloud<pcl::PointXYZRGBA> &cloud, PclShimCloud *out
 /// Fails with an I/O error unless `path` names a readable regular file.
 void check_readable_file(const std::string &path) {
   struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) fail(PCL_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
-  if (S_ISDIR(info.st_mode)) fail(PCL_SHIM_IO, "cannot read '" + path + "': it is a directory");
-  if (!S_ISREG(info.st_mode)) fail(PCL_SHIM_IO, "cannot read '" + path + "': not a regular file");
+  if (::stat(path.c_str(), &info) != 0) fail(OBJSEARCH_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) fail(OBJSEARCH_SHIM_IO, "cannot read '" + path + "': it is a directory");
+  if (!S_ISREG(info.st_mode)) fail(OBJSEARCH_SHIM_IO, "cannot read '" + path + "': not a regular file");
   std::ifstream probe(path, std::ios::binary);
-  if (!probe) fail(PCL_SHIM_IO, "cannot open '" + path + "' for reading: " + std::strerror(errno));
-  if (info.st_size == 0) fail(PCL_SHIM_FORMAT, "'" + path + "' is empty, not a PCD file");
+  if (!probe) fail(OBJSEARCH_SHIM_IO, "cannot open '" + path + "' for reading: " + std::strerror(errno));
+  if (info.st_size == 0) fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is empty, not a PCD file");
 }
 
 /// PCL's readHeader allocates POINTS x (bytes per point) before reading any data, so a corrupt header could
@@ -270,7 +186,7 @@ void check_declared_size(const std::string &path) {
     std::ostringstream text;
     text << "'" << path << "' is corrupt: its header declares " << declared << " bytes of point data but the file"
          << " has only " << file_size << " bytes";
-    fail(PCL_SHIM_FORMAT, text.str());
+    fail(OBJSEARCH_SHIM_FORMAT, text.str());
   }
 }
 
@@ -291,9 +207,9 @@ const pcl::PCLPointField &coordinate_field(const pcl::PCLPointCloud2 &blob, cons
                                            const std::string &path) {
   const pcl::PCLPointField *field = find_field(blob, name);
   if (field == nullptr)
-    fail(PCL_SHIM_FORMAT, "'" + path + "' has no '" + name + "' field (fields: " + field_list(blob) + ")");
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' has no '" + name + "' field (fields: " + field_list(blob) + ")");
   if (field->datatype != pcl::PCLPointField::FLOAT32 || field->count != 1)
-    fail(PCL_SHIM_FORMAT, "'" + path + "': field '" + name + "' is not a single 4-byte float (TYPE F, SIZE 4, COUNT 1)");
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "': field '" + name + "' is not a single 4-byte float (TYPE F, SIZE 4, COUNT 1)");
   return *field;
 }
 
@@ -313,11 +229,11 @@ void write_pcd(const std::string &path, const pcl::PointCloud<PointT> &cloud, in
       result = writer.writeBinaryCompressed(path, cloud);
       break;
     default:
-      fail(PCL_SHIM_INVALID_ARGUMENT, "unknown PCD format " + std::to_string(format));
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "unknown PCD format " + std::to_string(format));
   }
   if (result != 0) {
     std::string why = console.text();
-    fail(PCL_SHIM_IO, "cannot write '" + path + "'" + (why.empty() ? "" : ": " + why));
+    fail(OBJSEARCH_SHIM_IO, "cannot write '" + path + "'" + (why.empty() ? "" : ": " + why));
   }
   struct stat info {};
   if (format == PCL_SHIM_PCD_ASCII && ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode)) {
@@ -325,7 +241,7 @@ void write_pcd(const std::string &path, const pcl::PointCloud<PointT> &cloud, in
     pcl::PCLPointCloud2 written;
     if (pcl::PCDReader().read(path, written) != 0 || written.width != cloud.width || written.height != cloud.height) {
       std::string why = console.text();
-      fail(PCL_SHIM_IO, "'" + path + "' was not written completely" + (why.empty() ? "" : ": " + why));
+      fail(OBJSEARCH_SHIM_IO, "'" + path + "' was not written completely" + (why.empty() ? "" : ": " + why));
     }
   }
 }
@@ -344,7 +260,7 @@ void voxel_grid(const PclShimCloudView &view, float leaf_x, float leaf_y, float 
     const double ny = std::floor(hi.y / leaf_y) - std::floor(lo.y / leaf_y) + 1;
     const double nz = std::floor(hi.z / leaf_z) - std::floor(lo.z / leaf_z) + 1;
     if (nx * ny * nz > static_cast<double>(std::numeric_limits<int32_t>::max()))
-      fail(PCL_SHIM_INVALID_ARGUMENT, "leaf size too small for the cloud's extent: " + std::to_string(nx * ny * nz) +
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "leaf size too small for the cloud's extent: " + std::to_string(nx * ny * nz) +
                                           " voxels exceed PCL's 2^31 voxel-index limit");
     pcl::VoxelGrid<PointT> filter;
     filter.setInputCloud(cloud);
@@ -383,11 +299,11 @@ void remove_nans(const PclShimCloudView &view, PclShimCloud *out) {
 
 extern "C" {
 
-int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *err) {
+int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require_out(out);
     std::memset(out, 0, sizeof *out);
-    if (path_c == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "path is NULL");
+    if (path_c == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "path is NULL");
     const std::string path(path_c);
     check_readable_file(path);
     check_declared_size(path);
@@ -402,11 +318,11 @@ int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *e
       unsigned int data_index = 0;
       if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) != 0) {
         std::string why = console.text();
-        fail(PCL_SHIM_FORMAT, "'" + path + "' has no valid PCD header" + (why.empty() ? "" : ": " + why));
+        fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' has no valid PCD header" + (why.empty() ? "" : ": " + why));
       }
     }
     if (blob.fields.empty())
-      fail(PCL_SHIM_FORMAT, "'" + path + "' is not a PCD file: its header declares no FIELDS");
+      fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is not a PCD file: its header declares no FIELDS");
     const auto &fx = coordinate_field(blob, "x", path);
     const auto &fy = coordinate_field(blob, "y", path);
     const auto &fz = coordinate_field(blob, "z", path);
@@ -414,12 +330,12 @@ int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *e
       ConsoleCapture console;
       if (reader.read(path, blob) != 0) {
         std::string why = console.text();
-        fail(PCL_SHIM_FORMAT, "cannot read the points of '" + path + "'" + (why.empty() ? "" : ": " + why));
+        fail(OBJSEARCH_SHIM_FORMAT, "cannot read the points of '" + path + "'" + (why.empty() ? "" : ": " + why));
       }
     }
     const std::size_t num_points = static_cast<std::size_t>(blob.width) * blob.height;
     if (blob.data.size() < num_points * blob.point_step)
-      fail(PCL_SHIM_FORMAT, "'" + path + "' holds " + std::to_string(blob.data.size()) + " bytes of point data, " +
+      fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' holds " + std::to_string(blob.data.size()) + " bytes of point data, " +
                                 std::to_string(num_points * blob.point_step) + " expected");
     const pcl::PCLPointField *colour = find_field(blob, "rgb");
     if (colour == nullptr) colour = find_field(blob, "rgba");
@@ -442,33 +358,33 @@ int32_t pcl_shim_read_pcd(const char *path_c, PclShimCloud *out, PclShimError *e
   });
 }
 
-int32_t pcl_shim_write_pcd(const char *path, const PclShimCloudView *cloud, int32_t format, PclShimError *err) {
+int32_t pcl_shim_write_pcd(const char *path, const PclShimCloudView *cloud, int32_t format, ObjsearchShimError *err) {
   return guarded(err, [&] {
-    if (path == nullptr) fail(PCL_SHIM_INVALID_ARGUMENT, "path is NULL");
+    if (path == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "path is NULL");
     check_view(cloud);
-    if (cloud->num_points == 0) fail(PCL_SHIM_INVALID_ARGUMENT, "cannot write an empty cloud as PCD");
+    if (cloud->num_points == 0) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "cannot write an empty cloud as PCD");
     if (!std::ofstream(path, std::ios::binary | std::ios::trunc))
-      fail(PCL_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
+      fail(OBJSEARCH_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
     try {
       if (cloud->rgb != nullptr)
         write_pcd(path, *to_pcl<pcl::PointXYZRGBA>(*cloud), format);
       else
         write_pcd(path, *to_pcl<pcl::PointXYZ>(*cloud), format);
     } catch (const pcl::PCLException &e) {
-      fail(PCL_SHIM_PCL, std::string("cannot write '") + path + "': PCL exception: " + exception_text(e));
+      fail(OBJSEARCH_SHIM_LIBRARY, std::string("cannot write '") + path + "': PCL exception: " + exception_text(e));
     }
   });
 }
 
 int32_t pcl_shim_voxel_grid(const PclShimCloudView *cloud, float leaf_x, float leaf_y, float leaf_z,
-                            PclShimCloud *out, PclShimError *err) {
+                            PclShimCloud *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require_out(out);
     std::memset(out, 0, sizeof *out);
     check_view(cloud);
     for (float leaf : {leaf_x, leaf_y, leaf_z})
       if (!(std::isfinite(leaf) && leaf > 0))
-        fail(PCL_SHIM_INVALID_ARGUMENT, "voxel leaf size must be finite and positive, got " + std::to_string(leaf));
+        fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "voxel leaf size must be finite and positive, got " + std::to_string(leaf));
     ConsoleCapture console;
     if (cloud->rgb != nullptr)
       voxel_grid<pcl::PointXYZRGBA>(*cloud, leaf_x, leaf_y, leaf_z, out);
@@ -478,16 +394,16 @@ int32_t pcl_shim_voxel_grid(const PclShimCloudView *cloud, float leaf_x, float l
 }
 
 int32_t pcl_shim_pass_through(const PclShimCloudView *cloud, int32_t axis, float min, float max,
-                              PclShimCloud *out, PclShimError *err) {
+                              PclShimCloud *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require_out(out);
     std::memset(out, 0, sizeof *out);
     check_view(cloud);
     static const char *const fields[] = {"x", "y", "z"};
     if (axis < PCL_SHIM_AXIS_X || axis > PCL_SHIM_AXIS_Z)
-      fail(PCL_SHIM_INVALID_ARGUMENT, "unknown axis " + std::to_string(axis));
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "unknown axis " + std::to_string(axis));
     if (!(min <= max))
-      fail(PCL_SHIM_INVALID_ARGUMENT,
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
            "pass-through limits must satisfy min <= max, got [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     ConsoleCapture console;
     if (cloud->rgb != nullptr)
@@ -497,7 +413,7 @@ int32_t pcl_shim_pass_through(const PclShimCloudView *cloud, int32_t axis, float
   });
 }
 
-int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, PclShimError *err) {
+int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require_out(out);
     std::memset(out, 0, sizeof *out);

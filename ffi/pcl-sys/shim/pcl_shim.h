@@ -1,9 +1,9 @@
 /*
  * pcl_shim.h: the C ABI that objsearch's pcl-sys crate binds with bindgen.
  *
- * Every entry point returns a PclShimStatus; on failure it fills `err` with the status and a NUL-terminated
- * message (PCL's own diagnostic when PCL gave one). No C++ exception ever leaves the shim. Clouds cross the
- * boundary as flat buffers: `xyz` holds 3 floats per point, `rgb` (optional, may be NULL) 3 bytes per point,
+ * Every entry point returns an ObjsearchShimStatus (objsearch_shim.h); on failure it fills `err` with the status
+ * and a NUL-terminated message (PCL's own diagnostic when PCL gave one). No C++ exception ever leaves the shim.
+ * Clouds cross the boundary as flat buffers: `xyz` holds 3 floats per point, `rgb` (optional, may be NULL) 3 bytes per point,
  * row-major for organised clouds (height > 1).
  */
 #ifndef OBJSEARCH_PCL_SHIM_H
@@ -12,33 +12,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "objsearch_shim.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Outcome of a shim call. */
-typedef enum PclShimStatus {
-  PCL_SHIM_OK = 0,
-  /** The file could not be opened, read or written. */
-  PCL_SHIM_IO = 1,
-  /** The file was read but its content is not a usable PCD cloud. */
-  PCL_SHIM_FORMAT = 2,
-  /** An argument is out of its domain (e.g. a non-positive leaf size). */
-  PCL_SHIM_INVALID_ARGUMENT = 3,
-  /** PCL threw an exception or reported a failure. */
-  PCL_SHIM_PCL = 4,
-  /** Anything else (e.g. out of memory). */
-  PCL_SHIM_INTERNAL = 5
-} PclShimStatus;
-
-/** Size of the message buffer in PclShimError. */
-#define PCL_SHIM_MESSAGE_LEN 1024
-
-/** Error report filled by a failing call. */
-typedef struct PclShimError {
-  int32_t status;
-  char message[PCL_SHIM_MESSAGE_LEN];
-} PclShimError;
 
 /** A borrowed input cloud: num_points == width * height. */
 typedef struct PclShimCloudView {
@@ -71,22 +49,22 @@ typedef enum PclShimPcdFormat {
 typedef enum PclShimAxis { PCL_SHIM_AXIS_X = 0, PCL_SHIM_AXIS_Y = 1, PCL_SHIM_AXIS_Z = 2 } PclShimAxis;
 
 /** Reads a PCD file (any encoding) that has float x, y, z fields, plus rgb or rgba when present. */
-int32_t pcl_shim_read_pcd(const char *path, PclShimCloud *out, PclShimError *err);
+int32_t pcl_shim_read_pcd(const char *path, PclShimCloud *out, ObjsearchShimError *err);
 
 /** Writes a cloud as a PCD file in the given PclShimPcdFormat (ASCII keeps full float precision). */
 int32_t pcl_shim_write_pcd(const char *path, const PclShimCloudView *cloud, int32_t format,
-                           PclShimError *err);
+                           ObjsearchShimError *err);
 
 /** pcl::VoxelGrid: replaces the points in each leaf_x * leaf_y * leaf_z voxel by their centroid. */
 int32_t pcl_shim_voxel_grid(const PclShimCloudView *cloud, float leaf_x, float leaf_y, float leaf_z,
-                            PclShimCloud *out, PclShimError *err);
+                            PclShimCloud *out, ObjsearchShimError *err);
 
 /** pcl::PassThrough: keeps the points whose coordinate on `axis` lies in [min, max] (drops NaN points). */
 int32_t pcl_shim_pass_through(const PclShimCloudView *cloud, int32_t axis, float min, float max,
-                              PclShimCloud *out, PclShimError *err);
+                              PclShimCloud *out, ObjsearchShimError *err);
 
 /** pcl::removeNaNFromPointCloud: drops points with a non-finite coordinate (the result is unorganised). */
-int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, PclShimError *err);
+int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, ObjsearchShimError *err);
 
 /** Frees the buffers of a cloud the shim filled and zeroes it; safe on a zeroed cloud. */
 void pcl_shim_cloud_release(PclShimCloud *cloud);

@@ -4,7 +4,7 @@
 //! repository's sibling `../shared`, or `$OBJSEARCH_SHARED_DIR` when set) and the tests that need it print a
 //! message and return when it is absent.
 
-use pcl_sys::{Axis, PcdFormat, PclErrorKind, PointCloud};
+use pcl_sys::{Axis, PcdFormat, PointCloud, ShimErrorKind};
 use std::collections::HashSet;
 use std::path::PathBuf;
 
@@ -244,7 +244,7 @@ fn bad_files_give_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("missing.pcd");
     let err = PointCloud::read_pcd(&missing).unwrap_err();
-    assert_eq!(err.kind, PclErrorKind::Io);
+    assert_eq!(err.kind, ShimErrorKind::Io);
     assert!(
         err.message.contains("missing.pcd") && err.message.contains("No such file"),
         "{err}"
@@ -307,7 +307,7 @@ fn bad_files_give_clear_errors() {
     for (path, expected) in cases.into_iter().chain(truncated) {
         let err = PointCloud::read_pcd(&path).unwrap_err();
         println!("{}: {err}", path.file_name().unwrap().to_string_lossy());
-        assert_eq!(err.kind, PclErrorKind::Format, "{err}");
+        assert_eq!(err.kind, ShimErrorKind::Format, "{err}");
         assert!(
             err.message.contains(expected),
             "{err} should mention {expected:?}"
@@ -325,7 +325,7 @@ fn bad_arguments_give_clear_errors() {
     let milk = bundled_milk();
     for leaf in [0.0, -0.01, f32::NAN, f32::INFINITY] {
         let err = milk.voxel_grid([0.01, leaf, 0.01]).unwrap_err();
-        assert_eq!(err.kind, PclErrorKind::InvalidArgument, "{err}");
+        assert_eq!(err.kind, ShimErrorKind::InvalidArgument, "{err}");
         assert!(err.message.contains("leaf size"), "{err}");
     }
     let err = milk.voxel_grid([1e-7; 3]).unwrap_err();
@@ -333,7 +333,7 @@ fn bad_arguments_give_clear_errors() {
     let err = milk.pass_through(Axis::Z, 1.0, 0.5).unwrap_err();
     assert!(err.message.contains("min <= max"), "{err}");
     let err = milk.pass_through(Axis::Z, f32::NAN, 0.5).unwrap_err();
-    assert_eq!(err.kind, PclErrorKind::InvalidArgument);
+    assert_eq!(err.kind, ShimErrorKind::InvalidArgument);
 
     assert!(PointCloud::from_xyz(vec![1.0; 4])
         .unwrap_err()
@@ -354,7 +354,7 @@ fn bad_arguments_give_clear_errors() {
     let err = milk
         .write_pcd("/nonexistent-dir/milk.pcd", PcdFormat::Binary)
         .unwrap_err();
-    assert_eq!(err.kind, PclErrorKind::Io);
+    assert_eq!(err.kind, ShimErrorKind::Io);
     assert!(err.message.contains("/nonexistent-dir/milk.pcd"), "{err}");
 }
 
@@ -373,13 +373,13 @@ fn write_failures_and_pcl_exceptions_become_errors() {
     let err = milk
         .write_pcd("/nonexistent-dir/milk.pcd", PcdFormat::Binary)
         .unwrap_err();
-    assert_eq!(err.kind, PclErrorKind::Io);
+    assert_eq!(err.kind, ShimErrorKind::Io);
     assert!(err.message.contains("/nonexistent-dir/milk.pcd"), "{err}");
     // /dev/full accepts open() but no data: PCL's binary writers throw pcl::IOException, which the shim catches.
     for format in [PcdFormat::Binary, PcdFormat::BinaryCompressed] {
         let err = milk.write_pcd("/dev/full", format).unwrap_err();
         println!("{format:?} to /dev/full: {err}");
-        assert_eq!(err.kind, PclErrorKind::Pcl);
+        assert_eq!(err.kind, ShimErrorKind::Library);
         let expected = "cannot write '/dev/full': PCL exception: [pcl::PCDWriter";
         assert!(err.message.starts_with(expected), "{err}");
     }
