@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use problog::workload::SemanticMap;
+use problog::workload::{SemanticMap, PAPER_PROGRAM};
 
 /// Arguments of `bench problog`.
 #[derive(clap::Args)]
@@ -28,23 +28,6 @@ pub struct Args {
     #[arg(long)]
     quick: bool,
 }
-
-const PAPER: &str = "sodacan(coke).                cereal_box(cereal).
-volume(coke, 6.60).           volume(cereal, 16.60).
-mobility(coke, 1).            mobility(cereal, 1).
-
-movable_object(X) :- cereal_box(X).
-movable_object(X) :- sodacan(X).
-object(X) :- movable_object(X).
-immovable_object(X) :- table(X).
-occlusion(X,Y) :- volume(X,VX), volume(Y,VY), VX>VY.
-
-0.33::is_in(X,counter) ; 0.33::is_in(X,table) ; 0.33::is_in(X,bench) :- object(X).
-P::seen(X,Y,T1,T2) :- is_in(X,Y), mobility(X,M), P is 0.6+0.1*exp(-(T1-T2)/(10*M)).
-P::seen(X,Y,T1,T2) :- \\+is_in(X,Y), mobility(X,M), P is 0.3-0.1*exp(-(T1-T2)/(10*M)).
-evidence(seen(coke,table,10,5), true).
-query(is_in(coke,X)).
-";
 
 /// Outcome of one timed run.
 struct Run {
@@ -182,7 +165,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let me = std::env::current_exe().map_err(|e| format!("cannot find our own executable: {e}"))?;
     let timeout = Duration::from_secs(args.timeout);
 
-    let mut programs: Vec<(String, String)> = vec![("paper (Fig. 3)".into(), PAPER.into())];
+    let mut programs: Vec<(String, String)> = vec![("paper (Fig. 3)".into(), PAPER_PROGRAM.into())];
     let sizes: &[(usize, usize, usize)] = if args.quick {
         &[(10, 20, 40), (25, 20, 100)]
     } else {

@@ -8,6 +8,11 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// Paper A's Fig. 3 program (typos fixed, spec/models.md §1) with its evidence
+/// `seen(coke,table,10,5)` and queries over `is_in/2` and `occlusion/2`: the reference
+/// program of the paper tests, the differential tests and the benchmark.
+pub const PAPER_PROGRAM: &str = include_str!("../tests/programs/paper.pl");
+
 /// A semantic-map workload.
 #[derive(Clone, Copy, Debug)]
 pub struct SemanticMap {

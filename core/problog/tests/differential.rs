@@ -47,7 +47,7 @@ fn check_all(test: &str, programs: Vec<(String, String)>) {
 
 #[test]
 fn paper_program_matches_problog() {
-    let src = include_str!("programs/paper.pl").to_string();
+    let src = problog::workload::PAPER_PROGRAM.to_string();
     check_all("paper", vec![("paper.pl".into(), src)]);
 }
 

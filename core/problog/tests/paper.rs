@@ -3,7 +3,7 @@
 
 #[test]
 fn paper_program_gives_problogs_posteriors() {
-    let src = include_str!("programs/paper.pl");
+    let src = problog::workload::PAPER_PROGRAM;
     let out = problog::run_source(src).expect("paper program");
     assert!(out.contains("  is_in(coke,table):\t0.57618449\n"), "{out}");
     assert!(out.contains("is_in(coke,counter):\t0.20874495\n"), "{out}");
