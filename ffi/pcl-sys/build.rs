@@ -1,4 +1,5 @@
-//! Compiles the C++ shim against Debian's PCL (found through pkg-config) and binds its C header with bindgen.
+//! Finds Debian's PCL through pkg-config, then compiles the C++ shim against it and binds its C header
+//! (`shim_build`).
 
 use std::path::PathBuf;
 
@@ -6,9 +7,6 @@ use std::path::PathBuf;
 const PCL_MODULES: [&str; 3] = ["pcl_common", "pcl_io", "pcl_filters"];
 
 fn main() {
-    println!("cargo:rerun-if-changed=shim/pcl_shim.cpp");
-    println!("cargo:rerun-if-changed=shim/pcl_shim.h");
-
     let mut include_paths: Vec<PathBuf> = Vec::new();
     let mut link_paths: Vec<PathBuf> = Vec::new();
     for module in PCL_MODULES {
@@ -38,32 +36,11 @@ fn main() {
         }
     }
 
-    // The shared error record and exception guard (ffi/shim-support).
-    let support = PathBuf::from(
-        std::env::var_os("DEP_OBJSEARCH_SHIM_SUPPORT_INCLUDE")
-            .expect("shim-support exports its include directory"),
-    );
-    cc::Build::new()
-        .cpp(true)
-        .std("c++14")
-        .file("shim/pcl_shim.cpp")
-        .include("shim")
-        .include(&support)
-        .includes(&include_paths)
-        .compile("pcl_shim");
-
-    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
-    bindgen::Builder::default()
-        .header("shim/pcl_shim.h")
-        .clang_arg(format!("-I{}", support.display()))
-        .allowlist_function("pcl_shim_.*")
-        .blocklist_type("ObjsearchShim.*")
-        .raw_line("pub use shim_support::sys::ObjsearchShimError;")
-        .allowlist_type("PclShim.*")
-        .allowlist_var("PCL_SHIM_.*")
-        .default_enum_style(bindgen::EnumVariation::Consts)
-        .generate()
-        .unwrap_or_else(|e| panic!("bindgen failed on shim/pcl_shim.h: {e} (needs libclang: apt-get install libclang-dev)"))
-        .write_to_file(out.join("pcl_shim_bindings.rs"))
-        .expect("cannot write the bindings to OUT_DIR");
+    shim_build::build(&shim_build::Shim {
+        name: "pcl_shim",
+        function_prefix: "pcl_shim_",
+        type_prefix: "PclShim",
+        constant_prefix: "PCL_SHIM_",
+        include_paths: &include_paths,
+    });
 }
