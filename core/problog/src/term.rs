@@ -372,6 +372,17 @@ fn word_op(op: &str) -> bool {
         .is_some_and(|c| c.is_ascii_lowercase())
 }
 
+/// Appends an operator's name, with spaces around it when it is a word (`is`, `mod`, `xor`).
+fn write_op(out: &mut String, name: &str) {
+    if word_op(name) {
+        out.push(' ');
+        out.push_str(name);
+        out.push(' ');
+    } else {
+        out.push_str(name);
+    }
+}
+
 /// Appends the ProbLog rendering of `t` to `out`.
 pub fn write_term(out: &mut String, t: &Term) {
     match t {
@@ -432,13 +443,7 @@ pub fn write_term(out: &mut String, t: &Term) {
                     }
                 }
             } else if a.op && n == 1 && ops::prefix(name).is_some() && name != "\\+" {
-                if word_op(name) {
-                    out.push(' ');
-                    out.push_str(name);
-                    out.push(' ');
-                } else {
-                    out.push_str(name);
-                }
+                write_op(out, name);
                 write_term(out, &a.args[0]);
             } else if let (true, 2, Some((prio, kind))) = (a.op, n, ops::infix(name)) {
                 let (l, r) = (&a.args[0], &a.args[1]);
@@ -447,13 +452,7 @@ pub fn write_term(out: &mut String, t: &Term) {
                 let rp = op_priority(r).map(|p| p.0);
                 let right_bare = rp.is_none_or(|p| p < prio || (p == prio && kind == "xfy"));
                 write_maybe_paren(out, l, left_bare);
-                if word_op(name) {
-                    out.push(' ');
-                    out.push_str(name);
-                    out.push(' ');
-                } else {
-                    out.push_str(name);
-                }
+                write_op(out, name);
                 write_maybe_paren(out, r, right_bare);
             } else {
                 out.push_str(name);
