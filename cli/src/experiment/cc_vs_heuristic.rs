@@ -18,8 +18,8 @@
 //! knocks the most probable cell off the core onto an arbitrary neighbour, while a look one to three cells off
 //! the core on the robot's side (a hit pins the target, a miss leaves the core the answer) is worth about ten
 //! times as much, and it is reached sooner. γ = 2 moves the peak of w' to that near flank, so CC's first
-//! looks come earlier and count (at budget 5: 564 looks in 268 trials against 383 in 237, twice the error
-//! reduction, seed 1); γ = 1 remains available as `--gamma 1`.
+//! looks come earlier and count (seed 1, budget 5: CC's error 0.045 below random's instead of 0.021);
+//! γ = 1 remains available as `--gamma 1`.
 
 use super::vs_common::{self, SensorArgs, TrainArgs};
 use indicatif::ParallelProgressIterator;
