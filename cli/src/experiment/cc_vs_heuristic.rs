@@ -429,8 +429,9 @@ pub fn run(args: Args) -> Result<(), String> {
             "looks"
         );
     }
-    println!(" {:>12}", "CC-random z");
+    println!(" {:>12} {:>12}", "CC-random z", "CC-greedy z");
     let mut rows = Vec::new();
+    let mut tests = Vec::new();
     let mut means = vec![vec![0.0; budgets.len()]; 3];
     let mut not_beaten: Vec<f64> = Vec::new();
     for (k, &b) in budgets.iter().enumerate() {
@@ -451,18 +452,44 @@ pub fn run(args: Args) -> Result<(), String> {
             ]);
         }
         // Paired over trials (same robot and target placements).
-        let diff: Vec<f64> = column(0, k, err)
-            .iter()
-            .zip(column(2, k, err))
-            .map(|(c, r)| c - r)
-            .collect();
-        let (d, se) = mean_se(&diff);
-        let z = if se > 0.0 { d / se } else { 0.0 };
+        let paired = |other: usize| {
+            let diff: Vec<f64> = column(0, k, err)
+                .iter()
+                .zip(column(other, k, err))
+                .map(|(c, o)| c - o)
+                .collect();
+            let (d, se) = mean_se(&diff);
+            (d, se, if se > 0.0 { d / se } else { 0.0 })
+        };
+        let (d, se, z) = paired(2);
+        let (dg, seg, zg) = paired(1);
         if !(d < 0.0 && z < -1.96) {
             not_beaten.push(b);
         }
-        println!(" {z:>12.2}");
+        println!(" {z:>12.2} {zg:>12.2}");
+        tests.push(vec![
+            format!("{b}"),
+            format!("{d:.5}"),
+            format!("{se:.5}"),
+            format!("{z:.3}"),
+            format!("{dg:.5}"),
+            format!("{seg:.5}"),
+            format!("{zg:.3}"),
+        ]);
     }
+    vs_common::write_csv(
+        &args.out.join("fig4-tests.csv"),
+        &[
+            "budget",
+            "cc_minus_random",
+            "se",
+            "z",
+            "cc_minus_greedy",
+            "se",
+            "z",
+        ],
+        &tests,
+    )?;
     vs_common::write_csv(
         &args.out.join("fig4.csv"),
         &[
@@ -528,8 +555,9 @@ pub fn run(args: Args) -> Result<(), String> {
         )?;
     }
     println!(
-        "wrote {}, {} and {}",
+        "wrote {}, {}, {} and {}",
         args.out.join("fig4.csv").display(),
+        args.out.join("fig4-tests.csv").display(),
         args.out.join("fig4.png").display(),
         args.out.join("fig4-weighted.png").display()
     );
