@@ -8,9 +8,11 @@
 pub mod layout;
 mod mapfile;
 mod pgm;
+mod plan;
 
 pub use mapfile::{load_map, save_map, MapMetadata, Mode};
 pub use pgm::{read_pgm, write_pgm, Gray};
+pub use plan::{CellClass, Costmap, PlanError};
 
 use std::path::PathBuf;
 
