@@ -37,10 +37,10 @@ test: build venv
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> simulated kitchen -> evidence) on the
-## simulated apartment's kitchen, after map_server through roslaunch. The ROS nodes of the loop are not built yet,
-## so the loop runs offline.
+## simulated apartment's kitchen, after a tour of the simulated robot (map_server + base_sim through roslaunch,
+## move_base goals by actionlib). The semantic-map and planner nodes are not built yet, so the loop runs offline.
 demo: build
-	@scripts/demo-map.sh
+	@scripts/demo-sim.sh
 	@echo "demo: the kitchen search of paper A (experiments A-D, two runs each), offline:"
 	target/release/objsearch experiment kitchen --exp all --out build/demo/kitchen
 	@echo "demo: belief plots and raw numbers are in build/demo/kitchen/"
