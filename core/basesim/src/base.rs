@@ -291,6 +291,23 @@ mod tests {
         g
     }
 
+    /// A base with the default limits at (1, 1) facing +x, with no map yet.
+    fn base() -> Base {
+        let start = Pose2 {
+            x: 1.0,
+            y: 1.0,
+            yaw: 0.0,
+        };
+        Base::new(start, BaseConfig::default()).unwrap()
+    }
+
+    /// [`base`] with `grid` as its map.
+    fn base_in(grid: &OccupancyGrid) -> Base {
+        let mut base = base();
+        base.set_map(grid);
+        base
+    }
+
     fn drive(base: &mut Base, seconds: f64) -> (Option<GoalEnd>, f64) {
         let dt = 0.05;
         let mut t = 0.0;
@@ -306,16 +323,7 @@ mod tests {
     #[test]
     fn the_base_reaches_a_goal_behind_a_wall_without_touching_it() {
         let grid = room();
-        let mut base = Base::new(
-            Pose2 {
-                x: 1.0,
-                y: 1.0,
-                yaw: 0.0,
-            },
-            BaseConfig::default(),
-        )
-        .unwrap();
-        base.set_map(&grid);
+        let mut base = base_in(&grid);
         let goal = Pose2 {
             x: 1.0,
             y: 3.0,
@@ -347,15 +355,7 @@ mod tests {
 
     #[test]
     fn unreachable_goals_and_goals_without_a_map_fail_with_a_reason() {
-        let mut base = Base::new(
-            Pose2 {
-                x: 1.0,
-                y: 1.0,
-                yaw: 0.0,
-            },
-            BaseConfig::default(),
-        )
-        .unwrap();
+        let mut base = base();
         let err = base
             .start(Pose2 {
                 x: 2.0,
@@ -403,16 +403,7 @@ mod tests {
     #[test]
     fn closing_the_passage_replans_and_fails_the_goal() {
         let mut grid = room();
-        let mut base = Base::new(
-            Pose2 {
-                x: 1.0,
-                y: 1.0,
-                yaw: 0.0,
-            },
-            BaseConfig::default(),
-        )
-        .unwrap();
-        base.set_map(&grid);
+        let mut base = base_in(&grid);
         base.start(Pose2 {
             x: 1.0,
             y: 3.0,
@@ -433,16 +424,7 @@ mod tests {
 
     #[test]
     fn a_new_goal_replaces_the_old_one_and_stop_halts() {
-        let mut base = Base::new(
-            Pose2 {
-                x: 1.0,
-                y: 1.0,
-                yaw: 0.0,
-            },
-            BaseConfig::default(),
-        )
-        .unwrap();
-        base.set_map(&room());
+        let mut base = base_in(&room());
         base.start(Pose2 {
             x: 1.0,
             y: 3.0,

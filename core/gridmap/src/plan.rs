@@ -160,11 +160,11 @@ impl Costmap {
         let mut parent = vec![usize::MAX; n];
         let mut open = BinaryHeap::new();
         cost[start] = 0.0;
-        open.push(Open {
-            f: heuristic(start),
+        open.push(SmallestFirst {
+            key: heuristic(start),
             cell: start,
         });
-        while let Some(Open { cell, f }) = open.pop() {
+        while let Some(SmallestFirst { cell, key: f }) = open.pop() {
             if cell == goal {
                 break;
             }
@@ -198,8 +198,8 @@ impl Costmap {
                 if c < cost[next] {
                     cost[next] = c;
                     parent[next] = cell;
-                    open.push(Open {
-                        f: c + heuristic(next),
+                    open.push(SmallestFirst {
+                        key: c + heuristic(next),
                         cell: next,
                     });
                 }
@@ -238,24 +238,36 @@ const NEIGHBOURS: [(isize, isize); 8] = [
     (-1, -1),
 ];
 
-/// An entry of the A* open list, ordered so that the smallest f pops first.
-#[derive(PartialEq)]
-struct Open {
-    f: f64,
-    cell: usize,
+/// An entry of a grid search's priority queue (Dijkstra, A*): a `BinaryHeap` of them pops the smallest
+/// `key` first, ties broken by the smaller cell index, so searches are deterministic.
+#[derive(Clone, Copy, Debug)]
+pub struct SmallestFirst {
+    /// The priority (a path cost, or cost plus heuristic).
+    pub key: f64,
+    /// The cell index.
+    pub cell: usize,
 }
 
-impl Eq for Open {}
+impl PartialEq for SmallestFirst {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
 
-impl PartialOrd for Open {
+impl Eq for SmallestFirst {}
+
+impl PartialOrd for SmallestFirst {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
     }
 }
 
-impl Ord for Open {
+impl Ord for SmallestFirst {
     fn cmp(&self, other: &Self) -> Ordering {
-        other.f.total_cmp(&self.f).then(other.cell.cmp(&self.cell))
+        other
+            .key
+            .total_cmp(&self.key)
+            .then_with(|| other.cell.cmp(&self.cell))
     }
 }
 

@@ -3,8 +3,7 @@
 
 use crate::error::{check, Error};
 use crate::grid::SearchGrid;
-use gridmap::OccupancyGrid;
-use std::cmp::Ordering;
+use gridmap::{OccupancyGrid, SmallestFirst};
 use std::collections::BinaryHeap;
 
 /// Where the robot can drive, at map resolution, and which map cell stands for each search cell.
@@ -132,11 +131,11 @@ impl Traversability {
         let mut g = vec![f64::INFINITY; self.free.len()];
         let mut heap = BinaryHeap::new();
         g[start] = 0.0;
-        heap.push(Entry {
+        heap.push(SmallestFirst {
             key: heuristic(start),
             cell: start,
         });
-        while let Some(Entry { key, cell }) = heap.pop() {
+        while let Some(SmallestFirst { key, cell }) = heap.pop() {
             if cell == goal {
                 return Some(g[goal] / self.factor as f64);
             }
@@ -147,7 +146,7 @@ impl Traversability {
                 let cand = g[cell] + step;
                 if cand < g[next] {
                     g[next] = cand;
-                    heap.push(Entry {
+                    heap.push(SmallestFirst {
                         key: cand + heuristic(next),
                         cell: next,
                     });
@@ -218,11 +217,11 @@ impl DistanceField {
         let mut d = vec![f64::INFINITY; trav.free.len()];
         let mut heap = BinaryHeap::new();
         d[start] = 0.0;
-        heap.push(Entry {
+        heap.push(SmallestFirst {
             key: 0.0,
             cell: start,
         });
-        while let Some(Entry { key, cell }) = heap.pop() {
+        while let Some(SmallestFirst { key, cell }) = heap.pop() {
             if key > d[cell] {
                 continue;
             }
@@ -230,7 +229,7 @@ impl DistanceField {
                 let cand = key + step;
                 if cand < d[next] {
                     d[next] = cand;
-                    heap.push(Entry {
+                    heap.push(SmallestFirst {
                         key: cand,
                         cell: next,
                     });
@@ -276,32 +275,6 @@ pub fn discount_by_distance(weights: &[f64], field: &DistanceField, gamma: f64) 
             }
         })
         .collect()
-}
-
-/// A heap entry ordered so that the smallest key pops first.
-struct Entry {
-    key: f64,
-    cell: usize,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .key
-            .total_cmp(&self.key)
-            .then_with(|| other.cell.cmp(&self.cell))
-    }
 }
 
 #[cfg(test)]
