@@ -1,7 +1,7 @@
 % Semantic map of a house with four rooms off one hall (beyond paper A: its §V "a house with several
 % divisions"). Same structure as maps/kitchen.pl: rooms, places (immovable objects) in rooms, waypoints (an
 % entrance per room plus two opposite waypoints per place), the objects sought, a prior over their locations
-% that depends on the object's type, and the shared perception model. The robot starts in the hall;
+% that depends on the object's type, and the shared objects and perception model of maps/objects.pl. The robot starts in the hall;
 % hall_distance(Room, D) is the walk from the hall to the room's entrance (metres).
 
 % ---- rooms and places ----
@@ -72,32 +72,16 @@ views(nightstand_right, nightstand).
 views(dresser_left, dresser).
 views(dresser_right, dresser).
 
-% ---- the movable objects sought ----
-sodacan(coke).
-cereal_box(cereal).
-volume(coke, 6.60).
-volume(cereal, 16.60).
-mobility(coke, 1).
-mobility(cereal, 1).
-
-% ---- deterministic relations ----
-movable_object(X) :- cereal_box(X).
-movable_object(X) :- sodacan(X).
-object(X) :- movable_object(X).
+% ---- the places' types ----
 immovable_object(X) :- table(X).
 immovable_object(X) :- shelf(X).
 immovable_object(X) :- desk(X).
 immovable_object(X) :- cabinet(X).
 immovable_object(X) :- nightstand(X).
 immovable_object(X) :- dresser(X).
-place(X) :- immovable_object(X).
-occlusion(X,Y) :- object(X), object(Y), volume(X,VX), volume(Y,VY), VX>VY.
 
-% ---- perception model (as in maps/kitchen.pl) ----
-detector(0.6, 0.35, 0.3, 0.28).
-detection(X, A, TP, FP) :- mobility(X,M), detector(TS,TB,FS,FD), E is exp(-A/(10*M)), TP is TS+TB*E, FP is FS-FD*E.
-occlusion_max(0.2).
-occlusion_probability(Z,X,P) :- occlusion(Z,X), occlusion_max(PM), volume(Z,VZ), volume(X,VX), P is PM*(1-VX/VZ).
+% ---- the objects sought, the perception model, seen/4 and located/3 (shared with maps/kitchen.pl) ----
+:- consult('objects.pl').
 
 % ---- prior by object type; the rest (0.1) is "not in the house" ----
 0.30::is_in(X,table_1) ; 0.30::is_in(X,table_2) ; 0.06::is_in(X,coffee_table) ; 0.06::is_in(X,bookshelf) ;
@@ -105,17 +89,6 @@ occlusion_probability(Z,X,P) :- occlusion(Z,X), occlusion_max(PM), volume(Z,VZ),
 0.12::is_in(X,table_1) ; 0.12::is_in(X,table_2) ; 0.22::is_in(X,coffee_table) ; 0.04::is_in(X,bookshelf) ;
   0.22::is_in(X,desk) ; 0.04::is_in(X,filing_cabinet) ; 0.10::is_in(X,nightstand) ; 0.04::is_in(X,dresser) :- sodacan(X).
 
-% ---- observation model: seen(Object, Viewpoint, Now, Time) ----
-P::hides(Z,X,W,T) :- occlusion_probability(Z,X,P).
-hidden(X,Y,W,T) :- occlusion(Z,X), is_in(Z,Y), hides(Z,X,W,T).
-P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), \+ hidden(X,Y,W,T), A is N-T, detection(X,A,P,_).
-P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), hidden(X,Y,W,T), A is N-T, detection(X,A,_,P).
-P::seen(X,W,N,T) :- views(W,Y), object(X), \+ is_in(X,Y), A is N-T, detection(X,A,_,P).
-
-% ---- where an object is, seen from a scope (a room, or the whole house): a place of it, or none ----
-scope(R) :- room(R).
+% ---- the whole house is a scope too (the flat model's): every place is in it ----
 scope(house).
 in_room(P, house) :- place(P).
-located(X, R, P) :- place(P), in_room(P, R), is_in(X, P).
-located(X, R, none) :- object(X), scope(R), \+ in_some_place(X, R).
-in_some_place(X, R) :- place(P), in_room(P, R), is_in(X, P).

@@ -57,8 +57,7 @@ fn answer_text(s: &HouseSearch, objects: &[String]) -> String {
 
 /// Runs the comparison for houses made of the first 1, 2, … rooms of the map.
 pub fn run(args: Args) -> Result<(), String> {
-    let map =
-        std::fs::read_to_string(&args.map).map_err(|e| format!("{}: {e}", args.map.display()))?;
+    let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let kb0 = KnowledgeBase::from_program(&map).map_err(|e| e.to_string())?;
     let house = House::from_kb(&kb0).map_err(|e| e.to_string())?;

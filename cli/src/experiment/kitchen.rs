@@ -57,7 +57,7 @@ pub struct Args {
     /// POMDP discount factor γ.
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().discount)]
     discount: f64,
-    /// POMDP-IR reward r_c for committing to the right location (per step).
+    /// POMDP-IR reward r_c of a final answer committing to the right location (given once, at the end).
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().commit_reward)]
     commit_reward: f64,
     /// Safety cap on one room solve, CPU seconds (solves normally stop at the target gap).
@@ -70,8 +70,7 @@ pub struct Args {
 
 /// Runs the experiment(s).
 pub fn run(args: Args) -> Result<(), String> {
-    let map =
-        std::fs::read_to_string(&args.map).map_err(|e| format!("{}: {e}", args.map.display()))?;
+    let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let mut cfg = ExperimentConfig {
         run_interval: args.interval,

@@ -229,6 +229,7 @@ pub struct Pomdp {
     info_vars: Vec<InfoVariable>,
     belief_reward: Option<BeliefReward>,
     observed_classes: Option<Vec<u32>>,
+    final_actions: Option<Vec<bool>>,
 }
 
 fn check_rows(
@@ -347,6 +348,7 @@ impl Pomdp {
             info_vars: Vec::new(),
             belief_reward: None,
             observed_classes: None,
+            final_actions: None,
         })
     }
 
@@ -380,6 +382,38 @@ impl Pomdp {
         }
         self.observed_classes = Some(classes);
         Ok(self)
+    }
+
+    /// Makes the model episodic (POMDP-IR with a final answer): an action flagged `true` ends the episode
+    /// (nothing is earned after it, whatever its transitions say) and only these final actions earn the
+    /// information rewards, so the commit/null choices are the answer given when the episode ends, counted
+    /// once. Without this declaration every action earns them at every step (plain POMDP-IR).
+    pub fn with_final_actions(mut self, is_final: Vec<bool>) -> Result<Pomdp, ModelError> {
+        if is_final.len() != self.n_actions() {
+            return Err(ModelError::Size {
+                what: "final actions".into(),
+                expected: self.n_actions(),
+                found: is_final.len(),
+            });
+        }
+        if !is_final.iter().any(|&f| f) {
+            return Err(ModelError::Invalid(
+                "final actions: no action is flagged final".into(),
+            ));
+        }
+        self.final_actions = Some(is_final);
+        Ok(self)
+    }
+
+    /// Whether action `a` ends the episode (see [`Pomdp::with_final_actions`]).
+    pub fn is_final(&self, a: usize) -> bool {
+        self.final_actions.as_ref().is_some_and(|f| f[a])
+    }
+
+    /// Whether action `a` earns the information rewards: every action of a plain POMDP-IR, only the final
+    /// actions of an episodic one.
+    pub fn earns_info_rewards(&self, a: usize) -> bool {
+        self.final_actions.as_ref().is_none_or(|f| f[a])
     }
 
     /// The observed class of every state, if declared.
@@ -463,11 +497,13 @@ impl Pomdp {
     }
 
     /// Expected immediate reward at belief b for domain action a, including the greedy information rewards
-    /// and the belief-dependent reward.
+    /// (if `a` earns them) and the belief-dependent reward.
     pub fn belief_reward_value(&self, b: &Belief, a: usize) -> f64 {
         let mut r = b.dot(&self.reward[a]);
-        for v in &self.info_vars {
-            r += v.best_choice(b).1;
+        if self.earns_info_rewards(a) {
+            for v in &self.info_vars {
+                r += v.best_choice(b).1;
+            }
         }
         if let Some(rho) = &self.belief_reward {
             r += rho.value(b);

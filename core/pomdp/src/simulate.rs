@@ -44,6 +44,9 @@ pub fn episode(model: &Pomdp, policy: &dyn BeliefPolicy, steps: usize, seed: u64
             r += model.belief_reward_value(&b, a) - b.dot(model.reward(a));
         }
         total += disc * r;
+        if model.is_final(a) {
+            break;
+        }
         disc *= model.discount();
         s = s2;
         match model.update(&b, a, o) {
@@ -102,7 +105,12 @@ impl BeliefPolicy for Lookahead<'_> {
         let mut best = (f64::NEG_INFINITY, 0);
         for a in 0..model.n_actions() {
             let mut q = model.belief_reward_value(b, a);
-            for o in 0..model.n_observations() {
+            // Nothing follows a final action.
+            for o in 0..if model.is_final(a) {
+                0
+            } else {
+                model.n_observations()
+            } {
                 if let Some((nb, p)) = model.update(b, a, o) {
                     q += model.discount() * p * self.0.value(&nb);
                 }

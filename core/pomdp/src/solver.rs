@@ -269,19 +269,17 @@ struct Solver<'m> {
     path: Vec<usize>,
     kids: Vec<(usize, f64, f64, f64)>,
     qbuf: Vec<f64>,
-    /// Linear upper bound of the per-state reward extras (IR and ρ).
-    extra_upper: f64,
+    /// Upper bound of the information rewards at any belief (earned by the actions that earn them).
+    info_upper: f64,
+    /// Upper bound of the belief-dependent reward ρ at any belief.
+    rho_upper: f64,
 }
 
 impl<'m> Solver<'m> {
     fn new(m: &'m Pomdp, clock: Clock) -> Self {
         let (ns, na, no) = (m.n_states(), m.n_actions(), m.n_observations());
-        let extra_upper: f64 = m
-            .info_variables()
-            .iter()
-            .map(|v| v.max_reward())
-            .sum::<f64>()
-            + m.belief_reward().map_or(0.0, |r| r.corner_max());
+        let info_upper: f64 = m.info_variables().iter().map(|v| v.max_reward()).sum();
+        let rho_upper = m.belief_reward().map_or(0.0, |r| r.corner_max());
         Solver {
             m,
             ns,
@@ -320,7 +318,8 @@ impl<'m> Solver<'m> {
             path: Vec::new(),
             kids: Vec::new(),
             qbuf: Vec::new(),
-            extra_upper,
+            info_upper,
+            rho_upper,
         }
     }
 
@@ -370,9 +369,15 @@ impl<'m> Solver<'m> {
         for a in 0..self.na {
             let r: Vec<f64> = self.m.reward(a).iter().map(|x| x + rho_min).collect();
             let rmin = r.iter().cloned().fold(f64::INFINITY, f64::min);
-            let mut v = vec![rmin / (1.0 - self.gamma); self.ns];
+            let is_final = self.m.is_final(a);
+            // A final action earns R(s,a) and nothing after it.
+            let mut v = if is_final {
+                r.clone()
+            } else {
+                vec![rmin / (1.0 - self.gamma); self.ns]
+            };
             let t = self.m.transitions(a);
-            for _ in 0..2000 {
+            for _ in 0..if is_final { 0 } else { 2000 } {
                 let mut change: f64 = 0.0;
                 for s in 0..self.ns {
                     let (ti, tv) = t.row(s);
@@ -405,7 +410,15 @@ impl<'m> Solver<'m> {
     fn init_upper(&mut self, deadline: f64, report: &mut dyn FnMut(&Progress), last: &mut f64) {
         let (ns, na, no) = (self.ns, self.na, self.m.n_observations());
         let rbar: Vec<f64> = (0..ns * na)
-            .map(|k| self.m.reward(k % na)[k / na] + self.extra_upper)
+            .map(|k| {
+                let a = k % na;
+                let info = if self.m.earns_info_rewards(a) {
+                    self.info_upper
+                } else {
+                    0.0
+                };
+                self.m.reward(a)[k / na] + info + self.rho_upper
+            })
             .collect();
         let rmax = rbar.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         self.fib = vec![rmax / (1.0 - self.gamma); ns * na];
@@ -416,6 +429,13 @@ impl<'m> Solver<'m> {
         for _sweep in 0..5000 {
             let mut change: f64 = 0.0;
             for a in 0..na {
+                if self.m.is_final(a) {
+                    // Nothing after a final action: Q(s,a) = its reward bound, set once.
+                    for s in 0..ns {
+                        self.fib[s * na + a] = rbar[s * na + a];
+                    }
+                    continue;
+                }
                 let (t, orows) = (self.m.transitions(a), self.m.observation_rows(a));
                 for s in 0..ns {
                     let (ti, tv) = t.row(s);
@@ -614,11 +634,13 @@ impl<'m> Solver<'m> {
         self.upper_raw(&b.idx, &b.p)
     }
 
-    /// Reward extras at b (IR greedy choices and ρ), the same for every domain action.
-    fn extras(&self, b: &Belief) -> f64 {
+    /// Reward extras of domain action `a` at b: the greedy IR choices (if `a` earns them) and ρ.
+    fn extras(&self, b: &Belief, a: usize) -> f64 {
         let mut r = 0.0;
-        for v in self.m.info_variables() {
-            r += v.best_choice(b).1;
+        if self.m.earns_info_rewards(a) {
+            for v in self.m.info_variables() {
+                r += v.best_choice(b).1;
+            }
         }
         if let Some(rho) = self.m.belief_reward() {
             r += rho.value(b);
@@ -638,10 +660,13 @@ impl<'m> Solver<'m> {
         );
         let mut q = std::mem::take(&mut self.nodes[node].q_upper);
         q.clear();
-        let extra = self.extras(&b);
         for a in 0..self.na {
+            let mut v = b.dot(self.m.reward(a)) + self.extras(&b, a);
+            if self.m.is_final(a) {
+                q.push(v);
+                continue;
+            }
             self.succ.compute(self.m, &b, a);
-            let mut v = b.dot(self.m.reward(a)) + extra;
             let active = std::mem::take(&mut self.succ.active);
             let mut fut = 0.0;
             for &o in &active {
@@ -701,9 +726,25 @@ impl<'m> Solver<'m> {
     /// The point-based backup at b against the current α-set: (the new vector's values, its action).
     fn compute_backup(&mut self, b: &Belief) -> (Vec<f64>, usize) {
         let (mut best_q, mut best_a) = (f64::NEG_INFINITY, 0);
+        let info: f64 = self
+            .m
+            .info_variables()
+            .iter()
+            .map(|v| v.best_choice(b).1)
+            .sum();
         for a in 0..self.na {
-            self.succ.compute(self.m, b, a);
             let mut v = b.dot(self.m.reward(a));
+            if self.m.earns_info_rewards(a) {
+                v += info;
+            }
+            if self.m.is_final(a) {
+                if v > best_q {
+                    best_q = v;
+                    best_a = a;
+                }
+                continue;
+            }
+            self.succ.compute(self.m, b, a);
             let mut top = (0.0, 0u32);
             for &o in &self.succ.active {
                 let o = o as usize;
@@ -725,6 +766,12 @@ impl<'m> Solver<'m> {
             }
         }
         let a = best_a;
+        if self.m.is_final(a) {
+            // α(s) = R(s,a) + extras: nothing follows a final action.
+            let mut values = self.m.reward(a).to_vec();
+            self.add_extras(b, a, &mut values);
+            return (values, a);
+        }
         // v(s') = Σ_o O(o|s',a) α_{c(o)}(s'); α(s) = R(s,a) + γ Σ_s' T(s'|s,a) v(s') + extras.
         let orows = self.m.observation_rows(a);
         for s2 in 0..self.ns {
@@ -746,8 +793,17 @@ impl<'m> Solver<'m> {
             }
             values.push(rs + self.gamma * x);
         }
-        for v in self.m.info_variables() {
-            v.add_choice_rewards(v.best_choice(b).0, &mut values);
+        self.add_extras(b, a, &mut values);
+        (values, a)
+    }
+
+    /// Adds to an α-vector the reward extras of domain action `a` backed up at b: the greedy IR choices' state
+    /// rewards (if `a` earns them) and ρ's tangent at b.
+    fn add_extras(&mut self, b: &Belief, a: usize, values: &mut [f64]) {
+        if self.m.earns_info_rewards(a) {
+            for v in self.m.info_variables() {
+                v.add_choice_rewards(v.best_choice(b).0, values);
+            }
         }
         if let Some(rho) = self.m.belief_reward() {
             rho.tangent(b, &mut self.vbuf);
@@ -755,7 +811,6 @@ impl<'m> Solver<'m> {
                 *x += t;
             }
         }
-        (values, a)
     }
 
     /// Point-based lower-bound backup at b; adds the new α-vector if it improves LB(b). Returns LB(b).
@@ -884,6 +939,11 @@ impl<'m> Solver<'m> {
             let a = (0..self.na)
                 .max_by(|&x, &y| q[x].total_cmp(&q[y]))
                 .unwrap_or(0);
+            if self.m.is_final(a) {
+                // The episode ends here: nothing to explore below.
+                self.nodes[node].belief = b;
+                break;
+            }
             self.succ.compute(self.m, &b, a);
             kids.clear();
             for k in 0..self.succ.active.len() {
@@ -901,7 +961,7 @@ impl<'m> Solver<'m> {
             let best = kids.iter().copied().max_by(|x, y| {
                 (x.1 * (x.3 - x.2 - next_scale)).total_cmp(&(y.1 * (y.3 - y.2 - next_scale)))
             });
-            let r = b.dot(self.m.reward(a)) + self.extras(&b);
+            let r = b.dot(self.m.reward(a)) + self.extras(&b, a);
             self.nodes[node].belief = b;
             let Some((o_star, p_star, _, _)) = best else {
                 break;

@@ -200,3 +200,89 @@ fn commits_iff_belief_exceeds_beta() {
     // The information reward pays off: the value at b0 is above the best no-commit value (0: doNothing forever).
     assert!(sol.progress.lower > 0.0, "{:?}", sol.progress);
 }
+
+/// The cup of the `ir` module's example (on the table or absent; `perceive` −0.1 says yes with 0.8 if it is
+/// there, 0.05 if not, drawn afresh every time), with `doNothing` as the final action: the answer (commit
+/// r_c = 1, r_i = 9) is given once, when the episode ends.
+fn episodic_cup(prior: f64) -> Pomdp {
+    let spec = PomdpSpec {
+        states: vec!["table".into(), "none".into()],
+        actions: vec!["perceive".into(), "doNothing".into()],
+        observations: vec!["yes".into(), "no".into(), "nothing".into()],
+        discount: 0.95,
+        transitions: vec![vec![vec![(0, 1.0)], vec![(1, 1.0)]]; 2],
+        observation_probs: vec![
+            vec![vec![(0, 0.8), (1, 0.2)], vec![(0, 0.05), (1, 0.95)]],
+            vec![vec![(2, 1.0)], vec![(2, 1.0)]],
+        ],
+        rewards: vec![vec![-0.1, -0.1], vec![0.0, 0.0]],
+        initial: Some(vec![prior, 1.0 - prior]),
+    };
+    let cup = InfoVariable {
+        name: "cup".into(),
+        value_names: vec!["table".into(), "none".into()],
+        state_value: vec![0, 1],
+        reward_correct: 1.0,
+        penalty_incorrect: 9.0,
+    };
+    Pomdp::new(spec)
+        .unwrap()
+        .with_info_variables(vec![cup])
+        .unwrap()
+        .with_final_actions(vec![false, true])
+        .unwrap()
+}
+
+/// Value of the best episodic-cup policy that perceives at most `depth` times, by exhaustive recursion over
+/// the observation history: a lower bound of the optimum, and close to it (a perceive costs 0.1 of an answer
+/// worth at most 1).
+fn episodic_cup_value(b: f64, depth: usize) -> f64 {
+    let answer = (b - 9.0 * (1.0 - b)).max((1.0 - b) - 9.0 * b).max(0.0);
+    if depth == 0 {
+        return answer;
+    }
+    let yes = b * 0.8 + (1.0 - b) * 0.05;
+    let look = -0.1
+        + 0.95
+            * (yes * episodic_cup_value(b * 0.8 / yes, depth - 1)
+                + (1.0 - yes) * episodic_cup_value(b * 0.2 / (1.0 - yes), depth - 1));
+    answer.max(look)
+}
+
+#[test]
+fn final_action_earns_the_answer_once() {
+    let m = episodic_cup(0.5);
+    assert!(m.is_final(1) && !m.is_final(0));
+    assert!(m.earns_info_rewards(1) && !m.earns_info_rewards(0));
+    let sol = solve(
+        &m,
+        &SolverOptions {
+            timeout: Duration::from_secs(5),
+            target_gap: 1e-3,
+            ..Default::default()
+        },
+        &mut |_| {},
+    );
+    let want = episodic_cup_value(0.5, 16);
+    // The answer is worth at most r_c = 1, once: with the reward earned every step (and doNothing a
+    // self-loop) the value would be near r_c/(1−γ) = 20 times that.
+    assert!(want > 0.0 && want < 1.0, "{want}");
+    let (lo, hi) = (sol.progress.lower, sol.progress.upper);
+    assert!(
+        lo >= want - 1e-3 && hi >= want - 1e-9 && hi - lo <= 1e-3,
+        "bounds [{lo}, {hi}], optimum {want}"
+    );
+    // Sure enough: the policy stops and answers; unsure: it looks.
+    let sure = Belief::from_dense(&[0.99, 0.01]).unwrap();
+    assert_eq!(sol.policy.action(&sure), Some(1));
+    assert_eq!(sol.policy.action(m.initial()), Some(0));
+    // A final action's backed-up vector is its reward plus the answer, nothing after it.
+    let (v, alpha) = backup(&m, &sol.policy, &sure);
+    assert_eq!(alpha.action, 1);
+    assert!((v - (0.99 - 9.0 * 0.01)).abs() < 1e-12, "{v}");
+    // Wrong-sized or empty declarations are refused.
+    assert!(episodic_cup(0.5).with_final_actions(vec![true]).is_err());
+    assert!(episodic_cup(0.5)
+        .with_final_actions(vec![false, false])
+        .is_err());
+}

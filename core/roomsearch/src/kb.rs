@@ -62,9 +62,10 @@ impl KnowledgeBase {
         })
     }
 
-    /// Reads a map program file (e.g. `maps/kitchen.pl`) as a knowledge base with no evidence.
+    /// Reads a map program file (e.g. `maps/kitchen.pl`, its `consult/1` directives expanded by
+    /// [`read_map`]) as a knowledge base with no evidence.
     pub fn from_map_file(path: &Path) -> Result<KnowledgeBase, Error> {
-        let text = read(path)?;
+        let text = read_map(path)?;
         problog::program::Program::from_source(&text).map_err(|e| Error::KbCorrupt {
             path: path.display().to_string(),
             line: 0,
@@ -300,6 +301,60 @@ impl KnowledgeBase {
         }
         Ok(joint)
     }
+}
+
+/// Reads a semantic-map file and expands its `:- consult('file.pl').` directives (each on a line of its
+/// own; the file is found relative to the consulting file, and may consult others) into one program text:
+/// ProbLog 2's consult/1, done here because the ProbLog engine reads a single program text. Maps share their
+/// common rules this way (maps/objects.pl), and a saved knowledge base holds the expanded program, so it
+/// does not depend on the map directory. A missing consulted file, or one consulting itself, is an error
+/// naming the consulting file and line.
+pub fn read_map(path: &Path) -> Result<String, Error> {
+    let mut stack = Vec::new();
+    expand_consults(path, &mut stack)
+}
+
+fn expand_consults(path: &Path, stack: &mut Vec<std::path::PathBuf>) -> Result<String, Error> {
+    let text = read(path)?;
+    let here = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    stack.push(here);
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut out = String::with_capacity(text.len());
+    for (k, line) in text.lines().enumerate() {
+        let Some(file) = consulted_file(line) else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let at = |msg: String| Error::KbCorrupt {
+            path: path.display().to_string(),
+            line: k + 1,
+            msg,
+        };
+        let target = dir.join(file);
+        let canonical = std::fs::canonicalize(&target)
+            .map_err(|e| at(format!("consult({file}): {}: {e}", target.display())))?;
+        if stack.contains(&canonical) {
+            return Err(at(format!("consult({file}): the file consults itself")));
+        }
+        let body = expand_consults(&target, stack)?;
+        out.push_str(&format!("% ---- consulted: {file} ----\n"));
+        out.push_str(&body);
+        out.push_str(&format!("% ---- end of {file} ----\n"));
+    }
+    stack.pop();
+    Ok(out)
+}
+
+/// The file of a `:- consult(File).` directive line (`File` an atom, quoted or not).
+fn consulted_file(line: &str) -> Option<&str> {
+    let rest = line.trim().strip_prefix(":-")?.trim_start();
+    let arg = rest.strip_prefix("consult(")?.strip_suffix(").")?.trim();
+    let arg = arg
+        .strip_prefix('\'')
+        .and_then(|a| a.strip_suffix('\''))
+        .unwrap_or(arg);
+    (!arg.is_empty()).then_some(arg)
 }
 
 fn read(path: &Path) -> Result<String, Error> {

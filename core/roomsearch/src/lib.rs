@@ -29,7 +29,7 @@ pub mod room;
 pub mod search;
 pub mod world;
 
-pub use kb::{KnowledgeBase, Observation};
+pub use kb::{read_map, KnowledgeBase, Observation};
 pub use model::{PlannerConfig, RoomPomdp};
 pub use room::RoomModel;
 pub use search::{run_room, solve_and_run, PlanCache, RunRecord, StepRecord};

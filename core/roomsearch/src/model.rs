@@ -6,6 +6,18 @@
 //! the run ends). Every object adds POMDP-IR commit/null actions with β = r_i/(r_c + r_i) (default 0.9),
 //! chosen greedily per belief point by the `pomdp` crate's backup.
 //!
+//! The episode (interpretation of paper A's "doNothing indicates the end of a searching episode"): the run
+//! ends with `doNothing`, which is the model's final action (`Pomdp::with_final_actions`), and the commit
+//! choices it carries are the run's answer, rewarded once: +r_c per object committed to its true location,
+//! −r_i per wrong commit. Moves and views earn no information reward. So a run's return is
+//! −(costs of its moves and views) + γ^T·(the answer's expected reward), and a view is worth taking iff it
+//! raises the answer's expected reward by more than it costs. (Plain POMDP-IR rewards the commits at every
+//! step; with `doNothing` a zero-cost self-loop that is r_c/(1 − γ) = 20 r_c for the final answer, which
+//! makes any extra certainty worth far more than the moves and views that buy it: the robot over-searches
+//! once its beliefs are past β. It also slows the solver, whose bounds at that self-loop close only by
+//! a factor γ per backup.) r_c sets how much a certain answer is worth against the costs; see
+//! [`PlannerConfig::commit_reward`].
+//!
 //! Observation model (interpretation): a view of a place from a viewpoint is persistent within a run — the
 //! same view shows the same thing — so only the first `perceive` at a viewpoint is informative; a second
 //! one returns the "nothing new" observation. A view reports each object independently: an object at the
@@ -32,7 +44,12 @@ pub struct PlannerConfig {
     pub move_cost: f64,
     /// Cost of a `perceive` action (paper: 0.1).
     pub perceive_cost: f64,
-    /// r_c: reward of committing to an object's true location, per step.
+    /// r_c: reward of a final answer committing to an object's true location (given once, with
+    /// `doNothing`; a wrong commit costs r_i = r_c·β/(1 − β)). Default 2.4: a certain answer about one
+    /// object is worth one sweep of a room with four viewpoints (4 × (move 0.5 + perceive 0.1)), i.e. the
+    /// robot would look from every viewpoint of a paper-sized room once to settle one object, not more.
+    /// With it, confirming a belief of 0.955 from the opposite side pays (needs r_c > ≈0.75) while a
+    /// third view to raise 0.975 to 0.987 does not (needs r_c > ≈5).
     pub commit_reward: f64,
     /// β: commit(l) is chosen iff b(l) > β (paper: 0.9); r_i = r_c·β/(1 − β).
     pub beta: f64,
@@ -47,6 +64,8 @@ pub struct PlannerConfig {
     /// The solver stops when its bounds at the initial belief are this close.
     pub target_gap: f64,
     /// The solver stops after this many sampling trials (a fixed amount of work: runs are reproducible).
+    /// Default 1500: a kitchen solve then takes ≈0.1–0.25 s CPU, and all the solves of one run (one from
+    /// the prior and one after every new view) stay under 1 s.
     pub max_trials: usize,
     /// Longest run (domain actions) the controller executes before stopping.
     pub max_steps: usize,
@@ -57,13 +76,13 @@ impl Default for PlannerConfig {
         PlannerConfig {
             move_cost: 0.5,
             perceive_cost: 0.1,
-            commit_reward: 1.0,
+            commit_reward: 2.4,
             beta: 0.9,
             discount: 0.95,
             max_states: 200_000,
             solve_timeout: 10.0,
             target_gap: 0.01,
-            max_trials: 600,
+            max_trials: 1500,
             max_steps: 40,
         }
     }
@@ -94,6 +113,7 @@ pub struct RoomState {
 }
 
 /// A room's POMDP-IR with its state encoding.
+#[derive(Clone)]
 pub struct RoomPomdp {
     /// The model (with its information-reward variables and initial belief).
     pub model: Pomdp,
@@ -230,6 +250,7 @@ impl RoomPomdp {
             observation_probs.push(o);
             rewards.push(vec![cost; ns]);
         }
+        let n_actions = actions.len();
         let spec = PomdpSpec {
             states,
             actions,
@@ -269,6 +290,14 @@ impl RoomPomdp {
         let model = Pomdp::new(spec)
             .and_then(|p| p.with_info_variables(info))
             .and_then(|p| p.with_observed_classes(classes))
+            // The run ends with doNothing, and the commits it carries are the run's answer.
+            .and_then(|p| {
+                p.with_final_actions(
+                    (0..n_actions)
+                        .map(|a| decode_action(room, a) == RoomAction::DoNothing)
+                        .collect(),
+                )
+            })
             .and_then(|p| p.with_initial(initial))
             .map_err(|e| Error::Pomdp(e.to_string()))?;
         Ok(RoomPomdp {
@@ -276,6 +305,16 @@ impl RoomPomdp {
             room: room.clone(),
             codec,
         })
+    }
+
+    /// The same model with `b` as its initial belief (to solve it again from where a run has got to).
+    pub fn with_belief(&self, b: &Belief) -> Result<RoomPomdp, Error> {
+        let mut rp = self.clone();
+        rp.model = rp
+            .model
+            .with_initial(b.clone())
+            .map_err(|e| Error::Pomdp(e.to_string()))?;
+        Ok(rp)
     }
 
     /// Decodes an action index.
@@ -339,6 +378,7 @@ fn decode_action(room: &RoomModel, a: usize) -> RoomAction {
 }
 
 /// The mixed-radix state layout: ((waypoint, viewed bits), fresh bit), then the location combination.
+#[derive(Clone)]
 struct StateCodec {
     viewpoints: Vec<usize>,
     n_loc: usize,

@@ -4,7 +4,7 @@
 
 use pomdp::ir::joint_action;
 use pomdp::solver::Clock;
-use pomdp::{solve, SolverOptions};
+use pomdp::{solve, Belief, SolverOptions};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -50,14 +50,18 @@ pub struct RunRecord {
     pub answer: Vec<Option<String>>,
     /// Number of POMDP states.
     pub n_states: usize,
-    /// CPU seconds spent solving the room's POMDP (by the solve this run's policy came from, maybe cached).
+    /// CPU seconds of all the solves of this run's room model (from the initial belief and after every new
+    /// view), each counted at its own cost even when another run already solved it and the cache served it:
+    /// the planning time of the run on its own.
     pub solve_seconds: f64,
-    /// Wall-clock seconds of that solve.
+    /// Wall-clock seconds of those solves.
     pub solve_wall_seconds: f64,
+    /// How many solves the run used.
+    pub n_solves: usize,
     /// Solver bounds at the initial belief.
     pub bounds: (f64, f64),
-    /// The solve stopped at the target gap or after `max_trials` trials (a fixed amount of work,
-    /// reproducible); false when the time cap stopped it first (the policy then depends on the machine's
+    /// Every solve stopped at the target gap or after `max_trials` trials (a fixed amount of work,
+    /// reproducible); false when the time cap stopped one first (the policy then depends on the machine's
     /// speed).
     pub within_work_limit: bool,
 }
@@ -100,11 +104,12 @@ struct Plan {
     within_work_limit: bool,
 }
 
-/// A plan's key: the room and the exact prior (bit patterns).
+/// A plan's key: the room, the exact prior its model was built from, and the exact belief it was solved from
+/// (bit patterns).
 type PlanKey = (String, Vec<u64>);
 
-/// Policies already computed, keyed by room and exact prior: runs that start from the same belief (every
-/// first run from the uniform prior) reuse one solve. Shareable between threads.
+/// Policies already computed, keyed by room, exact prior and the belief solved from: runs that reach the
+/// same belief (every first run starts from the uniform prior) reuse one solve. Shareable between threads.
 #[derive(Default)]
 pub struct PlanCache {
     plans: Mutex<HashMap<PlanKey, Arc<OnceLock<Arc<Plan>>>>>,
@@ -116,16 +121,23 @@ impl PlanCache {
         PlanCache::default()
     }
 
+    /// The plan of room `room`'s model `rp` (built from `prior`) solved from belief `b`.
     fn get_or_solve(
         &self,
         room: &str,
         prior: &[f64],
         rp: &RoomPomdp,
+        b: &Belief,
         cfg: &PlannerConfig,
-    ) -> Arc<Plan> {
+    ) -> Result<Arc<Plan>, Error> {
         let key = (
             room.to_string(),
-            prior.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            prior
+                .iter()
+                .map(|x| x.to_bits())
+                .chain(b.idx.iter().map(|&s| s as u64))
+                .chain(b.p.iter().map(|x| x.to_bits()))
+                .collect::<Vec<_>>(),
         );
         // One slot per key, filled once: threads asking for the same plan wait for a single solve, while
         // different plans are solved in parallel.
@@ -136,7 +148,13 @@ impl PlanCache {
             .entry(key)
             .or_default()
             .clone();
-        slot.get_or_init(|| Arc::new(solve_room(rp, cfg))).clone()
+        if let Some(plan) = slot.get() {
+            return Ok(plan.clone());
+        }
+        let model = rp.with_belief(b)?;
+        Ok(slot
+            .get_or_init(|| Arc::new(solve_room(&model, cfg)))
+            .clone())
     }
 }
 
@@ -176,7 +194,6 @@ pub fn run_room(
     let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
     let prior = kb.joint_location_posterior(room_name, &names, &room.location_names(), kb.now())?;
     let rp = RoomPomdp::build(&room, cfg, &prior)?;
-    let plan = cache.get_or_solve(room_name, &prior, &rp, cfg);
     let time = kb.now();
     let mut record_view = |viewpoint: &str, seen: &[bool]| {
         for (o, &s) in names.iter().zip(seen) {
@@ -188,7 +205,13 @@ pub fn run_room(
             });
         }
     };
-    let (mut record, joint) = execute(&rp, &plan, world, cfg, &mut record_view)?;
+    let (mut record, joint) = execute(
+        &rp,
+        &mut |b: &Belief| cache.get_or_solve(room_name, &prior, &rp, b, cfg),
+        world,
+        cfg,
+        &mut record_view,
+    )?;
     record.time = time;
     Ok((record, joint))
 }
@@ -200,15 +223,23 @@ pub fn solve_and_run(
     world: &mut World,
     cfg: &PlannerConfig,
 ) -> Result<(RunRecord, Vec<f64>), Error> {
-    let plan = solve_room(rp, cfg);
-    execute(rp, &plan, world, cfg, &mut |_, _| {})
+    execute(
+        rp,
+        &mut |b: &Belief| Ok(Arc::new(solve_room(&rp.with_belief(b)?, cfg))),
+        world,
+        cfg,
+        &mut |_, _| {},
+    )
 }
 
-/// Runs a solved policy in `world` until it says doNothing; `on_view(viewpoint, detections)` is called for
-/// every new view.
+/// Runs the controller in `world` until its policy says doNothing; `on_view(viewpoint, detections)` is
+/// called for every new view. `plan_at(b)` solves the room's model from belief `b`: once at the start, and
+/// again after every new view (receding horizon), so every decision comes from a policy solved at the belief
+/// where it is taken. An offline policy's quality is good near the beliefs its solve sampled and poor far
+/// from them, and a run soon reaches beliefs a fixed-work solve from the prior never sampled.
 fn execute(
     rp: &RoomPomdp,
-    plan: &Plan,
+    plan_at: &mut dyn FnMut(&Belief) -> Result<Arc<Plan>, Error>,
     world: &mut World,
     cfg: &PlannerConfig,
     on_view: &mut dyn FnMut(&str, &[bool]),
@@ -223,6 +254,7 @@ fn execute(
             .collect::<Vec<_>>()
     };
     let mut b = rp.model.initial().clone();
+    let mut plan = plan_at(&b)?;
     let mut record = RunRecord {
         room: room.name.clone(),
         time: 0,
@@ -235,6 +267,7 @@ fn execute(
         n_states: rp.model.n_states(),
         solve_seconds: plan.seconds,
         solve_wall_seconds: plan.wall_seconds,
+        n_solves: 1,
         bounds: plan.bounds,
         within_work_limit: plan.within_work_limit,
     };
@@ -278,6 +311,13 @@ fn execute(
             .update(&b, a, o)
             .ok_or_else(|| Error::Pomdp("an observation of probability zero".into()))?
             .0;
+        if detections.is_some() {
+            plan = plan_at(&b)?;
+            record.solve_seconds += plan.seconds;
+            record.solve_wall_seconds += plan.wall_seconds;
+            record.n_solves += 1;
+            record.within_work_limit &= plan.within_work_limit;
+        }
         record.steps.push(StepRecord {
             action: rp.model.action_names()[a].clone(),
             waypoint: room.waypoints[at].name.clone(),

@@ -4,8 +4,11 @@ use roomsearch::house::{flat_prior, search_flat, search_rooms, House};
 use roomsearch::{Error, KnowledgeBase, PlanCache, PlannerConfig, RoomPomdp, World};
 
 fn house_kb() -> KnowledgeBase {
-    let map = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/house.pl"))
-        .unwrap();
+    let map = roomsearch::read_map(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/house.pl"
+    )))
+    .unwrap();
     KnowledgeBase::from_program(&map).unwrap()
 }
 

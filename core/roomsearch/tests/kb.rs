@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use roomsearch::{Error, KnowledgeBase, Observation, RoomModel};
 
 fn kitchen_map() -> String {
-    std::fs::read_to_string(concat!(
+    roomsearch::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
-    ))
+    )))
     .unwrap()
 }
 
@@ -190,4 +190,35 @@ fn a_place_seen_from_one_side_only_is_rejected() {
     );
     let err = RoomModel::from_kb(&kb, "garage").unwrap_err().to_string();
     assert!(err.contains("garage"), "{err}");
+}
+
+#[test]
+fn maps_share_their_rules_through_consult() {
+    // Both maps consult maps/objects.pl: the expanded programs hold its rules once, no directive is left,
+    // and the kitchen's room model reads the shared objects and perception model.
+    let kitchen = kitchen_map();
+    let house = roomsearch::read_map(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/house.pl"
+    )))
+    .unwrap();
+    for map in [&kitchen, &house] {
+        assert!(!map.contains(":- consult("));
+        assert_eq!(map.matches("detector(0.6, 0.35, 0.3, 0.28).").count(), 1);
+    }
+    let kb = KnowledgeBase::from_program(&kitchen).unwrap();
+    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    assert_eq!(room.objects.len(), 2);
+    // A consulted file that is missing, or a file consulting itself, is an error naming file and line.
+    let dir = temp_dir("consult");
+    let top = dir.join("top.pl");
+    std::fs::write(&top, "room(r).\n:- consult('absent.pl').\n").unwrap();
+    let err = roomsearch::read_map(&top).unwrap_err().to_string();
+    assert!(
+        err.contains("top.pl:2") && err.contains("absent.pl"),
+        "{err}"
+    );
+    std::fs::write(&top, "room(r).\n\n:- consult(top.pl).\n").unwrap();
+    let err = roomsearch::read_map(&top).unwrap_err().to_string();
+    assert!(err.contains("top.pl:3") && err.contains("itself"), "{err}");
 }

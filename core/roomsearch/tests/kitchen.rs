@@ -5,23 +5,24 @@ use rayon::prelude::*;
 use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
 use roomsearch::PlanCache;
 
-/// Checks that hold in at least 90 % of 50 seeds must hold in 5 of 8 seeds here; the "fewer steps" and
-/// Exp. D's last belief (58–90 % over 50 seeds with the default 600 trials) in 2 of 8. Solves are a fixed amount of work
-/// (`max_trials`), so the outcome under a seed is reproducible; the margins cover other machines' floats.
+/// Over 50 seeds every check holds in at least 90 % of the seeds except Exp. D's last belief (76 %); here,
+/// over 8 seeds, every check must hold in 6 (7 or 8 with the default planner) and Exp. D's last belief in 4
+/// (5). Solves are a fixed amount of work (`max_trials`), so the outcome under a seed is reproducible; the
+/// margins cover other machines' floats.
 fn required(what: &str, seeds: usize) -> usize {
-    if what.contains("fewer steps") || what.contains("run 2 ends") {
-        seeds / 4
+    if what.contains("run 2 ends") {
+        seeds / 2
     } else {
-        seeds * 5 / 8
+        seeds * 3 / 4
     }
 }
 
 #[test]
 fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
-    let map = std::fs::read_to_string(concat!(
+    let map = roomsearch::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
-    ))
+    )))
     .unwrap();
     let dir = std::env::temp_dir().join(format!("roomsearch-kitchen-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -72,10 +73,10 @@ fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
 
 #[test]
 fn an_experiment_is_reproducible_under_its_seed() {
-    let map = std::fs::read_to_string(concat!(
+    let map = roomsearch::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
-    ))
+    )))
     .unwrap();
     let dir = std::env::temp_dir().join(format!("roomsearch-repro-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

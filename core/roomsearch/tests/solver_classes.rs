@@ -8,11 +8,12 @@ use roomsearch::{KnowledgeBase, PlannerConfig, RoomModel, RoomPomdp};
 
 #[test]
 fn kitchen_solves_with_states_grouped_by_all_the_robot_knows() {
-    let program = include_str!(concat!(
+    let program = roomsearch::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
-    ));
-    let kb = KnowledgeBase::from_program(program).unwrap();
+    )))
+    .unwrap();
+    let kb = KnowledgeBase::from_program(&program).unwrap();
     let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
     let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
     let prior = kb
