@@ -36,6 +36,13 @@ pub struct Args {
     /// Room ranking: score = P(room holds an object not found yet) / (1 + w · metres).
     #[arg(long, default_value_t = 0.1)]
     travel_weight: f64,
+    /// POMDP-IR reward r_c of a final answer committing to the right location (given once, at the end).
+    /// Default 10, above the kitchen's 2.4: in a house the map sends the robot into a room where an object
+    /// may have a low prior (e.g. the cereal at the office desk, 0.19 after the kitchen and living room came
+    /// up empty); settling it there takes up to a full sweep of the room at low odds of success, which an
+    /// answer worth one sweep (2.4) does not pay for, so the room's controller would stop at once.
+    #[arg(long, default_value_t = 10.0)]
+    commit_reward: f64,
 }
 
 #[derive(Serialize)]
@@ -120,7 +127,10 @@ pub fn run(args: Args) -> Result<(), String> {
     for k in 1..=house.rooms.len() {
         // A fresh cache per house size: each hierarchy's planning time is its own.
         let cache = PlanCache::new();
-        let mut planner = PlannerConfig::default();
+        let mut planner = PlannerConfig {
+            commit_reward: args.commit_reward,
+            ..Default::default()
+        };
         let mut kb = kb0.clone();
         let mut world = World::new(&truth_refs, args.seed);
         let hier = search_rooms(

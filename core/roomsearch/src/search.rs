@@ -208,6 +208,7 @@ pub fn run_room(
     let (mut record, joint) = execute(
         &rp,
         &mut |b: &Belief| cache.get_or_solve(room_name, &prior, &rp, b, cfg),
+        true,
         world,
         cfg,
         &mut record_view,
@@ -216,16 +217,19 @@ pub fn run_room(
     Ok((record, joint))
 }
 
-/// Solves a POMDP-IR that is not tied to the knowledge base (e.g. one flat model over several rooms) and
-/// runs it in `world`. Returns the run and its final joint location belief.
+/// Solves a POMDP-IR that is not tied to the knowledge base (e.g. one flat model over several rooms) once,
+/// from its initial belief, and runs that one offline policy in `world` (no re-solving after views: a flat
+/// model's solve is the cost being measured). Returns the run and its final joint location belief.
 pub fn solve_and_run(
     rp: &RoomPomdp,
     world: &mut World,
     cfg: &PlannerConfig,
 ) -> Result<(RunRecord, Vec<f64>), Error> {
+    let plan = Arc::new(solve_room(rp, cfg));
     execute(
         rp,
-        &mut |b: &Belief| Ok(Arc::new(solve_room(&rp.with_belief(b)?, cfg))),
+        &mut |_| Ok(plan.clone()),
+        false,
         world,
         cfg,
         &mut |_, _| {},
@@ -233,13 +237,14 @@ pub fn solve_and_run(
 }
 
 /// Runs the controller in `world` until its policy says doNothing; `on_view(viewpoint, detections)` is
-/// called for every new view. `plan_at(b)` solves the room's model from belief `b`: once at the start, and
-/// again after every new view (receding horizon), so every decision comes from a policy solved at the belief
-/// where it is taken. An offline policy's quality is good near the beliefs its solve sampled and poor far
-/// from them, and a run soon reaches beliefs a fixed-work solve from the prior never sampled.
+/// called for every new view. `plan_at(b)` solves the room's model from belief `b`: once at the start, and,
+/// if `replan`, again after every new view (receding horizon), so every decision comes from a policy solved
+/// at the belief where it is taken. An offline policy's quality is good near the beliefs its solve sampled
+/// and poor far from them, and a run soon reaches beliefs a fixed-work solve from the prior never sampled.
 fn execute(
     rp: &RoomPomdp,
     plan_at: &mut dyn FnMut(&Belief) -> Result<Arc<Plan>, Error>,
+    replan: bool,
     world: &mut World,
     cfg: &PlannerConfig,
     on_view: &mut dyn FnMut(&str, &[bool]),
@@ -311,7 +316,7 @@ fn execute(
             .update(&b, a, o)
             .ok_or_else(|| Error::Pomdp("an observation of probability zero".into()))?
             .0;
-        if detections.is_some() {
+        if replan && detections.is_some() {
             plan = plan_at(&b)?;
             record.solve_seconds += plan.seconds;
             record.solve_wall_seconds += plan.wall_seconds;
