@@ -184,7 +184,7 @@ pub fn run(args: Args) -> Result<(), String> {
                     .flat_map(|r| &r.runs)
                     .filter(|x| !x.within_work_limit)
                     .count();
-                println!("  mean steps: run 1 {:.2}, run 2 {:.2}; slowest room solve {:.3} s; {capped} solves stopped by the time cap; max |map − controller| {:.1e}", mean(0), mean(1), max_solve, max_gap);
+                println!("  mean steps: run 1 {:.2}, run 2 {:.2}; slowest run's planning (all its solves) {:.3} s CPU; {capped} solves stopped by the time cap; max |map − controller| {:.1e}", mean(0), mean(1), max_solve, max_gap);
                 summary.push(serde_json::json!({
                     "experiment": exp.name(), "checks": rates, "mean_steps": [mean(0), mean(1)],
                     "max_solve_seconds": max_solve, "solves_stopped_by_cap": capped, "max_map_vs_controller": max_gap,
@@ -249,9 +249,10 @@ fn print_run(exp: KitchenExperiment, k: usize, run: &roomsearch::RunRecord, gap:
         run.path.join(" -> ")
     );
     println!(
-        "  solve {:.3} s CPU ({:.3} s wall), {} states, bounds [{:.3}, {:.3}]{}",
+        "  planning {:.3} s CPU ({:.3} s wall) in {} solve(s), {} states, bounds at the prior [{:.3}, {:.3}]{}",
         run.solve_seconds,
         run.solve_wall_seconds,
+        run.n_solves,
         run.n_states,
         run.bounds.0,
         run.bounds.1,

@@ -10,13 +10,17 @@
 //! room, compared with one flat POMDP over the whole house).
 //!
 //! How the map and the POMDP stay consistent (paper A §IV-B: run 2 starts from run 1's posterior): the map's
-//! `seen/4` rules (maps/kitchen.pl) encode the same observation model as the POMDP (detector rates of a
+//! `seen/4` rules (maps/objects.pl, which maps/kitchen.pl and maps/house.pl consult) encode the same observation model as the POMDP (detector rates of a
 //! fresh view, occlusion by a larger object drawn per view), and every view of a run becomes
 //! `evidence(seen(Object, Viewpoint, Now, Time), true|false)` with `Time` the run's time. At the end of a run
 //! (`Now` = `Time`) the map's joint posterior over the object locations equals the controller's final belief
 //! (checked by the tests to 1e-9); the next run, `run_interval` later, starts from the map's posterior at its
 //! own `Now`, where older evidence counts less according to the object's mobility (the paper's
 //! `0.6 + 0.1·e^{-(T1-T2)/(10M)}` form).
+//!
+//!
+//! A run is an episode: the controller re-solves the room's POMDP-IR after every new view and stops when its
+//! policy says `doNothing`, whose commits are the run's answer (rewarded once; see [`model`]).
 //!
 //! Commands: `objsearch experiment kitchen --exp a|b|c|d|all [--seed N] [--seeds K] [--run 1|2] [--out DIR]`
 //! and `objsearch experiment house [--out DIR]`.

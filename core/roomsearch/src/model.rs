@@ -28,6 +28,16 @@
 //! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
 //! posterior agree exactly.
 //!
+//! The occlusion of a view is drawn per run, like the view itself (the robot reaches a waypoint with a
+//! slightly different pose in each run). Occlusion that persists across runs while nothing moves would be
+//! the other physical reading; the map would then need timeless `hides(Z, X, W)` facts, and to keep the
+//! exact agreement the controller's observation model would use, per viewpoint and location combination,
+//! the map's posterior P(hidden at W | locations, evidence) instead of the prior occlusion probability
+//! (exact because a run views each viewpoint once and, given the locations, the hidden variables of
+//! different viewpoints are independent). It was not adopted: a single view still misses the coke next to
+//! the cereal box with ≈ 0.08–0.16 (the fresh detector's 5 % alone is ≈ 0.05 per object), so it would not
+//! change which runs can stop after one view.
+//!
 //! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
 //! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
 
