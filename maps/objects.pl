@@ -26,15 +26,17 @@ occlusion(X,Y) :- object(X), object(Y), volume(X,VX), volume(Y,VY), VX>VY.
 detector(0.6, 0.35, 0.3, 0.28).
 detection(X, A, TP, FP) :- mobility(X,M), detector(TS,TB,FS,FD), E is exp(-A/(10*M)), TP is TS+TB*E, FP is FS-FD*E.
 % A smaller object is hidden behind a larger one at the same place with probability
-% occlusion_max * (1 - Vsmall/Vlarge), drawn afresh for every view (interpretation, spec/models.md section 2).
+% occlusion_max * (1 - Vsmall/Vlarge) (interpretation, spec/models.md section 2), seen from a viewpoint: the
+% occlusion is a property of the arrangement and the viewpoint, the same in every run (hides/3 has no time),
+% and seen from the opposite viewpoint it is another draw.
 occlusion_max(0.2).
 occlusion_probability(Z,X,P) :- occlusion(Z,X), occlusion_max(PM), volume(Z,VZ), volume(X,VX), P is PM*(1-VX/VZ).
 
 % ---- observation model: seen(Object, Viewpoint, Now, Time) = what a view from Viewpoint at Time showed ----
-P::hides(Z,X,W,T) :- occlusion_probability(Z,X,P).
-hidden(X,Y,W,T) :- occlusion(Z,X), is_in(Z,Y), hides(Z,X,W,T).
-P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), \+ hidden(X,Y,W,T), A is N-T, detection(X,A,P,_).
-P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), hidden(X,Y,W,T), A is N-T, detection(X,A,_,P).
+P::hides(Z,X,W) :- occlusion_probability(Z,X,P).
+hidden(X,Y,W) :- occlusion(Z,X), is_in(Z,Y), hides(Z,X,W).
+P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), \+ hidden(X,Y,W), A is N-T, detection(X,A,P,_).
+P::seen(X,W,N,T) :- views(W,Y), is_in(X,Y), hidden(X,Y,W), A is N-T, detection(X,A,_,P).
 P::seen(X,W,N,T) :- views(W,Y), object(X), \+ is_in(X,Y), A is N-T, detection(X,A,_,P).
 
 % ---- where an object is, seen from a scope (a room, or what else a map declares): a place of it, or none ----

@@ -18,6 +18,8 @@ use std::path::Path;
 
 use problog::{Engine, Term};
 
+use crate::model::HiddenBelief;
+use crate::room::RoomModel;
 use crate::Error;
 
 /// The line separating the map program from the machine-written evidence in a saved knowledge base.
@@ -355,6 +357,75 @@ fn consulted_file(line: &str) -> Option<&str> {
         .and_then(|a| a.strip_suffix('\''))
         .unwrap_or(arg);
     (!arg.is_empty()).then_some(arg)
+}
+
+impl KnowledgeBase {
+    /// What the map has learnt about the occlusions of `room`'s views by `now`: for every viewpoint k, object
+    /// i and location combination c, P(hidden(i, place of k, k) | the objects at c, the evidence), from the
+    /// map's timeless `hides/3` (an occlusion is a property of the arrangement and the viewpoint). With it as
+    /// the POMDP's per-view occlusion probability the controller's belief stays the map's posterior exactly:
+    /// a run views each viewpoint once, and given the locations the occlusions of different viewpoints are
+    /// independent.
+    pub fn hidden_posterior(&self, room: &RoomModel, now: i64) -> Result<HiddenBelief, Error> {
+        let objects: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
+        let values = room.location_names();
+        let joint = self.joint_location_posterior(&room.name, &objects, &values, now)?;
+        let m = objects.len();
+        let vars: Vec<String> = (0..m).map(|i| format!("L{i}")).collect();
+        let located: Vec<String> = objects
+            .iter()
+            .zip(&vars)
+            .map(|(o, v)| format!("located({o},{},{v})", room.name))
+            .collect();
+        let viewpoints = room.viewpoints();
+        let mut extra = String::from("\n");
+        for (k, &w) in viewpoints.iter().enumerate() {
+            let w = &room.waypoints[w].name;
+            for (i, o) in objects.iter().enumerate() {
+                extra.push_str(&format!(
+                    "room_hidden_query({k},{i},{}) :- views({w},Y), hidden({o},Y,{w}), {}.\n",
+                    vars.join(","),
+                    located.join(", ")
+                ));
+            }
+        }
+        extra.push_str(&format!(
+            "query(room_hidden_query(_,_,{})).\n",
+            vec!["_"; m].join(",")
+        ));
+        let mut engine = self.engine(now, &extra)?;
+        let probs = engine.probabilities()?.to_vec();
+        let index: HashMap<&str, usize> = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.as_str(), i))
+            .collect();
+        let n = values.len();
+        let n_combos = joint.len();
+        let mut table = vec![0.0; viewpoints.len() * m * n_combos];
+        for (q, p) in engine.queries().iter().zip(probs) {
+            let args = q.term.args();
+            let bad = || Error::Room(format!("unexpected answer {}", q.text));
+            let k = int_value(&args[0]).ok_or_else(bad)? as usize;
+            let i = int_value(&args[1]).ok_or_else(bad)? as usize;
+            let mut c = 0;
+            for a in &args[2..] {
+                let v = atom_name(a).and_then(|x| index.get(x)).ok_or_else(bad)?;
+                c = c * n + v;
+            }
+            if joint[c] > 0.0 {
+                table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
+            }
+        }
+        Ok(HiddenBelief::from_table(m, n_combos, table))
+    }
+}
+
+fn int_value(t: &Term) -> Option<i64> {
+    match t {
+        Term::Int(v) => Some(*v),
+        _ => None,
+    }
 }
 
 fn read(path: &Path) -> Result<String, Error> {

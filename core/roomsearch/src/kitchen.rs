@@ -106,11 +106,13 @@ pub fn run_once(
         KnowledgeBase::load(kb_path)?
     };
     kb.set_now(run as i64 * cfg.run_interval)?;
-    // The world of each run has its own seed, so a run does not depend on the process that ran the others.
+    // The detector noise of each run has its own seed, so a run does not depend on the process that ran
+    // the others; the occlusions are the experiment's (the same arrangement shows the same occlusion).
     let mut world = World::new(
         &exp.truth(run),
         seed.wrapping_mul(2).wrapping_add(run as u64),
-    );
+    )
+    .with_arrangement_seed(seed);
     let (record, joint) = run_room(&mut kb, KITCHEN, &mut world, &cfg.planner, cache)?;
     let map = kb.joint_location_posterior(KITCHEN, &record.objects, &record.locations, kb.now())?;
     let gap = map

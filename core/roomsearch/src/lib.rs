@@ -11,7 +11,7 @@
 //!
 //! How the map and the POMDP stay consistent (paper A §IV-B: run 2 starts from run 1's posterior): the map's
 //! `seen/4` rules (maps/objects.pl, which maps/kitchen.pl and maps/house.pl consult) encode the same observation model as the POMDP (detector rates of a
-//! fresh view, occlusion by a larger object drawn per view), and every view of a run becomes
+//! fresh view, occlusion by a larger object, persistent per viewpoint), and every view of a run becomes
 //! `evidence(seen(Object, Viewpoint, Now, Time), true|false)` with `Time` the run's time. At the end of a run
 //! (`Now` = `Time`) the map's joint posterior over the object locations equals the controller's final belief
 //! (checked by the tests to 1e-9); the next run, `run_interval` later, starts from the map's posterior at its

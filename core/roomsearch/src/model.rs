@@ -22,21 +22,16 @@
 //! same view shows the same thing — so only the first `perceive` at a viewpoint is informative; a second
 //! one returns the "nothing new" observation. A view reports each object independently: an object at the
 //! viewed place is reported with the detector's true-positive rate unless a larger object at the same place
-//! hides it (probability `occlusion_max·(1 − V_small/V_large)` per larger object, drawn afresh for every
-//! viewpoint), in which case, or when it is elsewhere, it is reported at the false-positive rate. Seen from the
-//! opposite side, a hidden object may be visible: this is what makes the planner walk around a table.
-//! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
-//! posterior agree exactly.
-//!
-//! The occlusion of a view is drawn per run, like the view itself (the robot reaches a waypoint with a
-//! slightly different pose in each run). Occlusion that persists across runs while nothing moves would be
-//! the other physical reading; the map would then need timeless `hides(Z, X, W)` facts, and to keep the
-//! exact agreement the controller's observation model would use, per viewpoint and location combination,
-//! the map's posterior P(hidden at W | locations, evidence) instead of the prior occlusion probability
-//! (exact because a run views each viewpoint once and, given the locations, the hidden variables of
-//! different viewpoints are independent). It was not adopted: a single view still misses the coke next to
-//! the cereal box with ≈ 0.08–0.16 (the fresh detector's 5 % alone is ≈ 0.05 per object), so it would not
-//! change which runs can stop after one view.
+//! hides it, in which case, or when it is elsewhere, it is reported at the false-positive rate. Occlusion is
+//! a property of the arrangement and the viewpoint: the map's `hides(Z, X, W)` has no time, its prior is
+//! `occlusion_max·(1 − V_small/V_large)`, and the opposite viewpoint is a separate draw, which is what makes
+//! the planner walk around a table. Because it persists across runs, the map learns it: a view where the
+//! cereal box was seen and the coke was not makes "the coke is hidden from there" more likely, and the next
+//! run's model uses, per viewpoint k, object i and location combination c, the map's posterior
+//! P(i hidden from k | c, evidence) ([`HiddenBelief`], [`crate::KnowledgeBase::hidden_posterior`]) as the
+//! occlusion probability of its first view from k. That keeps the controller's belief equal to the map's
+//! posterior exactly: a run views each viewpoint once, and given the locations the occlusions of different
+//! viewpoints are independent. (The detector's errors, in contrast, are drawn afresh in every run.)
 //!
 //! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
 //! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
@@ -98,6 +93,66 @@ impl Default for PlannerConfig {
     }
 }
 
+/// What is known about the occlusions of a room's views: for viewpoint k (index into
+/// [`RoomModel::viewpoints`]), object i and location combination c (mixed radix as the joint prior), the
+/// probability that a view from k hides object i, given that the objects are at c. Only entries where
+/// object i is at k's place matter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HiddenBelief {
+    n_objects: usize,
+    n_combos: usize,
+    p: Vec<f64>,
+}
+
+impl HiddenBelief {
+    /// From the table `p[(k · n_objects + i) · n_combos + c]`.
+    pub fn from_table(n_objects: usize, n_combos: usize, p: Vec<f64>) -> HiddenBelief {
+        HiddenBelief {
+            n_objects,
+            n_combos,
+            p,
+        }
+    }
+
+    /// Nothing learnt yet: every view hides at the prior occlusion probabilities.
+    pub fn prior(room: &RoomModel) -> HiddenBelief {
+        let viewpoints = room.viewpoints();
+        let m = room.objects.len();
+        let n_loc = room.places.len() + 1;
+        let n_combos = n_loc.pow(m as u32);
+        let mut p = Vec::with_capacity(viewpoints.len() * m * n_combos);
+        for &w in &viewpoints {
+            let place = room.waypoints[w].views.expect("a viewpoint views a place");
+            for i in 0..m {
+                for c in 0..n_combos {
+                    let mut locations = vec![0; m];
+                    let mut rest = c;
+                    for l in locations.iter_mut().rev() {
+                        *l = rest % n_loc;
+                        rest /= n_loc;
+                    }
+                    p.push(room.prior_hidden(i, place, &locations));
+                }
+            }
+        }
+        HiddenBelief {
+            n_objects: m,
+            n_combos,
+            p,
+        }
+    }
+
+    /// P(a view from viewpoint `k` hides object `i` | the objects at combination `c`).
+    pub fn get(&self, k: usize, i: usize, c: usize) -> f64 {
+        self.p[(k * self.n_objects + i) * self.n_combos + c]
+    }
+
+    /// The table (for cache keys and comparisons).
+    pub fn table(&self) -> &[f64] {
+        &self.p
+    }
+}
+
 /// What an action does, decoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoomAction {
@@ -142,13 +197,26 @@ impl RoomPomdp {
             * ((room.places.len() + 1) as f64).powi(room.objects.len() as i32)
     }
 
-    /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, and the object
+    /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, the object
     /// locations distributed as `joint_prior` (mixed radix over [`RoomModel::location_names`], first object
-    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it).
+    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it) and the occlusions at their
+    /// prior probabilities (nothing learnt about them yet).
     pub fn build(
         room: &RoomModel,
         cfg: &PlannerConfig,
         joint_prior: &[f64],
+    ) -> Result<RoomPomdp, Error> {
+        Self::build_with_occlusion(room, cfg, joint_prior, &HiddenBelief::prior(room))
+    }
+
+    /// As [`RoomPomdp::build`], with what is known about the occlusions: a view from viewpoint k hides
+    /// object i (if at the viewed place) with probability `hidden.get(k, i, c)` for location combination c
+    /// (the map's posterior, [`crate::KnowledgeBase::hidden_posterior`]).
+    pub fn build_with_occlusion(
+        room: &RoomModel,
+        cfg: &PlannerConfig,
+        joint_prior: &[f64],
+        hidden: &HiddenBelief,
     ) -> Result<RoomPomdp, Error> {
         let n = Self::state_count(room);
         if n > cfg.max_states as f64 {
@@ -178,6 +246,13 @@ impl RoomPomdp {
             return Err(Error::Pomdp(format!(
                 "prior has {} entries, the room needs {n_combos}",
                 joint_prior.len()
+            )));
+        }
+        if hidden.p.len() != viewpoints.len() * m * n_combos {
+            return Err(Error::Pomdp(format!(
+                "occlusion belief has {} entries, the room needs {}",
+                hidden.p.len(),
+                viewpoints.len() * m * n_combos
             )));
         }
         let codec = StateCodec {
@@ -234,8 +309,17 @@ impl RoomPomdp {
                 // O(o | s' = st, a).
                 let view = room.waypoints[st.waypoint].views.filter(|_| st.fresh);
                 if let (RoomAction::Perceive, Some(place)) = (act, view) {
+                    let k = codec
+                        .viewpoints
+                        .iter()
+                        .position(|&v| v == st.waypoint)
+                        .expect("a waypoint that views a place is a viewpoint");
+                    let combo = codec.combo(&st.locations);
                     let p: Vec<f64> = (0..m)
-                        .map(|i| room.detection_probability(i, place, &st.locations))
+                        .map(|i| {
+                            let h = hidden.get(k, i, combo);
+                            room.detection_probability(i, place, &st.locations, h)
+                        })
                         .collect();
                     let row: Vec<(usize, f64)> = (0..(1usize << m))
                         .map(|bits| {
@@ -397,6 +481,10 @@ struct StateCodec {
 }
 
 impl StateCodec {
+    fn combo(&self, locations: &[usize]) -> usize {
+        locations.iter().fold(0, |acc, &l| acc * self.n_loc + l)
+    }
+
     fn combo_locations(&self, mut c: usize) -> Vec<usize> {
         let m = self.n_objects;
         let mut l = vec![0; m];
@@ -408,7 +496,7 @@ impl StateCodec {
     }
 
     fn encode(&self, s: &RoomState) -> usize {
-        let combo = s.locations.iter().fold(0, |acc, &l| acc * self.n_loc + l);
+        let combo = self.combo(&s.locations);
         ((s.waypoint << self.viewpoints.len() | s.viewed as usize) * 2 + s.fresh as usize)
             * self.n_combos
             + combo

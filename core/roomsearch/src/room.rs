@@ -44,7 +44,8 @@ pub struct RoomModel {
     pub entrance: usize,
     /// The objects sought.
     pub objects: Vec<SoughtObject>,
-    /// `(large, small, p)`: object `large` hides object `small` at the same place with probability `p` per view.
+    /// `(large, small, p)`: object `large` hides object `small` at the same place from a viewpoint with
+    /// prior probability `p` (the same in every run; another draw from the opposite viewpoint).
     pub occlusions: Vec<(usize, usize, f64)>,
 }
 
@@ -217,19 +218,32 @@ impl RoomModel {
             .collect()
     }
 
-    /// P(object `i` is reported | the view looks at `place`, objects at `locations` (location indices)).
-    /// Hidden (by a larger object at the same place) or absent objects are reported at the false-positive rate.
-    pub fn detection_probability(&self, i: usize, place: usize, locations: &[usize]) -> f64 {
+    /// P(object `i` is reported | the view looks at `place`, objects at `locations` (location indices)), when
+    /// the object, if there, is hidden with probability `hidden`. Hidden or absent objects are reported at
+    /// the false-positive rate.
+    pub fn detection_probability(
+        &self,
+        i: usize,
+        place: usize,
+        locations: &[usize],
+        hidden: f64,
+    ) -> f64 {
         let o = &self.objects[i];
         if locations[i] != place {
             return o.false_positive;
         }
+        (1.0 - hidden) * o.true_positive + hidden * o.false_positive
+    }
+
+    /// The prior probability that object `i` at `place` is hidden from a viewpoint by a larger object at the
+    /// same place (objects at `locations`): 1 − Π (1 − p) over those larger objects.
+    pub fn prior_hidden(&self, i: usize, place: usize, locations: &[usize]) -> f64 {
         let visible: f64 = self
             .occlusions
             .iter()
             .filter(|&&(z, x, _)| x == i && locations[z] == place)
             .map(|&(_, _, p)| 1.0 - p)
             .product();
-        visible * o.true_positive + (1.0 - visible) * o.false_positive
+        1.0 - visible
     }
 }

@@ -104,8 +104,8 @@ struct Plan {
     within_work_limit: bool,
 }
 
-/// A plan's key: the room, the exact prior its model was built from, and the exact belief it was solved from
-/// (bit patterns).
+/// A plan's key: the room, the exact prior and occlusion belief its model was built from, and the exact
+/// belief it was solved from (bit patterns).
 type PlanKey = (String, Vec<u64>);
 
 /// Policies already computed, keyed by room, exact prior and the belief solved from: runs that reach the
@@ -121,18 +121,18 @@ impl PlanCache {
         PlanCache::default()
     }
 
-    /// The plan of room `room`'s model `rp` (built from `prior`) solved from belief `b`.
+    /// The plan of room `room`'s model `rp` (built from the numbers `model_key`) solved from belief `b`.
     fn get_or_solve(
         &self,
         room: &str,
-        prior: &[f64],
+        model_key: &[f64],
         rp: &RoomPomdp,
         b: &Belief,
         cfg: &PlannerConfig,
     ) -> Result<Arc<Plan>, Error> {
         let key = (
             room.to_string(),
-            prior
+            model_key
                 .iter()
                 .map(|x| x.to_bits())
                 .chain(b.idx.iter().map(|&s| s as u64))
@@ -193,7 +193,10 @@ pub fn run_room(
     let room = RoomModel::from_kb(kb, room_name)?;
     let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
     let prior = kb.joint_location_posterior(room_name, &names, &room.location_names(), kb.now())?;
-    let rp = RoomPomdp::build(&room, cfg, &prior)?;
+    let hidden = kb.hidden_posterior(&room, kb.now())?;
+    let rp = RoomPomdp::build_with_occlusion(&room, cfg, &prior, &hidden)?;
+    // The model is fixed by the prior and the occlusion belief: both go into the plan's key.
+    let model_key: Vec<f64> = prior.iter().chain(hidden.table()).copied().collect();
     let time = kb.now();
     let mut record_view = |viewpoint: &str, seen: &[bool]| {
         for (o, &s) in names.iter().zip(seen) {
@@ -207,7 +210,7 @@ pub fn run_room(
     };
     let (mut record, joint) = execute(
         &rp,
-        &mut |b: &Belief| cache.get_or_solve(room_name, &prior, &rp, b, cfg),
+        &mut |b: &Belief| cache.get_or_solve(room_name, &model_key, &rp, b, cfg),
         true,
         world,
         cfg,

@@ -1,6 +1,8 @@
 //! A simulated house for the search: where the objects really are, a noisy detector, and occlusion that
-//! persists per viewpoint within a run (the same view shows the same thing; the opposite side is drawn
-//! afresh). Objects can be moved between runs. Deterministic under its seed.
+//! persists per viewpoint (a property of the arrangement: the same in every run while the objects stay, a
+//! separate draw for the opposite side). A view's detector result persists within a run (the same view shows
+//! the same thing) and is drawn afresh in the next run. Objects can be moved between runs. Deterministic
+//! under its seeds.
 
 use std::collections::HashMap;
 
@@ -16,18 +18,41 @@ pub struct World {
     objects: Vec<String>,
     at: Vec<Option<String>>,
     rng: ChaCha8Rng,
+    arrangement_seed: u64,
     views: HashMap<String, Vec<(String, bool)>>,
 }
 
 impl World {
-    /// A world where object `placement[k].0` is at place `placement[k].1` (`None` = not in the house).
+    /// A world where object `placement[k].0` is at place `placement[k].1` (`None` = not in the house); the
+    /// detector's noise is drawn from `seed`, and so are the occlusions unless
+    /// [`World::with_arrangement_seed`] says otherwise.
     pub fn new(placement: &[(&str, Option<&str>)], seed: u64) -> World {
         World {
             objects: placement.iter().map(|p| p.0.to_string()).collect(),
             at: placement.iter().map(|p| p.1.map(str::to_string)).collect(),
             rng: ChaCha8Rng::seed_from_u64(seed),
+            arrangement_seed: seed,
             views: HashMap::new(),
         }
+    }
+
+    /// The occlusions are drawn from `seed`: worlds with the same arrangement seed (e.g. the two runs of an
+    /// experiment, each with its own detector seed) have the same occlusion from a viewpoint whenever the
+    /// same two objects share the place it views.
+    pub fn with_arrangement_seed(mut self, seed: u64) -> World {
+        self.arrangement_seed = seed;
+        self
+    }
+
+    /// Whether `large` hides `small` at `place` seen from viewpoint `w` (prior probability `p`): one fixed draw
+    /// per (viewpoint, objects, place) and arrangement seed.
+    fn hides(&self, w: &str, large: &str, small: &str, place: &str, p: f64) -> bool {
+        // FNV-1a over the names: a stable key, so the draw does not depend on the order of views.
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in [w, large, small, place].join("\u{1f}").bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+        ChaCha8Rng::seed_from_u64(self.arrangement_seed ^ h).gen::<f64>() < p
     }
 
     /// Moves `object` to `place` (`None` = out of the house); takes effect from the next run.
@@ -64,9 +89,9 @@ impl World {
                 let hidden =
                     here && room.occlusions.iter().filter(|&&(_, x, _)| x == i).any(
                         |&(z, _, p)| {
-                            // Draw for every occluder so the random stream does not depend on the placement.
-                            let draw = self.rng.gen::<f64>() < p;
-                            draw && self.location(&room.objects[z].name) == Some(place.as_str())
+                            let large = &room.objects[z].name;
+                            self.location(large) == Some(place.as_str())
+                                && self.hides(&key, large, &o.name, &place, p)
                         },
                     );
                 let rate = if here && !hidden {

@@ -1,0 +1,89 @@
+//! Occlusion is a property of the arrangement and the viewpoint: the simulator keeps it across runs, and the
+//! map learns it (the next run's model uses the map's posterior of each view's occlusion).
+
+use roomsearch::{KnowledgeBase, Observation, RoomModel, World};
+
+fn kitchen() -> KnowledgeBase {
+    let map = roomsearch::read_map(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../maps/kitchen.pl"
+    )))
+    .unwrap();
+    KnowledgeBase::from_program(&map).unwrap()
+}
+
+#[test]
+fn the_simulator_keeps_an_arrangements_occlusions_across_runs() {
+    let kb = kitchen();
+    let mut room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    // A perfect detector and a coin-flip occlusion: what the detector reports of the coke is its visibility.
+    for o in &mut room.objects {
+        o.true_positive = 1.0;
+        o.false_positive = 0.0;
+    }
+    for occ in &mut room.occlusions {
+        occ.2 = 0.5;
+    }
+    let coke = room.objects.iter().position(|o| o.name == "coke").unwrap();
+    let truth = [("cereal", Some("table_1")), ("coke", Some("table_1"))];
+    let views: Vec<usize> = room.viewpoints()[..2].to_vec();
+    let visible = |detector_seed: u64, arrangement_seed: u64| {
+        let mut world = World::new(&truth, detector_seed).with_arrangement_seed(arrangement_seed);
+        world.start_run();
+        views
+            .iter()
+            .map(|&w| world.view(&room, w).unwrap()[coke])
+            .collect::<Vec<bool>>()
+    };
+    // Same arrangement, other runs (detector seeds): the same occlusions.
+    for arrangement in 0..20 {
+        let first = visible(100, arrangement);
+        for run in 101..104 {
+            assert_eq!(
+                visible(run, arrangement),
+                first,
+                "arrangement {arrangement}"
+            );
+        }
+    }
+    // Other arrangements draw other occlusions, separately for the two sides.
+    let patterns: std::collections::HashSet<Vec<bool>> = (0..20).map(|a| visible(7, a)).collect();
+    assert!(patterns.len() >= 3, "{patterns:?}");
+}
+
+#[test]
+fn the_map_learns_which_view_hides_the_coke() {
+    let mut kb = kitchen();
+    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    let prior = 0.2 * (1.0 - 6.6 / 16.6);
+    // From table_1_south the cereal box was seen and the coke was not.
+    for (object, seen) in [("cereal", true), ("coke", false)] {
+        kb.add_observation(Observation {
+            object: object.into(),
+            viewpoint: "table_1_south".into(),
+            time: 0,
+            seen,
+        });
+    }
+    let hidden = kb.hidden_posterior(&room, 0).unwrap();
+    let k = |name: &str| {
+        room.viewpoints()
+            .iter()
+            .position(|&w| room.waypoints[w].name == name)
+            .unwrap()
+    };
+    let obj = |name: &str| room.objects.iter().position(|o| o.name == name).unwrap();
+    let n_loc = room.places.len() + 1;
+    // Both on table_1 (location 0): the coke's miss from the south is explained by occlusion there,
+    // P = p·(1 − FP) / (p·(1 − FP) + (1 − p)·(1 − TP)); the north view is untouched; the cereal box, the
+    // largest object, is never hidden.
+    let both_on_table_1 = 0;
+    let want = prior * 0.98 / (prior * 0.98 + (1.0 - prior) * 0.05);
+    let got = hidden.get(k("table_1_south"), obj("coke"), both_on_table_1);
+    assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+    let north = hidden.get(k("table_1_north"), obj("coke"), both_on_table_1);
+    assert!((north - prior).abs() < 1e-9, "{north}");
+    for c in 0..n_loc * n_loc {
+        assert_eq!(hidden.get(k("table_1_south"), obj("cereal"), c), 0.0);
+    }
+}
