@@ -16,7 +16,8 @@
 //! (`Now` = `Time`) the map's joint posterior over the object locations equals the controller's final belief
 //! (checked by the tests to 1e-9); the next run, `run_interval` later, starts from the map's posterior at its
 //! own `Now`, where older evidence counts less according to the object's mobility (the paper's
-//! `0.6 + 0.1·e^{-(T1-T2)/(10M)}` form).
+//! `0.6 + 0.1·e^{-(T1-T2)/(10M)}` form), and with what the map learnt about each view's occlusion
+//! ([`kb::KnowledgeBase::hidden_posterior`]).
 //!
 //!
 //! A run is an episode: the controller re-solves the room's POMDP-IR after every new view and stops when its
