@@ -252,7 +252,7 @@ impl KnowledgeBase {
     }
 
     /// The joint posterior at `now` of the locations of `objects` as seen from `room`: for every combination
-    /// of values (index = mixed radix over `values`, first object slowest), P(object_i is at values[i]).
+    /// of values (index = mixed radix over `values`, first object slowest), `P(object_i is at values[i])`.
     /// `values` are the room's places followed by `none` (not in this room).
     pub fn joint_location_posterior(
         &self,
