@@ -18,6 +18,8 @@ use std::path::Path;
 
 use problog::{Engine, Term};
 
+use crate::model::HiddenBelief;
+use crate::room::RoomModel;
 use crate::Error;
 
 /// The line separating the map program from the machine-written evidence in a saved knowledge base.
@@ -62,9 +64,10 @@ impl KnowledgeBase {
         })
     }
 
-    /// Reads a map program file (e.g. `maps/kitchen.pl`) as a knowledge base with no evidence.
+    /// Reads a map program file (e.g. `maps/kitchen.pl`, its `consult/1` directives expanded by
+    /// [`read_map`]) as a knowledge base with no evidence.
     pub fn from_map_file(path: &Path) -> Result<KnowledgeBase, Error> {
-        let text = read(path)?;
+        let text = read_map(path)?;
         problog::program::Program::from_source(&text).map_err(|e| Error::KbCorrupt {
             path: path.display().to_string(),
             line: 0,
@@ -249,7 +252,7 @@ impl KnowledgeBase {
     }
 
     /// The joint posterior at `now` of the locations of `objects` as seen from `room`: for every combination
-    /// of values (index = mixed radix over `values`, first object slowest), P(object_i is at values[i]).
+    /// of values (index = mixed radix over `values`, first object slowest), `P(object_i is at values[i])`.
     /// `values` are the room's places followed by `none` (not in this room).
     pub fn joint_location_posterior(
         &self,
@@ -299,6 +302,129 @@ impl KnowledgeBase {
             )));
         }
         Ok(joint)
+    }
+}
+
+/// Reads a semantic-map file and expands its `:- consult('file.pl').` directives (each on a line of its
+/// own; the file is found relative to the consulting file, and may consult others) into one program text:
+/// ProbLog 2's consult/1, done here because the ProbLog engine reads a single program text. Maps share their
+/// common rules this way (maps/objects.pl), and a saved knowledge base holds the expanded program, so it
+/// does not depend on the map directory. A missing consulted file, or one consulting itself, is an error
+/// naming the consulting file and line.
+pub fn read_map(path: &Path) -> Result<String, Error> {
+    let mut stack = Vec::new();
+    expand_consults(path, &mut stack)
+}
+
+fn expand_consults(path: &Path, stack: &mut Vec<std::path::PathBuf>) -> Result<String, Error> {
+    let text = read(path)?;
+    let here = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    stack.push(here);
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut out = String::with_capacity(text.len());
+    for (k, line) in text.lines().enumerate() {
+        let Some(file) = consulted_file(line) else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let at = |msg: String| Error::KbCorrupt {
+            path: path.display().to_string(),
+            line: k + 1,
+            msg,
+        };
+        let target = dir.join(file);
+        let canonical = std::fs::canonicalize(&target)
+            .map_err(|e| at(format!("consult({file}): {}: {e}", target.display())))?;
+        if stack.contains(&canonical) {
+            return Err(at(format!("consult({file}): the file consults itself")));
+        }
+        let body = expand_consults(&target, stack)?;
+        out.push_str(&format!("% ---- consulted: {file} ----\n"));
+        out.push_str(&body);
+        out.push_str(&format!("% ---- end of {file} ----\n"));
+    }
+    stack.pop();
+    Ok(out)
+}
+
+/// The file of a `:- consult(File).` directive line (`File` an atom, quoted or not).
+fn consulted_file(line: &str) -> Option<&str> {
+    let rest = line.trim().strip_prefix(":-")?.trim_start();
+    let arg = rest.strip_prefix("consult(")?.strip_suffix(").")?.trim();
+    let arg = arg
+        .strip_prefix('\'')
+        .and_then(|a| a.strip_suffix('\''))
+        .unwrap_or(arg);
+    (!arg.is_empty()).then_some(arg)
+}
+
+impl KnowledgeBase {
+    /// What the map has learnt about the occlusions of `room`'s views by `now`: for every viewpoint k, object
+    /// i and location combination c, P(hidden(i, place of k, k) | the objects at c, the evidence), from the
+    /// map's timeless `hides/3` (an occlusion is a property of the arrangement and the viewpoint). With it as
+    /// the POMDP's per-view occlusion probability the controller's belief stays the map's posterior exactly:
+    /// a run views each viewpoint once, and given the locations the occlusions of different viewpoints are
+    /// independent.
+    pub fn hidden_posterior(&self, room: &RoomModel, now: i64) -> Result<HiddenBelief, Error> {
+        let objects: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
+        let values = room.location_names();
+        let joint = self.joint_location_posterior(&room.name, &objects, &values, now)?;
+        let m = objects.len();
+        let vars: Vec<String> = (0..m).map(|i| format!("L{i}")).collect();
+        let located: Vec<String> = objects
+            .iter()
+            .zip(&vars)
+            .map(|(o, v)| format!("located({o},{},{v})", room.name))
+            .collect();
+        let viewpoints = room.viewpoints();
+        let mut extra = String::from("\n");
+        for (k, &w) in viewpoints.iter().enumerate() {
+            let w = &room.waypoints[w].name;
+            for (i, o) in objects.iter().enumerate() {
+                extra.push_str(&format!(
+                    "room_hidden_query({k},{i},{}) :- views({w},Y), hidden({o},Y,{w}), {}.\n",
+                    vars.join(","),
+                    located.join(", ")
+                ));
+            }
+        }
+        extra.push_str(&format!(
+            "query(room_hidden_query(_,_,{})).\n",
+            vec!["_"; m].join(",")
+        ));
+        let mut engine = self.engine(now, &extra)?;
+        let probs = engine.probabilities()?.to_vec();
+        let index: HashMap<&str, usize> = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.as_str(), i))
+            .collect();
+        let n = values.len();
+        let n_combos = joint.len();
+        let mut table = vec![0.0; viewpoints.len() * m * n_combos];
+        for (q, p) in engine.queries().iter().zip(probs) {
+            let args = q.term.args();
+            let bad = || Error::Room(format!("unexpected answer {}", q.text));
+            let k = int_value(&args[0]).ok_or_else(bad)? as usize;
+            let i = int_value(&args[1]).ok_or_else(bad)? as usize;
+            let mut c = 0;
+            for a in &args[2..] {
+                let v = atom_name(a).and_then(|x| index.get(x)).ok_or_else(bad)?;
+                c = c * n + v;
+            }
+            if joint[c] > 0.0 {
+                table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
+            }
+        }
+        Ok(HiddenBelief::from_table(m, n_combos, table))
+    }
+}
+
+fn int_value(t: &Term) -> Option<i64> {
+    match t {
+        Term::Int(v) => Some(*v),
+        _ => None,
     }
 }
 

@@ -6,15 +6,32 @@
 //! the run ends). Every object adds POMDP-IR commit/null actions with β = r_i/(r_c + r_i) (default 0.9),
 //! chosen greedily per belief point by the `pomdp` crate's backup.
 //!
+//! The episode (interpretation of paper A's "doNothing indicates the end of a searching episode"): the run
+//! ends with `doNothing`, which is the model's final action (`Pomdp::with_final_actions`), and the commit
+//! choices it carries are the run's answer, rewarded once: +r_c per object committed to its true location,
+//! −r_i per wrong commit. Moves and views earn no information reward. So a run's return is
+//! −(costs of its moves and views) + γ^T·(the answer's expected reward), and a view is worth taking iff it
+//! raises the answer's expected reward by more than it costs. (Plain POMDP-IR rewards the commits at every
+//! step; with `doNothing` a zero-cost self-loop that is r_c/(1 − γ) = 20 r_c for the final answer, which
+//! makes any extra certainty worth far more than the moves and views that buy it: the robot over-searches
+//! once its beliefs are past β. It also slows the solver, whose bounds at that self-loop close only by
+//! a factor γ per backup.) r_c sets how much a certain answer is worth against the costs; see
+//! [`PlannerConfig::commit_reward`].
+//!
 //! Observation model (interpretation): a view of a place from a viewpoint is persistent within a run — the
 //! same view shows the same thing — so only the first `perceive` at a viewpoint is informative; a second
 //! one returns the "nothing new" observation. A view reports each object independently: an object at the
 //! viewed place is reported with the detector's true-positive rate unless a larger object at the same place
-//! hides it (probability `occlusion_max·(1 − V_small/V_large)` per larger object, drawn afresh for every
-//! viewpoint), in which case, or when it is elsewhere, it is reported at the false-positive rate. Seen from the
-//! opposite side, a hidden object may be visible: this is what makes the planner walk around a table.
-//! The same model is written in the semantic map's `seen/4` rules, so the controller's belief and the map's
-//! posterior agree exactly.
+//! hides it, in which case, or when it is elsewhere, it is reported at the false-positive rate. Occlusion is
+//! a property of the arrangement and the viewpoint: the map's `hides(Z, X, W)` has no time, its prior is
+//! `occlusion_max·(1 − V_small/V_large)`, and the opposite viewpoint is a separate draw, which is what makes
+//! the planner walk around a table. Because it persists across runs, the map learns it: a view where the
+//! cereal box was seen and the coke was not makes "the coke is hidden from there" more likely, and the next
+//! run's model uses, per viewpoint k, object i and location combination c, the map's posterior
+//! P(i hidden from k | c, evidence) ([`HiddenBelief`], [`crate::KnowledgeBase::hidden_posterior`]) as the
+//! occlusion probability of its first view from k. That keeps the controller's belief equal to the map's
+//! posterior exactly: a run views each viewpoint once, and given the locations the occlusions of different
+//! viewpoints are independent. (The detector's errors, in contrast, are drawn afresh in every run.)
 //!
 //! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
 //! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
@@ -32,7 +49,12 @@ pub struct PlannerConfig {
     pub move_cost: f64,
     /// Cost of a `perceive` action (paper: 0.1).
     pub perceive_cost: f64,
-    /// r_c: reward of committing to an object's true location, per step.
+    /// r_c: reward of a final answer committing to an object's true location (given once, with
+    /// `doNothing`; a wrong commit costs r_i = r_c·β/(1 − β)). Default 2.4: a certain answer about one
+    /// object is worth one sweep of a room with four viewpoints (4 × (move 0.5 + perceive 0.1)), i.e. the
+    /// robot would look from every viewpoint of a paper-sized room once to settle one object, not more.
+    /// With it, confirming a belief of 0.955 from the opposite side pays (needs r_c > ≈0.75) while a
+    /// third view to raise 0.975 to 0.987 does not (needs r_c > ≈5).
     pub commit_reward: f64,
     /// β: commit(l) is chosen iff b(l) > β (paper: 0.9); r_i = r_c·β/(1 − β).
     pub beta: f64,
@@ -47,6 +69,8 @@ pub struct PlannerConfig {
     /// The solver stops when its bounds at the initial belief are this close.
     pub target_gap: f64,
     /// The solver stops after this many sampling trials (a fixed amount of work: runs are reproducible).
+    /// Default 1500: a kitchen solve then takes ≈0.1–0.25 s CPU, and all the solves of one run (one from
+    /// the prior and one after every new view) stay under 1 s.
     pub max_trials: usize,
     /// Longest run (domain actions) the controller executes before stopping.
     pub max_steps: usize,
@@ -57,15 +81,75 @@ impl Default for PlannerConfig {
         PlannerConfig {
             move_cost: 0.5,
             perceive_cost: 0.1,
-            commit_reward: 1.0,
+            commit_reward: 2.4,
             beta: 0.9,
             discount: 0.95,
             max_states: 200_000,
             solve_timeout: 10.0,
             target_gap: 0.01,
-            max_trials: 600,
+            max_trials: 1500,
             max_steps: 40,
         }
+    }
+}
+
+/// What is known about the occlusions of a room's views: for viewpoint k (index into
+/// [`RoomModel::viewpoints`]), object i and location combination c (mixed radix as the joint prior), the
+/// probability that a view from k hides object i, given that the objects are at c. Only entries where
+/// object i is at k's place matter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HiddenBelief {
+    n_objects: usize,
+    n_combos: usize,
+    p: Vec<f64>,
+}
+
+impl HiddenBelief {
+    /// From the table `p[(k · n_objects + i) · n_combos + c]`.
+    pub fn from_table(n_objects: usize, n_combos: usize, p: Vec<f64>) -> HiddenBelief {
+        HiddenBelief {
+            n_objects,
+            n_combos,
+            p,
+        }
+    }
+
+    /// Nothing learnt yet: every view hides at the prior occlusion probabilities.
+    pub fn prior(room: &RoomModel) -> HiddenBelief {
+        let viewpoints = room.viewpoints();
+        let m = room.objects.len();
+        let n_loc = room.places.len() + 1;
+        let n_combos = n_loc.pow(m as u32);
+        let mut p = Vec::with_capacity(viewpoints.len() * m * n_combos);
+        for &w in &viewpoints {
+            let place = room.waypoints[w].views.expect("a viewpoint views a place");
+            for i in 0..m {
+                for c in 0..n_combos {
+                    let mut locations = vec![0; m];
+                    let mut rest = c;
+                    for l in locations.iter_mut().rev() {
+                        *l = rest % n_loc;
+                        rest /= n_loc;
+                    }
+                    p.push(room.prior_hidden(i, place, &locations));
+                }
+            }
+        }
+        HiddenBelief {
+            n_objects: m,
+            n_combos,
+            p,
+        }
+    }
+
+    /// P(a view from viewpoint `k` hides object `i` | the objects at combination `c`).
+    pub fn get(&self, k: usize, i: usize, c: usize) -> f64 {
+        self.p[(k * self.n_objects + i) * self.n_combos + c]
+    }
+
+    /// The table (for cache keys and comparisons).
+    pub fn table(&self) -> &[f64] {
+        &self.p
     }
 }
 
@@ -94,6 +178,7 @@ pub struct RoomState {
 }
 
 /// A room's POMDP-IR with its state encoding.
+#[derive(Clone)]
 pub struct RoomPomdp {
     /// The model (with its information-reward variables and initial belief).
     pub model: Pomdp,
@@ -112,13 +197,26 @@ impl RoomPomdp {
             * ((room.places.len() + 1) as f64).powi(room.objects.len() as i32)
     }
 
-    /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, and the object
+    /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, the object
     /// locations distributed as `joint_prior` (mixed radix over [`RoomModel::location_names`], first object
-    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it).
+    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it) and the occlusions at their
+    /// prior probabilities (nothing learnt about them yet).
     pub fn build(
         room: &RoomModel,
         cfg: &PlannerConfig,
         joint_prior: &[f64],
+    ) -> Result<RoomPomdp, Error> {
+        Self::build_with_occlusion(room, cfg, joint_prior, &HiddenBelief::prior(room))
+    }
+
+    /// As [`RoomPomdp::build`], with what is known about the occlusions: a view from viewpoint k hides
+    /// object i (if at the viewed place) with probability `hidden.get(k, i, c)` for location combination c
+    /// (the map's posterior, [`crate::KnowledgeBase::hidden_posterior`]).
+    pub fn build_with_occlusion(
+        room: &RoomModel,
+        cfg: &PlannerConfig,
+        joint_prior: &[f64],
+        hidden: &HiddenBelief,
     ) -> Result<RoomPomdp, Error> {
         let n = Self::state_count(room);
         if n > cfg.max_states as f64 {
@@ -148,6 +246,13 @@ impl RoomPomdp {
             return Err(Error::Pomdp(format!(
                 "prior has {} entries, the room needs {n_combos}",
                 joint_prior.len()
+            )));
+        }
+        if hidden.p.len() != viewpoints.len() * m * n_combos {
+            return Err(Error::Pomdp(format!(
+                "occlusion belief has {} entries, the room needs {}",
+                hidden.p.len(),
+                viewpoints.len() * m * n_combos
             )));
         }
         let codec = StateCodec {
@@ -204,8 +309,17 @@ impl RoomPomdp {
                 // O(o | s' = st, a).
                 let view = room.waypoints[st.waypoint].views.filter(|_| st.fresh);
                 if let (RoomAction::Perceive, Some(place)) = (act, view) {
+                    let k = codec
+                        .viewpoints
+                        .iter()
+                        .position(|&v| v == st.waypoint)
+                        .expect("a waypoint that views a place is a viewpoint");
+                    let combo = codec.combo(&st.locations);
                     let p: Vec<f64> = (0..m)
-                        .map(|i| room.detection_probability(i, place, &st.locations))
+                        .map(|i| {
+                            let h = hidden.get(k, i, combo);
+                            room.detection_probability(i, place, &st.locations, h)
+                        })
                         .collect();
                     let row: Vec<(usize, f64)> = (0..(1usize << m))
                         .map(|bits| {
@@ -230,6 +344,7 @@ impl RoomPomdp {
             observation_probs.push(o);
             rewards.push(vec![cost; ns]);
         }
+        let n_actions = actions.len();
         let spec = PomdpSpec {
             states,
             actions,
@@ -269,6 +384,14 @@ impl RoomPomdp {
         let model = Pomdp::new(spec)
             .and_then(|p| p.with_info_variables(info))
             .and_then(|p| p.with_observed_classes(classes))
+            // The run ends with doNothing, and the commits it carries are the run's answer.
+            .and_then(|p| {
+                p.with_final_actions(
+                    (0..n_actions)
+                        .map(|a| decode_action(room, a) == RoomAction::DoNothing)
+                        .collect(),
+                )
+            })
             .and_then(|p| p.with_initial(initial))
             .map_err(|e| Error::Pomdp(e.to_string()))?;
         Ok(RoomPomdp {
@@ -276,6 +399,16 @@ impl RoomPomdp {
             room: room.clone(),
             codec,
         })
+    }
+
+    /// The same model with `b` as its initial belief (to solve it again from where a run has got to).
+    pub fn with_belief(&self, b: &Belief) -> Result<RoomPomdp, Error> {
+        let mut rp = self.clone();
+        rp.model = rp
+            .model
+            .with_initial(b.clone())
+            .map_err(|e| Error::Pomdp(e.to_string()))?;
+        Ok(rp)
     }
 
     /// Decodes an action index.
@@ -339,6 +472,7 @@ fn decode_action(room: &RoomModel, a: usize) -> RoomAction {
 }
 
 /// The mixed-radix state layout: ((waypoint, viewed bits), fresh bit), then the location combination.
+#[derive(Clone)]
 struct StateCodec {
     viewpoints: Vec<usize>,
     n_loc: usize,
@@ -347,6 +481,10 @@ struct StateCodec {
 }
 
 impl StateCodec {
+    fn combo(&self, locations: &[usize]) -> usize {
+        locations.iter().fold(0, |acc, &l| acc * self.n_loc + l)
+    }
+
     fn combo_locations(&self, mut c: usize) -> Vec<usize> {
         let m = self.n_objects;
         let mut l = vec![0; m];
@@ -358,7 +496,7 @@ impl StateCodec {
     }
 
     fn encode(&self, s: &RoomState) -> usize {
-        let combo = s.locations.iter().fold(0, |acc, &l| acc * self.n_loc + l);
+        let combo = self.combo(&s.locations);
         ((s.waypoint << self.viewpoints.len() | s.viewed as usize) * 2 + s.fresh as usize)
             * self.n_combos
             + combo
