@@ -5,8 +5,8 @@
 
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common::{self, Series};
-use std::path::PathBuf;
-use team::Method;
+use std::path::{Path, PathBuf};
+use team::{Method, TeamConfig, World};
 use vsearch::SearchGrid;
 
 /// Flags of `experiment team-fig5`.
@@ -69,6 +69,105 @@ fn parse_team(s: &str) -> Result<(usize, usize), String> {
     Ok((r, k))
 }
 
+/// One setting of a panel: its label, the world it runs in and the team configuration.
+struct Setting<'w> {
+    label: String,
+    world: &'w World,
+    config: TeamConfig,
+}
+
+/// What every panel shares: the distances, trials and seed, and the CSV rows of all panels.
+struct Panels<'a> {
+    distances: &'a [f64],
+    trials: usize,
+    seed: u64,
+    csv: Vec<Vec<String>>,
+}
+
+impl Panels<'_> {
+    /// Runs every setting of panel `letter` (progress bar each), prints its row under the header `what`
+    /// (accuracy per distance, then the fractions of trials completed and of targets discovered at a wrong
+    /// cell), appends its CSV rows, and returns the accuracies, one vector per setting.
+    fn run(
+        &mut self,
+        letter: &str,
+        what: &str,
+        settings: &[Setting],
+    ) -> Result<Vec<Vec<f64>>, String> {
+        println!(
+            "{what:<16} {} {:>6} {:>6}",
+            self.distances
+                .iter()
+                .map(|x| format!("{x:>6}"))
+                .collect::<String>(),
+            "done",
+            "wrong"
+        );
+        let mut accuracy = Vec::with_capacity(settings.len());
+        for s in settings {
+            let label = format!("({letter}) {}", s.label);
+            let (summary, _) =
+                team_common::run_point(s.world, &s.config, None, self.trials, self.seed, &label)?;
+            println!(
+                "{:<16} {} {:>6.3} {:>6.3}",
+                s.label,
+                summary
+                    .accuracy
+                    .iter()
+                    .map(|a| format!("{a:>6.3}"))
+                    .collect::<String>(),
+                summary.completed,
+                summary.wrong
+            );
+            for (x, a) in self.distances.iter().zip(&summary.accuracy) {
+                self.csv.push(vec![
+                    letter.into(),
+                    s.label.clone(),
+                    x.to_string(),
+                    format!("{a:.4}"),
+                    format!("{:.4}", summary.completed),
+                    format!("{:.4}", summary.wrong),
+                ]);
+            }
+            accuracy.push(summary.accuracy);
+        }
+        Ok(accuracy)
+    }
+
+    /// [`Panels::run`], then draws accuracy against distance, one line per setting, into `png`.
+    fn run_and_chart(
+        &mut self,
+        letter: &str,
+        what: &str,
+        settings: &[Setting],
+        title: &str,
+        png: &Path,
+    ) -> Result<(), String> {
+        let accuracy = self.run(letter, what, settings)?;
+        let series: Vec<Series> = settings
+            .iter()
+            .zip(&accuracy)
+            .map(|(s, a)| Series {
+                label: s.label.clone(),
+                points: self
+                    .distances
+                    .iter()
+                    .copied()
+                    .zip(a.iter().copied())
+                    .collect(),
+            })
+            .collect();
+        vs_common::line_chart(
+            png,
+            title,
+            "normalised covered distance",
+            "fraction of targets localised",
+            &series,
+            false,
+        )
+    }
+}
+
 /// Runs the experiment.
 pub fn run(args: Args) -> Result<(), String> {
     vs_common::create_out_dir(&args.out)?;
@@ -81,110 +180,85 @@ pub fn run(args: Args) -> Result<(), String> {
     let world =
         baseline.world(SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?)?;
     let d = &args.distances;
-    let header_d: Vec<String> = d.iter().map(|x| format!("{x}")).collect();
-    let print_header = |what: &str| {
-        println!(
-            "{what:<14} {}",
-            header_d
-                .iter()
-                .map(|h| format!("{h:>6}"))
-                .collect::<String>()
-        );
+    let mut panels = Panels {
+        distances: d,
+        trials: args.team.trials_or(1000),
+        seed: args.team.seed,
+        csv: Vec::new(),
     };
-    let row = |label: &str, acc: &[f64]| {
-        println!(
-            "{label:<14} {}",
-            acc.iter().map(|a| format!("{a:>6.3}")).collect::<String>()
-        );
+    let with = |csr: f64, bias: f64| {
+        let mut team = args.team.clone();
+        (team.csr, team.bias) = (csr, bias);
+        team
     };
-    let mut csv = Vec::new();
-    let seed = args.team.seed;
-    let trials = args.team.trials_or(1000);
 
-    // (a) robots x targets.
     println!(
         "Fig. 5(a): {0}x{0}, CSR {1}, bias {2}",
         args.side, args.team.csr, args.team.bias
     );
-    print_header("robots x targets");
-    let mut series = Vec::new();
-    for &(r, k) in &teams {
-        let config = args.team.config(Method::Proposed, r, k, d.clone())?;
-        let (s, _) =
-            team_common::run_point(&world, &config, None, trials, seed, &format!("(a) {r}x{k}"))?;
-        let label = format!("{r} robots x {k} targets");
-        row(&format!("{r}x{k}"), &s.accuracy);
-        push_rows(&mut csv, "a", &format!("{r}x{k}"), d, &s.accuracy);
-        series.push(Series {
-            label,
-            points: d.iter().copied().zip(s.accuracy.iter().copied()).collect(),
-        });
-    }
+    let settings = teams
+        .iter()
+        .map(|&(r, k)| {
+            Ok(Setting {
+                label: format!("{r}x{k}"),
+                world: &world,
+                config: args.team.config(Method::Proposed, r, k, d.clone())?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     let png_a = args.out.join("fig5a.png");
-    vs_common::line_chart(
+    panels.run_and_chart(
+        "a",
+        "robots x targets",
+        &settings,
+        &format!("Fig. 5(a): team sizes ({0}x{0})", args.side),
         &png_a,
-        "Fig. 5(a): team sizes (15x15)",
-        "normalised covered distance",
-        "fraction of targets localised",
-        &series,
-        false,
     )?;
 
-    // (b) prior bias.
     println!(
         "Fig. 5(b): {} robots, {} targets, bias levels",
         args.robots, args.targets
     );
-    print_header("bias");
-    let mut series = Vec::new();
-    for &b in &args.biases {
-        let mut team_args = args.team.clone();
-        team_args.bias = b;
-        let config = team_args.config(Method::Proposed, args.robots, args.targets, d.clone())?;
-        let (s, _) = team_common::run_point(
-            &world,
-            &config,
-            None,
-            trials,
-            seed,
-            &format!("(b) bias {b}"),
-        )?;
-        row(&format!("{b}"), &s.accuracy);
-        push_rows(&mut csv, "b", &format!("bias {b}"), d, &s.accuracy);
-        series.push(Series {
-            label: format!("bias {b}"),
-            points: d.iter().copied().zip(s.accuracy.iter().copied()).collect(),
-        });
-    }
+    let settings = args
+        .biases
+        .iter()
+        .map(|&b| {
+            Ok(Setting {
+                label: format!("bias {b}"),
+                world: &world,
+                config: with(args.team.csr, b).config(
+                    Method::Proposed,
+                    args.robots,
+                    args.targets,
+                    d.clone(),
+                )?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     let png_b = args.out.join("fig5b.png");
-    vs_common::line_chart(
-        &png_b,
-        "Fig. 5(b): prior bias",
-        "normalised covered distance",
-        "fraction of targets localised",
-        &series,
-        false,
-    )?;
+    panels.run_and_chart("b", "bias", &settings, "Fig. 5(b): prior bias", &png_b)?;
 
-    // (c) CSR.
     println!(
         "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots",
         args.csr_robots, args.targets, args.csr_bias
     );
-    print_header("CSR");
-    let mut by_csr: Vec<Vec<f64>> = Vec::new();
-    for &c in &args.csrs {
-        let mut team_args = args.team.clone();
-        team_args.csr = c;
-        team_args.bias = args.csr_bias;
-        let config =
-            team_args.config(Method::Proposed, args.csr_robots, args.targets, d.clone())?;
-        let (s, _) =
-            team_common::run_point(&world, &config, None, trials, seed, &format!("(c) CSR {c}"))?;
-        row(&format!("{c}"), &s.accuracy);
-        push_rows(&mut csv, "c", &format!("csr {c}"), d, &s.accuracy);
-        by_csr.push(s.accuracy);
-    }
+    let settings = args
+        .csrs
+        .iter()
+        .map(|&c| {
+            Ok(Setting {
+                label: format!("csr {c}"),
+                world: &world,
+                config: with(c, args.csr_bias).config(
+                    Method::Proposed,
+                    args.csr_robots,
+                    args.targets,
+                    d.clone(),
+                )?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let by_csr = panels.run("c", "CSR", &settings)?;
     let series: Vec<Series> = d
         .iter()
         .enumerate()
@@ -209,48 +283,44 @@ pub fn run(args: Args) -> Result<(), String> {
         false,
     )?;
 
-    // (d) map sizes.
     println!(
         "Fig. 5(d): {} robots, {} targets, map sides",
         args.robots, args.targets
     );
-    print_header("side");
-    let mut series = Vec::new();
-    for &side in &args.sides {
-        let world = baseline.world(SearchGrid::open(side, side).map_err(|e| e.to_string())?)?;
-        let config = args
-            .team
-            .config(Method::Proposed, args.robots, args.targets, d.clone())?;
-        let (s, _) = team_common::run_point(
-            &world,
-            &config,
-            None,
-            trials,
-            seed,
-            &format!("(d) {side}x{side}"),
-        )?;
-        row(&format!("{side}x{side}"), &s.accuracy);
-        push_rows(&mut csv, "d", &format!("{side}x{side}"), d, &s.accuracy);
-        series.push(Series {
-            label: format!("{side}x{side}"),
-            points: d.iter().copied().zip(s.accuracy.iter().copied()).collect(),
-        });
-    }
+    let worlds = args
+        .sides
+        .iter()
+        .map(|&side| baseline.world(SearchGrid::open(side, side).map_err(|e| e.to_string())?))
+        .collect::<Result<Vec<_>, String>>()?;
+    let settings = args
+        .sides
+        .iter()
+        .zip(&worlds)
+        .map(|(&side, world)| {
+            Ok(Setting {
+                label: format!("{side}x{side}"),
+                world,
+                config: args
+                    .team
+                    .config(Method::Proposed, args.robots, args.targets, d.clone())?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     let png_d = args.out.join("fig5d.png");
-    vs_common::line_chart(
-        &png_d,
-        "Fig. 5: map sizes",
-        "normalised covered distance",
-        "fraction of targets localised",
-        &series,
-        false,
-    )?;
+    panels.run_and_chart("d", "side", &settings, "Fig. 5(d): map sizes", &png_d)?;
 
     let csv_path = args.out.join("fig5.csv");
     vs_common::write_csv(
         &csv_path,
-        &["panel", "setting", "distance", "accuracy"],
-        &csv,
+        &[
+            "panel",
+            "setting",
+            "distance",
+            "accuracy",
+            "completed",
+            "wrong",
+        ],
+        &panels.csv,
     )?;
     println!(
         "wrote {}, {}, {}, {}, {}",
@@ -261,22 +331,4 @@ pub fn run(args: Args) -> Result<(), String> {
         png_d.display()
     );
     Ok(())
-}
-
-/// Appends one CSV row per distance.
-fn push_rows(
-    csv: &mut Vec<Vec<String>>,
-    panel: &str,
-    setting: &str,
-    distances: &[f64],
-    accuracy: &[f64],
-) {
-    for (x, a) in distances.iter().zip(accuracy) {
-        csv.push(vec![
-            panel.into(),
-            setting.into(),
-            x.to_string(),
-            format!("{a:.4}"),
-        ]);
-    }
 }

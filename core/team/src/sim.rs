@@ -353,6 +353,8 @@ pub struct TrialOutcome {
     pub discovered_at: Vec<Option<usize>>,
     /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
     pub all_chased_first_found: bool,
+    /// True cell of each target.
+    pub targets: Vec<usize>,
     /// Ticks run.
     pub ticks: usize,
 }
@@ -499,6 +501,7 @@ pub fn run_trial(
         distance: robots.iter().map(|r| r.distance).collect(),
         discovered_at,
         all_chased_first_found,
+        targets: scenario.targets.clone(),
         ticks,
     })
 }
@@ -625,6 +628,9 @@ pub struct Summary {
     pub all_chased_first_found: f64,
     /// Fraction of trials in which every target was discovered.
     pub completed: f64,
+    /// Fraction of targets first discovered at a wrong cell (belief over the threshold where the target is
+    /// not): how often the team's merged evidence is overconfident.
+    pub wrong: f64,
 }
 
 /// Runs `trials` trials in parallel, trial t from seed `derive_seed(seed, t)`: random scenarios, or `fixed`
@@ -655,8 +661,14 @@ pub fn run_trials(
     let n = outcomes.len().max(1) as f64;
     let mut accuracy = vec![0.0; config.checkpoints.len()];
     let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
-    let (mut chased, mut completed) = (0usize, 0usize);
+    let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
     for o in &outcomes {
+        wrong += o
+            .discovered_at
+            .iter()
+            .zip(&o.targets)
+            .filter(|(d, t)| d.is_some_and(|d| d != **t))
+            .count();
         for (a, &l) in accuracy.iter_mut().zip(&o.localised) {
             *a += l as f64 / (config.targets as f64 * n);
         }
@@ -674,5 +686,6 @@ pub fn run_trials(
         visits,
         all_chased_first_found: chased as f64 / n,
         completed: completed as f64 / n,
+        wrong: wrong as f64 / (config.targets as f64 * n),
     })
 }
