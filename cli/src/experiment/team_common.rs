@@ -27,12 +27,14 @@ pub struct TeamArgs {
     /// Distance charged for looking again from the same cell.
     #[arg(long, default_value_t = 1.0)]
     pub look_cost: f64,
-    /// Mass of each prior bump (on every target's cell), relative to the uniform part's 1.
+    /// Mass of each prior bump (a 3x3 Gaussian on a target's true cell and on each decoy), relative to the
+    /// uniform part's 1.
     #[arg(long, default_value_t = 0.2)]
     pub bias: f64,
-    /// Prior bumps on random cells besides those on the targets' cells.
-    #[arg(long, default_value_t = 0)]
-    pub extra_areas: usize,
+    /// Prior bumps on random cells besides the one on the target's true cell [default: team-table1 and
+    /// bench team 2 ("prior belief assigned to multiple areas"), team-fig5 and team-fig6 0].
+    #[arg(long)]
+    pub decoys: Option<usize>,
     /// Exponent of the travel discount in target choice (Eq. 15 traded off against distance).
     #[arg(long, default_value_t = 1.0)]
     pub target_gamma: f64,
@@ -87,7 +89,7 @@ impl TeamArgs {
             look_cost: self.look_cost,
             prior: PriorSpec {
                 bias: self.bias,
-                extra_areas: self.extra_areas,
+                decoys: self.decoys.unwrap_or(0),
             },
             choice: TargetChoice {
                 gamma: self.target_gamma,

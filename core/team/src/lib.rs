@@ -13,15 +13,25 @@
 //!   positives 0.01) both to simulate and to update; every tick a robot analyses the scene from its cell for
 //!   every target (targets are distinguishable, observations independent); a miss updates by Eq. 4, a
 //!   detection by Eq. 16 at the cell where range and bearing put the target.
-//! - Prior ([`PriorSpec`]): "prior belief assigned to several areas including the true one" and "a Gaussian
-//!   bias (20 %) in a 3×3 area around every target": uniform plus a 3×3 Gaussian bump of mass 0.2 on every
-//!   target's cell, normalised (so each target's belief also points at the other targets' cells).
+//! - Prior ([`PriorSpec`]): Fig. 5's "Gaussian bias (20 %) ... in a 3×3 area around every target" is a 3×3
+//!   Gaussian bump of mass 0.2 (relative to the uniform part's 1) on each target's own cell in that target's
+//!   belief, then normalised; Table 1's "prior belief was assigned to multiple areas in the map (including
+//!   the target location)" adds the same bump on 2 random decoy cells (three areas, one true).
 //! - Distance: all robots move at the same speed, one cell per tick (diagonals √2, a look in place costs
 //!   one cell); normalised covered distance = the robots' mean travelled distance / map side.
 //! - Accuracy: the fraction of targets localised, i.e. discovered (belief > 0.8 in a cell) by some robot
 //!   at the true cell, by the last tick within the distance.
-//! - Baselines: see [`Method`]. CSR 0.5 in Table 1; CSR = 0 makes every robot search exactly as it would
-//!   alone (tested), so "the team with CSR 0" is "independent robots".
+//! - Baselines: see [`Method`] (Random: uniformly random reachable goal cells; Heuristic: the most probable
+//!   cell of the target with the highest peak). CSR 0.5 in Table 1; CSR = 0 makes every robot search exactly
+//!   as it would alone (tested), so "the team with CSR 0" is "independent robots".
+//!
+//! # Known gap to the paper's Table 1
+//! With these sensing constants a target counts as localised only after about six detections near it (σ = 1
+//! cell spreads each Eq. 16 update over the neighbours, and the threshold is 0.8), so a robot must dwell
+//! near a target; a policy that never dwells (uniformly random goals, as the paper's Random) localises
+//! about 0.05 of the targets by distance 2.0 where the paper reports 0.537. The paper's sensing constants
+//! are not given; `objsearch experiment team-table1 --sigma … --threshold … --decoys …` measures the
+//! sensitivity.
 
 mod error;
 mod packet;

@@ -28,17 +28,20 @@ use vsearch::{
 ///
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
 /// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
-/// belief". All three share the same sensing, belief updates, packets and merging; they differ only in how a
-/// robot picks its target and its goal cell (it then walks the A* path one cell per tick, analysing as it
-/// goes, and picks again every tick).
+/// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All three methods share the
+/// same sensing, belief updates, packets and merging; they differ only in how a robot picks its target and its
+/// goal cell (it then walks the A* path one cell per tick, analysing the scene from every cell it reaches as
+/// all robots do, §4.1: "a robot moving between grid cells ... periodically processes input images").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
-    /// A target assigned at random (when the robot has none or it was found); the goal an action drawn at
-    /// random from the distribution that target's belief defines (p(a) = B(a), no motion cost), kept until
-    /// reached. (Uniformly random cells localise almost nothing: a passing robot rarely stays long enough.)
+    /// A target assigned at random among the undiscovered ones (when the robot has none or its target was
+    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own),
+    /// kept until reached, then another.
     Random,
     /// The target whose belief peak is highest (Eq. 15 without distance; the lowest index among ties, so
-    /// robots with equal beliefs pick the same target) and the most probable cell of its belief as goal.
+    /// robots with equal beliefs pick the same target) and the most probable reachable cell of its belief as
+    /// goal, ties broken uniformly at random (as the greedy search of `experiment cc-vs-heuristic`). No
+    /// motion costs, no regard for teammates beyond the shared beliefs.
     Heuristic,
     /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
     /// the convolutional policy's action weights (less near teammates), discounted by travel distance
@@ -62,19 +65,21 @@ impl Method {
 
 /// The initial belief of every target (the same for every robot).
 ///
-/// **Interpretation** of the paper's "a Gaussian bias (20 %) was added to initial belief in a 3×3 area around
-/// every target — the belief vector was then normalized" and, for Table 1, "prior belief was assigned to
-/// multiple areas in the map (including the target location)": every target's belief starts uniform over the
-/// free cells (total 1); for every target of the search (so the true one and the other targets' cells: the
-/// robots know where objects tend to be, not which is which) and for `extra_areas` further random free cells,
-/// a 3×3 Gaussian bump (σ = 1 cell, weights e^{−d²/2} on the free cells of the window) of total `bias` is
-/// added; then the belief is normalised. `bias = 0` is the uninformed (uniform) prior.
+/// **Interpretation** of the paper's §4.2: for Fig. 5, "a Gaussian bias (20 %) was added to initial belief in a
+/// 3×3 area around every target — the belief vector was then normalized": each target's belief starts
+/// uniform over the free cells (total 1), a 3×3 Gaussian bump (σ = 1 cell, weights e^{−d²/2} on the free cells
+/// of the window) of total `bias` (0.2) is added around that target's true cell, and the belief is
+/// normalised. Each robot keeps one belief per target, so "every target" is read as "each target's belief
+/// around its own target". For Table 1, "prior belief was assigned to multiple areas in the map (including
+/// the target location)": the same bump on the true cell and on `decoys` further free cells drawn at random
+/// (not the true cell), so the prior points at several areas of which one holds the target. `bias = 0` is the
+/// uninformed (uniform) prior.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PriorSpec {
     /// Mass added in each bump, relative to the uniform part's 1 (non-negative).
     pub bias: f64,
-    /// Bumps on random free cells besides those on the targets' cells.
-    pub extra_areas: usize,
+    /// Bumps on random free cells besides the one on the target's true cell.
+    pub decoys: usize,
 }
 
 impl PriorSpec {
@@ -106,20 +111,20 @@ impl PriorSpec {
         Ok(Belief::from_prior(grid, values)?)
     }
 
-    /// The priors of targets in cells `targets`: bumps on every target cell plus `extra_areas` random cells
-    /// (drawn from `rng`, one set per target).
+    /// The priors of targets in cells `targets`: for each, a bump on its cell plus `decoys` bumps on other
+    /// free cells drawn from `rng` (one draw per target).
     pub fn priors(
         &self,
         grid: &SearchGrid,
         targets: &[usize],
         rng: &mut impl Rng,
     ) -> Result<Vec<Belief>, TeamError> {
-        let others: Vec<usize> = grid.free_cells().filter(|c| !targets.contains(c)).collect();
         targets
             .iter()
-            .map(|_| {
-                let mut areas = targets.to_vec();
-                areas.extend(others.choose_multiple(rng, self.extra_areas));
+            .map(|&t| {
+                let others: Vec<usize> = grid.free_cells().filter(|&c| c != t).collect();
+                let mut areas = vec![t];
+                areas.extend(others.choose_multiple(rng, self.decoys));
                 self.belief(grid, &areas)
             })
             .collect()
@@ -158,7 +163,7 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, checkpoints 0.5 … 2.0, threshold 0.8, prior bumps of
-    /// 0.2. The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path
+    /// 0.2 on the true cell and 2 decoys ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path
     /// through 4 hot spots localised fewer targets here (0.90 instead of 0.96 at distance 2.0), because its
     /// first hot spot is often not the best one to visit next when every look can change the belief.
     fn default() -> Self {
@@ -172,7 +177,7 @@ impl Default for TeamConfig {
             look_cost: 1.0,
             prior: PriorSpec {
                 bias: 0.2,
-                extra_areas: 0,
+                decoys: 2,
             },
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
@@ -550,15 +555,28 @@ fn step_robot(
         Method::Random => match robot.goal {
             Some(g) if g != robot.cell => g,
             _ => {
-                let b = state.belief(target).probs();
-                let w: Vec<f64> = (0..grid.len())
-                    .map(|c| if field.get(c).is_finite() { b[c] } else { 0.0 })
+                let reachable: Vec<usize> = grid
+                    .free_cells()
+                    .filter(|&c| c != robot.cell && field.get(c).is_finite())
                     .collect();
-                vsearch::select_action(&w, vsearch::Selection::Sample, &mut robot.rng)
+                reachable
+                    .choose(&mut robot.rng)
+                    .copied()
                     .unwrap_or(robot.cell)
             }
         },
-        Method::Heuristic => state.belief(target).argmax(),
+        Method::Heuristic => {
+            let b = state.belief(target).probs();
+            let (mut best, mut top) = (Vec::new(), 0.0);
+            for c in grid.free_cells().filter(|&c| field.get(c).is_finite()) {
+                if b[c] > top {
+                    (best, top) = (vec![c], b[c]);
+                } else if b[c] == top {
+                    best.push(c);
+                }
+            }
+            best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
+        }
         Method::Proposed => {
             world.policy.action_weights(state.belief(target), weights);
             weights

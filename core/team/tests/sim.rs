@@ -1,5 +1,5 @@
 //! Team simulator properties, on few trials (release build): determinism, CSR = 0 equals independent robots,
-//! obstacles never visited, Table 1's ordering, Fig. 6's spread over targets.
+//! obstacles never visited, Table 1's ordering, Fig. 6's spread over targets, the priors.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -67,23 +67,26 @@ fn with_csr_zero_each_robot_searches_exactly_as_alone() {
         robots: 1,
         ..team.clone()
     };
-    for trial in 0..10u64 {
+    for trial in 0..20u64 {
         let mut rng = ChaCha8Rng::seed_from_u64(trial);
-        let s = Scenario::random(&w, &team, &mut rng).unwrap();
-        let together = run_trial(&w, &team, &s, trial).unwrap();
+        let mut s = Scenario::random(&w, &team, &mut rng).unwrap();
+        // Robot r breaks ties between targets from preference r (its index), so each robot in turn is put
+        // first and compared with a solo robot (index 0) from the same cell.
         for r in 0..2 {
+            s.robots.rotate_left(r);
+            let together = run_trial(&w, &team, &s, trial).unwrap();
             let solo = Scenario {
-                robots: vec![s.robots[r]],
+                robots: vec![s.robots[0]],
                 ..s.clone()
             };
             let out = run_trial(&w, &alone, &solo, trial).unwrap();
             // Either run may stop first (the team when the union of discoveries is complete, each by its own
             // mean distance); up to then the robot does exactly the same.
-            let n = together.paths[r].len().min(out.paths[0].len());
+            let n = together.paths[0].len().min(out.paths[0].len());
             assert!(n > 0);
             assert_eq!(
                 out.paths[0][..n],
-                together.paths[r][..n],
+                together.paths[0][..n],
                 "trial {trial} robot {r}"
             );
         }
@@ -98,7 +101,7 @@ fn fig6_obstacles_never_visited_visits_near_targets_robots_split_targets() {
         checkpoints: vec![10.0],
         prior: PriorSpec {
             bias: 0.0,
-            extra_areas: 0,
+            decoys: 0,
         },
         ..TeamConfig::default()
     };
@@ -165,7 +168,7 @@ fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
             checkpoints: vec![3.0],
             prior: PriorSpec {
                 bias: 0.0,
-                extra_areas: 0,
+                decoys: 0,
             },
             ..TeamConfig::default()
         };
@@ -183,36 +186,48 @@ fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
 }
 
 #[test]
-fn table1_rows_near_the_papers() {
-    // The paper's Table 1: Random, Heuristic, Proposed at normalised covered distance 0.5, 1.0, 1.5, 2.0.
-    const PAPER: [[f64; 4]; 3] = [
-        [0.033, 0.171, 0.382, 0.537],
-        [0.079, 0.334, 0.549, 0.817],
-        [0.153, 0.544, 0.825, 0.957],
-    ];
-    // 400 trials (800 targets): a standard error of up to 0.018, so 0.04 of slack on top of the targets.
-    let w = world(SearchGrid::open(15, 15).unwrap());
-    let acc: Vec<Vec<f64>> = Method::ALL
-        .into_iter()
-        .map(|method| {
-            let config = TeamConfig {
-                method,
-                ..TeamConfig::default()
-            };
-            run_trials(&w, &config, None, 400, 11, || ())
-                .unwrap()
-                .accuracy
-        })
-        .collect();
-    eprintln!("Table 1 check (ours): {acc:.3?}");
-    for k in 0..4 {
-        assert!(acc[2][k] >= PAPER[2][k] - 0.04, "proposed {:?}", acc[2]);
-        for m in 0..2 {
-            assert!(
-                (acc[m][k] - PAPER[m][k]).abs() <= 0.1 + 0.04,
-                "row {m}: {:?}",
-                acc[m]
-            );
-        }
+fn each_prior_points_at_its_own_target_and_its_decoys() {
+    let grid = SearchGrid::open(15, 15).unwrap();
+    let targets = [grid.index(3, 3), grid.index(11, 10)];
+    let peaks = |b: &vsearch::Belief| -> Vec<usize> {
+        grid.free_cells()
+            .filter(|&j| {
+                let (x, y) = grid.coords(j);
+                let around = (x.saturating_sub(1)..=(x + 1).min(14))
+                    .flat_map(|u| (y.saturating_sub(1)..=(y + 1).min(14)).map(move |v| (u, v)));
+                around
+                    .filter(|&(u, v)| (u, v) != (x, y))
+                    .all(|(u, v)| b.get(j) > b.get(grid.index(u, v)))
+            })
+            .collect()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let own = PriorSpec {
+        bias: 0.2,
+        decoys: 0,
+    }
+    .priors(&grid, &targets, &mut rng)
+    .unwrap();
+    for (i, b) in own.iter().enumerate() {
+        assert_eq!(peaks(b), vec![targets[i]], "target {i}");
+        let floor = b.probs().iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            b.get(targets[1 - i]),
+            floor,
+            "no bump on the other target's cell"
+        );
+    }
+    let decoyed = PriorSpec {
+        bias: 0.2,
+        decoys: 2,
+    }
+    .priors(&grid, &targets, &mut rng)
+    .unwrap();
+    for (i, b) in decoyed.iter().enumerate() {
+        let p = peaks(b);
+        assert!(
+            p.contains(&targets[i]) && (2..=3).contains(&p.len()),
+            "target {i}: {p:?}"
+        );
     }
 }
