@@ -6,7 +6,7 @@
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common::{self, Series};
 use std::path::{Path, PathBuf};
-use team::{Method, TeamConfig, World};
+use team::{Method, Sharing, TeamConfig, World};
 use vsearch::SearchGrid;
 
 /// Flags of `experiment team-fig5`.
@@ -86,8 +86,9 @@ struct Panels<'a> {
 
 impl Panels<'_> {
     /// Runs every setting of panel `letter` (progress bar each), prints its row under the header `what`
-    /// (accuracy per distance, then the fractions of trials completed and of targets discovered at a wrong
-    /// cell), appends its CSV rows, and returns the accuracies, one vector per setting.
+    /// (accuracy per distance, the 95 % confidence half-width at the last distance, then the fractions of
+    /// trials completed and of targets discovered at a wrong cell), appends its CSV rows, and returns the
+    /// accuracies, one vector per setting.
     fn run(
         &mut self,
         letter: &str,
@@ -95,11 +96,12 @@ impl Panels<'_> {
         settings: &[Setting],
     ) -> Result<Vec<Vec<f64>>, String> {
         println!(
-            "{what:<16} {} {:>6} {:>6}",
+            "{what:<24} {} {:>6} {:>6} {:>6}",
             self.distances
                 .iter()
                 .map(|x| format!("{x:>6}"))
                 .collect::<String>(),
+            "±95%",
             "done",
             "wrong"
         );
@@ -109,22 +111,29 @@ impl Panels<'_> {
             let (summary, _) =
                 team_common::run_point(s.world, &s.config, None, self.trials, self.seed, &label)?;
             println!(
-                "{:<16} {} {:>6.3} {:>6.3}",
+                "{:<24} {} {:>6.3} {:>6.3} {:>6.3}",
                 s.label,
                 summary
                     .accuracy
                     .iter()
                     .map(|a| format!("{a:>6.3}"))
                     .collect::<String>(),
+                1.96 * summary.accuracy_se.last().copied().unwrap_or(0.0),
                 summary.completed,
                 summary.wrong
             );
-            for (x, a) in self.distances.iter().zip(&summary.accuracy) {
+            for ((x, a), se) in self
+                .distances
+                .iter()
+                .zip(&summary.accuracy)
+                .zip(&summary.accuracy_se)
+            {
                 self.csv.push(vec![
                     letter.into(),
                     s.label.clone(),
                     x.to_string(),
                     format!("{a:.4}"),
+                    format!("{se:.4}"),
                     format!("{:.4}", summary.completed),
                     format!("{:.4}", summary.wrong),
                 ]);
@@ -239,38 +248,51 @@ pub fn run(args: Args) -> Result<(), String> {
     panels.run_and_chart("b", "bias", &settings, "Fig. 5(b): prior bias", &png_b)?;
 
     println!(
-        "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots",
+        "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots; \
+         packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
         args.csr_robots, args.targets, args.csr_bias
     );
-    let settings = args
-        .csrs
+    let sharings = [
+        (Sharing::Current, ""),
+        (Sharing::OwnEvidence, " own evidence"),
+    ];
+    let settings = sharings
         .iter()
-        .map(|&c| {
+        .flat_map(|&(sharing, name)| args.csrs.iter().map(move |&c| (sharing, name, c)))
+        .map(|(sharing, name, c)| {
             Ok(Setting {
-                label: format!("csr {c}"),
+                label: format!("csr {c}{name}"),
                 world: &world,
-                config: with(c, args.csr_bias).config(
-                    Method::Proposed,
-                    args.csr_robots,
-                    args.targets,
-                    d.clone(),
-                )?,
+                config: TeamConfig {
+                    sharing,
+                    ..with(c, args.csr_bias).config(
+                        Method::Proposed,
+                        args.csr_robots,
+                        args.targets,
+                        d.clone(),
+                    )?
+                },
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let by_csr = panels.run("c", "CSR", &settings)?;
-    let series: Vec<Series> = d
+    let by_csr = panels.run("c", "CSR (packets carry)", &settings)?;
+    let csrs = &args.csrs;
+    let series: Vec<Series> = sharings
         .iter()
         .enumerate()
-        .filter(|(_, &x)| [1.0, 2.0, 3.0].contains(&x))
-        .map(|(k, &x)| Series {
-            label: format!("distance {x}"),
-            points: args
-                .csrs
-                .iter()
-                .copied()
-                .zip(by_csr.iter().map(|a| a[k]))
-                .collect(),
+        .flat_map(|(m, &(_, name))| {
+            let by_csr = &by_csr[m * csrs.len()..(m + 1) * csrs.len()];
+            d.iter()
+                .enumerate()
+                .filter(|(_, &x)| [1.0, 2.0, 3.0].contains(&x))
+                .map(move |(k, &x)| Series {
+                    label: format!("distance {x}{name}"),
+                    points: csrs
+                        .iter()
+                        .copied()
+                        .zip(by_csr.iter().map(|a| a[k]))
+                        .collect(),
+                })
         })
         .collect();
     let png_c = args.out.join("fig5c.png");
@@ -317,6 +339,7 @@ pub fn run(args: Args) -> Result<(), String> {
             "setting",
             "distance",
             "accuracy",
+            "accuracy_se",
             "completed",
             "wrong",
         ],

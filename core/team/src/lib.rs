@@ -46,4 +46,4 @@ pub use sim::{
     derive_seed, run_trial, run_trials, Method, PriorSpec, Scenario, Summary, TeamConfig,
     TrialOutcome, World,
 };
-pub use state::{Receipt, TargetChoice, TeamState, Teammate};
+pub use state::{Receipt, Sharing, TargetChoice, TeamState, Teammate};

@@ -13,7 +13,7 @@
 use crate::error::{check, TeamError};
 use crate::packet::GridInfo;
 use crate::path::{first_step, neighbours};
-use crate::state::{TargetChoice, TeamState};
+use crate::state::{Sharing, TargetChoice, TeamState};
 use gridmap::Pose2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -142,6 +142,8 @@ pub struct TeamConfig {
     pub method: Method,
     /// Communication success rate: the probability that a teammate receives a broadcast.
     pub csr: f64,
+    /// What packets carry (the paper: the current beliefs).
+    pub sharing: Sharing,
     /// Normalised covered distances (mean distance travelled / map side) at which accuracy is recorded,
     /// increasing; the last is the travel budget.
     pub checkpoints: Vec<f64>,
@@ -172,6 +174,7 @@ impl Default for TeamConfig {
             targets: 2,
             method: Method::Proposed,
             csr: 0.5,
+            sharing: Sharing::Current,
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
             threshold: 0.8,
             look_cost: 1.0,
@@ -426,7 +429,8 @@ pub fn run_trial(
                     scenario.priors.clone(),
                     config.decay,
                     r,
-                )?,
+                )?
+                .with_sharing(config.sharing),
                 cell,
                 distance: 0.0,
                 goal: None,
@@ -640,6 +644,8 @@ pub struct Summary {
     pub trials: usize,
     /// Fraction of targets localised at each checkpoint.
     pub accuracy: Vec<f64>,
+    /// Standard error of each `accuracy` (over trials, each trial's fraction of targets localised).
+    pub accuracy_se: Vec<f64>,
     /// Per robot, per cell: how many ticks the robot ended in that cell, over all trials.
     pub visits: Vec<Vec<u64>>,
     /// Fraction of trials in which every robot was pursuing the first target found when it was found.
@@ -678,6 +684,7 @@ pub fn run_trials(
         .collect::<Result<_, _>>()?;
     let n = outcomes.len().max(1) as f64;
     let mut accuracy = vec![0.0; config.checkpoints.len()];
+    let mut square = vec![0.0; config.checkpoints.len()];
     let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
     let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
     for o in &outcomes {
@@ -687,8 +694,10 @@ pub fn run_trials(
             .zip(&o.targets)
             .filter(|(d, t)| d.is_some_and(|d| d != **t))
             .count();
-        for (a, &l) in accuracy.iter_mut().zip(&o.localised) {
-            *a += l as f64 / (config.targets as f64 * n);
+        for ((a, q), &l) in accuracy.iter_mut().zip(&mut square).zip(&o.localised) {
+            let f = l as f64 / config.targets as f64;
+            *a += f / n;
+            *q += f * f / n;
         }
         for (v, path) in visits.iter_mut().zip(&o.paths) {
             for &c in path {
@@ -698,9 +707,15 @@ pub fn run_trials(
         chased += o.all_chased_first_found as usize;
         completed += o.discovered_at.iter().all(|d| d.is_some()) as usize;
     }
+    let accuracy_se = accuracy
+        .iter()
+        .zip(&square)
+        .map(|(a, q)| ((q - a * a).max(0.0) / (n - 1.0).max(1.0)).sqrt())
+        .collect();
     Ok(Summary {
         trials: outcomes.len(),
         accuracy,
+        accuracy_se,
         visits,
         all_chased_first_found: chased as f64 / n,
         completed: completed as f64 / n,

@@ -86,17 +86,45 @@ impl TargetChoice {
     }
 }
 
+/// What a robot's packets carry as its beliefs, and so what Eq. 13 merges.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Sharing {
+    /// The robot's current beliefs, teammates' earlier packets merged in (the paper: "broadcasting a package
+    /// that includes its current belief vectors"). Each packet is merged into the receiver's current belief
+    /// once, on arrival.
+    #[default]
+    Current,
+    /// Only the robot's own evidence (prior and own observations). The receiver keeps every teammate's newest
+    /// packet and recomputes its merged belief from its own evidence and those; its own observations update
+    /// its own evidence only. An ablation: evidence of two robots about one cell is then always averaged by
+    /// Eq. 13, never compounded, so the CSR only sets how fresh the merge is (see `experiment team-fig5`).
+    OwnEvidence,
+}
+
+/// One teammate's packet as Eq. 13 uses it: its beliefs per target (by the receiver's target index; `None`
+/// for targets the packet did not cover), each normalised on the receiver's free cells, and its visit counts.
+#[derive(Clone, Debug)]
+struct Heard {
+    beliefs: Vec<Option<Vec<f64>>>,
+    action_map: Vec<f64>,
+}
+
 /// One robot's view of the team search (paper B §3.5).
 ///
 /// Holds {B_i, f_i} for every target of the target list (Eq. 11) and the action map M (Eq. 12): m_j counts
 /// the analyses whose view held cell j (the robot's visits and what it saw from them), multiplied by `decay`
 /// at every [`TeamState::decay_action_map`] (1 for static targets).
+///
+/// Decisions and discoveries use the merged belief [`TeamState::belief`]; what packets carry and how it is
+/// merged depends on the [`Sharing`] mode (see [`TeamState::receive`]).
 #[derive(Clone, Debug)]
 pub struct TeamState {
     robot_id: String,
     grid: SearchGrid,
     info: GridInfo,
     targets: Vec<String>,
+    sharing: Sharing,
+    evidence: Vec<Belief>,
     beliefs: Vec<Belief>,
     discovered: Vec<bool>,
     action_map: Vec<f64>,
@@ -105,6 +133,7 @@ pub struct TeamState {
     next_sequence: u32,
     current_target: Option<usize>,
     teammates: BTreeMap<String, Teammate>,
+    heard: BTreeMap<String, Heard>,
 }
 
 impl TeamState {
@@ -164,6 +193,8 @@ impl TeamState {
             grid: grid.clone(),
             info,
             targets,
+            sharing: Sharing::Current,
+            evidence: priors.clone(),
             beliefs: priors,
             discovered: vec![false; k],
             action_map: vec![0.0; grid.len()],
@@ -172,7 +203,14 @@ impl TeamState {
             next_sequence: 0,
             current_target: None,
             teammates: BTreeMap::new(),
+            heard: BTreeMap::new(),
         })
+    }
+
+    /// The state with packets carrying `sharing` (the default: [`Sharing::Current`]); set before any packet.
+    pub fn with_sharing(mut self, sharing: Sharing) -> Self {
+        self.sharing = sharing;
+        self
     }
 
     /// This robot's id.
@@ -185,9 +223,18 @@ impl TeamState {
         &self.targets
     }
 
-    /// The belief B_i of target `i`.
+    /// The belief B_i of target `i`, teammates' packets merged in.
     pub fn belief(&self, i: usize) -> &Belief {
         &self.beliefs[i]
+    }
+
+    /// With [`Sharing::OwnEvidence`], the robot's own evidence about target `i` (its prior updated by its
+    /// own observations only); with [`Sharing::Current`], [`TeamState::belief`].
+    pub fn own_evidence(&self, i: usize) -> &Belief {
+        match self.sharing {
+            Sharing::Current => &self.beliefs[i],
+            Sharing::OwnEvidence => &self.evidence[i],
+        }
     }
 
     /// The discovery flags f_i.
@@ -220,7 +267,8 @@ impl TeamState {
         &self.teammates
     }
 
-    /// Eq. 4: updates B_`target` with observation `obs` of `view`. Returns P(obs).
+    /// Eq. 4: updates B_`target` with observation `obs` of `view` (with [`Sharing::OwnEvidence`], the own
+    /// evidence, then the merged belief). Returns P(obs) under the belief updated.
     pub fn observe(
         &mut self,
         model: &ObservationModel,
@@ -228,7 +276,14 @@ impl TeamState {
         target: usize,
         obs: Observation,
     ) -> f64 {
-        self.beliefs[target].update(&self.grid, model, view, obs)
+        match self.sharing {
+            Sharing::Current => self.beliefs[target].update(&self.grid, model, view, obs),
+            Sharing::OwnEvidence => {
+                let p = self.evidence[target].update(&self.grid, model, view, obs);
+                self.remerge(target);
+                p
+            }
+        }
     }
 
     /// Eq. 16: a detection of `target` whose global position falls in cell `at` updates B_`target` as if
@@ -239,19 +294,58 @@ impl TeamState {
         target: usize,
         at: usize,
     ) -> Result<f64, TeamError> {
-        Ok(self.beliefs[target].update_detected_at(&self.grid, model, at)?)
+        match self.sharing {
+            Sharing::Current => Ok(self.beliefs[target].update_detected_at(&self.grid, model, at)?),
+            Sharing::OwnEvidence => {
+                let p = self.evidence[target].update_detected_at(&self.grid, model, at)?;
+                self.remerge(target);
+                Ok(p)
+            }
+        }
     }
 
-    /// Counts one analysis from `view` in the action map: +1 for every cell in the sensor's view.
+    /// Counts one analysis from `view` in the action map: +1 for every cell in the sensor's view (with
+    /// [`Sharing::OwnEvidence`] then re-merges, the counts being Eq. 13's weights).
     pub fn record_view(&mut self, model: &ObservationModel, view: View) {
         let map = &mut self.action_map;
         model.for_each_in_view(&self.grid, view, |j, _| map[j] += 1.0);
+        self.remerge_all();
     }
 
     /// Multiplies the action map by the decay factor (call once per time step for moving targets).
     pub fn decay_action_map(&mut self) {
         if self.decay < 1.0 {
             self.action_map.iter_mut().for_each(|m| *m *= self.decay);
+            self.remerge_all();
+        }
+    }
+
+    /// With [`Sharing::OwnEvidence`], recomputes the merged belief of `target` from the own evidence and
+    /// every teammate's newest packet.
+    fn remerge(&mut self, target: usize) {
+        if self.sharing == Sharing::Current {
+            return;
+        }
+        if self.heard.is_empty() {
+            self.beliefs[target] = self.evidence[target].clone();
+            return;
+        }
+        let merged = merge(
+            &self.grid,
+            &self.evidence[target],
+            &self.action_map,
+            self.heard.values(),
+            target,
+        );
+        // A merge that lost all mass (possible only when the own evidence and every heard belief have no
+        // cell in common) keeps the own evidence.
+        self.beliefs[target] = merged.unwrap_or_else(|| self.evidence[target].clone());
+    }
+
+    /// [`TeamState::remerge`] for every target.
+    fn remerge_all(&mut self) {
+        for i in 0..self.targets.len() {
+            self.remerge(i);
         }
     }
 
@@ -271,8 +365,8 @@ impl TeamState {
         found
     }
 
-    /// The packet to broadcast now (beliefs, flags, action map, current target), stamped `stamp` seconds with
-    /// the robot at `pose`; each call takes the next sequence number.
+    /// The packet to broadcast now (the beliefs as the [`Sharing`] mode says, flags, action map, current
+    /// target), stamped `stamp` seconds with the robot at `pose`; each call takes the next sequence number.
     pub fn packet(&mut self, stamp: f64, pose: Pose2) -> TeamPacket {
         let sequence = self.next_sequence;
         self.next_sequence = self.next_sequence.wrapping_add(1);
@@ -284,9 +378,8 @@ impl TeamState {
             grid: self.info,
             robot_pose: pose,
             targets: self.targets.clone(),
-            beliefs: self
-                .beliefs
-                .iter()
+            beliefs: (0..self.targets.len())
+                .map(|i| self.own_evidence(i))
                 .flat_map(|b| b.probs().iter().map(|&p| p as f32))
                 .collect(),
             discovered: self.discovered.clone(),
@@ -298,24 +391,31 @@ impl TeamState {
     /// Merges a teammate's packet.
     ///
     /// - Eq. 13, for every target i of the packet and cell j:
-    ///   b ← (b_own · m_own + b_comm · m_comm) / (m_own + m_comm), the action-map counts as trust weights,
-    ///   with the teammate's belief first brought to the robot's scale: multiplied so that both beliefs hold the
-    ///   same mass on the cells neither robot has seen (where neither has evidence, they differ only by how
-    ///   each robot's own evidence renormalised them; without this a robot that has just seen the target is
-    ///   diluted by a teammate's diffuse belief at every merge). **Interpretation**: the paper notes the merge
-    ///   "can be sensitive to processing order"; this keeps it from undoing discoveries.
-    ///   a cell **neither robot has seen** (m_own = m_comm = 0) keeps the robot's own belief (the mean of the
-    ///   two would pull a robot that has just seen the target back towards its teammate's diffuse belief over
-    ///   the whole unexplored map, and keep it from ever reaching the discovery threshold). Cells that are
-    ///   obstacles on this robot's grid get 0, then B_i is renormalised. The robot's own action map is kept.
+    ///   b_j ← Σ_r b_j^r · m_j^r / Σ_r m_j^r, the action-map counts as trust weights. With
+    ///   [`Sharing::Current`] the sum runs over the robot's current belief and the packet's, i.e. exactly
+    ///   (b^own m^own + b^comm m^comm) / (m^own + m^comm); with [`Sharing::OwnEvidence`] over the robot's own
+    ///   evidence and the newest packet of every teammate (the order-free form of merging them in turn).
+    ///   Before that, each teammate's belief is brought to the robot's scale: multiplied so that both hold the
+    ///   same mass on the cells nobody has seen (where nobody has evidence they differ only by how each
+    ///   robot's own evidence renormalised them; without this a robot that has just seen the target is
+    ///   diluted by a teammate's diffuse belief). A cell **nobody has seen** keeps the robot's own value (the
+    ///   mean of the beliefs would pull a robot that has just seen the target back towards its teammates'
+    ///   diffuse beliefs over the unexplored map). Cells that are obstacles on this robot's grid get 0; then
+    ///   B_i is renormalised. The robot's own action map is kept: m^own counts its own analyses only.
+    /// - **No double counting** with [`Sharing::Current`]: the merge is a per-cell convex combination, so a
+    ///   merged value lies between the two inputs, and an observation, multiplied in once by the robot that
+    ///   made it, is only ever mixed afterwards, never multiplied in again. Where both robots have looked,
+    ///   each one's evidence is averaged rather than multiplied: the merge under-counts there (tested against
+    ///   the exact team posterior), and the more often packets arrive, the more of each robot's updates act on
+    ///   a belief that already holds its teammates' evidence, which is why accuracy still grows with the CSR.
     /// - Eq. 14: f_i ← f_i ∨ f_i^comm.
     /// - The sender's current target and cell are remembered for target choice.
     ///
     /// Packets are matched to targets by name and may cover a subset of this robot's targets. A packet from
     /// this robot's own id, for an unknown target, with another grid size, arrays of the wrong length,
-    /// negative or non-finite values, or a belief with no mass on this robot's free cells is rejected with
-    /// the reason, and nothing of the state changes. A packet whose sequence number is not newer than the
-    /// last merged one from the same sender is ignored ([`Receipt::Stale`]).
+    /// negative or non-finite values, or a belief with no mass on this robot's free cells (or none left after
+    /// the merge) is rejected with the reason, and nothing of the state changes. A packet whose sequence
+    /// number is not newer than the last merged one from the same sender is ignored ([`Receipt::Stale`]).
     pub fn receive(&mut self, p: &TeamPacket) -> Result<Receipt, PacketError> {
         let robot = || p.robot_id.clone();
         if p.robot_id == self.robot_id {
@@ -390,7 +490,10 @@ impl TeamState {
                 count: p.targets.len(),
             });
         }
-        let mut merged = Vec::with_capacity(index.len());
+        let mut heard = Heard {
+            beliefs: vec![None; self.targets.len()],
+            action_map: p.action_map.iter().map(|&m| m as f64).collect(),
+        };
         for (k, &i) in index.iter().enumerate() {
             let block = &p.beliefs[k * n..(k + 1) * n];
             if let Some((j, &v)) = block.iter().enumerate().find(|(_, &v)| bad(v)) {
@@ -401,52 +504,60 @@ impl TeamState {
                     value: v,
                 });
             }
-            let no_mass = || PacketError::NoMass {
-                robot: robot(),
-                target: p.targets[k].clone(),
-            };
-            let comm_sum: f64 = (0..n)
-                .filter(|&j| !self.grid.is_blocked(j))
-                .map(|j| block[j] as f64)
-                .sum();
-            if !(comm_sum > 0.0 && comm_sum.is_finite()) {
-                return Err(no_mass());
-            }
-            let own = self.beliefs[i].probs();
-            let unseen = |j: &usize| {
-                !self.grid.is_blocked(*j) && self.action_map[*j] == 0.0 && p.action_map[*j] == 0.0
-            };
-            let own_unseen: f64 = (0..n).filter(unseen).map(|j| own[j]).sum();
-            let comm_unseen: f64 = (0..n).filter(unseen).map(|j| block[j] as f64).sum();
-            let scale = if own_unseen > 0.0 && comm_unseen > 0.0 {
-                own_unseen / comm_unseen
-            } else {
-                1.0 / comm_sum
-            };
-            let mut values: Vec<f64> = (0..n)
+            let values: Vec<f64> = (0..n)
                 .map(|j| {
                     if self.grid.is_blocked(j) {
-                        return 0.0;
-                    }
-                    let (b_own, b_comm) = (own[j], block[j] as f64 * scale);
-                    let (m_own, m_comm) = (self.action_map[j], p.action_map[j] as f64);
-                    if m_own + m_comm > 0.0 {
-                        (b_own * m_own + b_comm * m_comm) / (m_own + m_comm)
+                        0.0
                     } else {
-                        b_own
+                        block[j] as f64
                     }
                 })
                 .collect();
             let sum: f64 = values.iter().sum();
             if !(sum > 0.0 && sum.is_finite()) {
-                return Err(no_mass());
+                return Err(PacketError::NoMass {
+                    robot: robot(),
+                    target: p.targets[k].clone(),
+                });
             }
-            values.iter_mut().for_each(|v| *v /= sum);
-            merged.push(Belief::from_prior(&self.grid, values).map_err(|_| no_mass())?);
+            heard.beliefs[i] = Some(values.iter().map(|v| v / sum).collect());
+        }
+        let mut merged = Vec::with_capacity(index.len());
+        for (k, &i) in index.iter().enumerate() {
+            let b = match self.sharing {
+                Sharing::Current => merge(
+                    &self.grid,
+                    &self.beliefs[i],
+                    &self.action_map,
+                    std::iter::once(&heard),
+                    i,
+                ),
+                Sharing::OwnEvidence => merge(
+                    &self.grid,
+                    &self.evidence[i],
+                    &self.action_map,
+                    self.heard
+                        .iter()
+                        .filter(|(id, _)| **id != p.robot_id)
+                        .map(|(_, h)| h)
+                        .chain(std::iter::once(&heard)),
+                    i,
+                ),
+            };
+            merged.push(b.ok_or_else(|| PacketError::NoMass {
+                robot: robot(),
+                target: p.targets[k].clone(),
+            })?);
         }
         for ((k, &i), belief) in index.iter().enumerate().zip(merged) {
             self.beliefs[i] = belief;
             self.discovered[i] |= p.discovered[k];
+        }
+        if self.sharing == Sharing::OwnEvidence {
+            self.heard.insert(p.robot_id.clone(), heard);
+            for i in (0..self.targets.len()).filter(|i| !index.contains(i)) {
+                self.remerge(i);
+            }
         }
         let cell = self.grid.cell_at_world(p.robot_pose.x, p.robot_pose.y);
         self.teammates.insert(
@@ -549,6 +660,63 @@ impl TeamState {
     }
 }
 
+/// Eq. 13 for target `target` (see [`TeamState::receive`]): the robot's belief `own` with visit counts
+/// `own_map` merged with the teammates' packets `heard` (those covering the target); `None` when no mass is
+/// left.
+fn merge<'h>(
+    grid: &SearchGrid,
+    own: &Belief,
+    own_map: &[f64],
+    heard: impl Iterator<Item = &'h Heard>,
+    target: usize,
+) -> Option<Belief> {
+    let own = own.probs();
+    let mates: Vec<(&[f64], &[f64])> = heard
+        .filter_map(|h| Some((h.beliefs[target].as_deref()?, h.action_map.as_slice())))
+        .collect();
+    let n = own.len();
+    let unseen: Vec<usize> = (0..n)
+        .filter(|&j| {
+            !grid.is_blocked(j) && own_map[j] == 0.0 && mates.iter().all(|(_, m)| m[j] == 0.0)
+        })
+        .collect();
+    let own_unseen: f64 = unseen.iter().map(|&j| own[j]).sum();
+    let scales: Vec<f64> = mates
+        .iter()
+        .map(|(b, _)| {
+            let comm_unseen: f64 = unseen.iter().map(|&j| b[j]).sum();
+            if own_unseen > 0.0 && comm_unseen > 0.0 {
+                own_unseen / comm_unseen
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let mut values: Vec<f64> = (0..n)
+        .map(|j| {
+            if grid.is_blocked(j) {
+                return 0.0;
+            }
+            let (mut num, mut den) = (own[j] * own_map[j], own_map[j]);
+            for ((b, m), s) in mates.iter().zip(&scales) {
+                num += b[j] * s * m[j];
+                den += m[j];
+            }
+            if den > 0.0 {
+                num / den
+            } else {
+                own[j]
+            }
+        })
+        .collect();
+    let sum: f64 = values.iter().sum();
+    if !(sum > 0.0 && sum.is_finite()) {
+        return None;
+    }
+    values.iter_mut().for_each(|v| *v /= sum);
+    Belief::from_prior(grid, values).ok()
+}
+
 /// The best belief weighted by `factors` and discounted by travel, max_j b_j t_j / (1 + d_j)^γ, and its cell
 /// (the lowest index among ties); `None` when no cell with belief is reachable.
 fn best_discounted(
@@ -644,6 +812,140 @@ mod tests {
         assert_eq!(a.discovered(), &[false, true]);
         // Exactly Eq. 13 on a cell only b saw: b's value (on a's scale) since a's count there is 0.
         assert!(b.belief(0).get(15) < b.belief(0).get(0));
+    }
+
+    /// The exact team posterior of a uniform prior after the observations `looks` (view cell, observation).
+    fn exact(g: &SearchGrid, model: &ObservationModel, looks: &[(usize, Observation)]) -> Vec<f64> {
+        let mut b = Belief::uniform(g);
+        for &(cell, obs) in looks {
+            b.update(g, model, View::at(cell), obs);
+        }
+        b.probs().to_vec()
+    }
+
+    #[test]
+    fn merging_current_beliefs_every_step_never_counts_evidence_twice() {
+        let g = SearchGrid::open(12, 1).unwrap();
+        let model = ObservationModel::default();
+        let make = |id: &str| {
+            TeamState::new(
+                id,
+                &g,
+                GridInfo::of(&g),
+                vec!["coke".into()],
+                vec![Belief::uniform(&g)],
+                1.0,
+                0,
+            )
+            .unwrap()
+        };
+        let rounds = 4;
+        // (robot a's cell, robot b's cell, what both see): disjoint views, then one shared view with misses
+        // and one with detections.
+        for (ca, cb, obs) in [
+            (1, 10, Observation::Absent),
+            (5, 5, Observation::Absent),
+            (5, 5, Observation::Present),
+        ] {
+            let (mut a, mut b) = (make("robot_0"), make("robot_1"));
+            let mut looks = Vec::new();
+            for t in 0..rounds {
+                for (r, c) in [(&mut a, ca), (&mut b, cb)] {
+                    r.observe(&model, View::at(c), 0, obs);
+                    r.record_view(&model, View::at(c));
+                    looks.push((c, obs));
+                }
+                let pa = a.packet(t as f64, Pose2::default());
+                let pb = b.packet(t as f64, Pose2::default());
+                a.receive(&pb).unwrap();
+                b.receive(&pa).unwrap();
+            }
+            let team = exact(&g, &model, &looks);
+            let alone = exact(
+                &g,
+                &model,
+                &looks.iter().step_by(2).copied().collect::<Vec<_>>(),
+            );
+            let got = a.belief(0).probs();
+            let (far, seen) = (if ca == 5 { 0 } else { 6 }, ca);
+            let odds = |p: &[f64]| p[seen] / p[far];
+            if ca != cb {
+                // Disjoint views: Eq. 13 with scale matching is the exact team posterior.
+                for j in 0..12 {
+                    assert!(
+                        (got[j] - team[j]).abs() < 1e-5,
+                        "cell {j}: {got:?} vs {team:?}"
+                    );
+                }
+            } else if obs == Observation::Absent {
+                // A shared view: both robots' misses count at most once each (odds no lower than the exact
+                // posterior's) and a robot's own misses are not lost (no higher than one robot's alone).
+                assert!(
+                    odds(got) >= odds(&team) * (1.0 - 1e-6),
+                    "{got:?} vs {team:?}"
+                );
+                assert!(
+                    odds(got) <= odds(&alone) * (1.0 + 1e-6),
+                    "{got:?} vs {alone:?}"
+                );
+            } else {
+                assert!(
+                    odds(got) <= odds(&team) * (1.0 + 1e-6),
+                    "{got:?} vs {team:?}"
+                );
+                assert!(
+                    odds(got) >= odds(&alone) * (1.0 - 1e-6),
+                    "{got:?} vs {alone:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn own_evidence_sharing_sends_own_evidence_and_merges_every_teammates_newest() {
+        let g = SearchGrid::open(12, 1).unwrap();
+        let model = ObservationModel::default();
+        let make = |id: &str| {
+            TeamState::new(
+                id,
+                &g,
+                GridInfo::of(&g),
+                vec!["coke".into()],
+                vec![Belief::uniform(&g)],
+                1.0,
+                0,
+            )
+            .unwrap()
+            .with_sharing(Sharing::OwnEvidence)
+        };
+        let (mut a, mut b) = (make("robot_0"), make("robot_1"));
+        let mut looks = Vec::new();
+        for t in 0..3 {
+            for (r, c) in [(&mut a, 1), (&mut b, 10)] {
+                r.observe(&model, View::at(c), 0, Observation::Absent);
+                r.record_view(&model, View::at(c));
+                looks.push((c, Observation::Absent));
+            }
+            let pb = b.packet(t as f64, Pose2::default());
+            a.receive(&pb).unwrap();
+        }
+        let own = exact(
+            &g,
+            &model,
+            &looks.iter().step_by(2).copied().collect::<Vec<_>>(),
+        );
+        let sent = a.packet(9.0, Pose2::default()).beliefs;
+        for j in 0..12 {
+            assert!(
+                (sent[j] as f64 - own[j]).abs() < 1e-6,
+                "the packet holds a's own evidence"
+            );
+            assert!((a.own_evidence(0).get(j) - own[j]).abs() < 1e-12);
+        }
+        let team = exact(&g, &model, &looks);
+        for (j, t) in team.iter().enumerate() {
+            assert!((a.belief(0).get(j) - t).abs() < 1e-5, "cell {j}");
+        }
     }
 
     #[test]

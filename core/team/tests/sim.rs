@@ -3,7 +3,7 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use team::{run_trial, run_trials, Method, PriorSpec, Scenario, TeamConfig, World};
+use team::{run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TeamConfig, World};
 use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
 /// A convolutional policy from a hand-made 5×5 baseline that looks where the belief is (W[s][a] falls off
@@ -59,15 +59,17 @@ fn same_seed_same_numbers() {
 #[test]
 fn with_csr_zero_each_robot_searches_exactly_as_alone() {
     let w = world(SearchGrid::open(12, 12).unwrap());
-    let team = TeamConfig {
-        csr: 0.0,
-        ..TeamConfig::default()
-    };
-    let alone = TeamConfig {
-        robots: 1,
-        ..team.clone()
-    };
     for trial in 0..20u64 {
+        let sharing = [Sharing::Current, Sharing::OwnEvidence][trial as usize % 2];
+        let team = TeamConfig {
+            csr: 0.0,
+            sharing,
+            ..TeamConfig::default()
+        };
+        let alone = TeamConfig {
+            robots: 1,
+            ..team.clone()
+        };
         let mut rng = ChaCha8Rng::seed_from_u64(trial);
         let mut s = Scenario::random(&w, &team, &mut rng).unwrap();
         // Robot r breaks ties between targets from preference r (its index), so each robot in turn is put
@@ -87,7 +89,7 @@ fn with_csr_zero_each_robot_searches_exactly_as_alone() {
             assert_eq!(
                 out.paths[0][..n],
                 together.paths[0][..n],
-                "trial {trial} robot {r}"
+                "trial {trial} robot {r} {sharing:?}"
             );
         }
     }
