@@ -164,10 +164,11 @@ pub struct TeamConfig {
 }
 
 impl Default for TeamConfig {
-    /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, checkpoints 0.5 … 2.0, threshold 0.8, prior bumps of
-    /// 0.2 on the true cell and 2 decoys ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path
-    /// through 4 hot spots localised fewer targets here (0.90 instead of 0.96 at distance 2.0), because its
-    /// first hot spot is often not the best one to visit next when every look can change the belief.
+    /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
+    /// 2.0, threshold 0.8, prior bumps of 0.2 on the true cell and 2 decoys ([`PriorSpec`]). The hot-spot
+    /// planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path through 4 hot spots
+    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot is
+    /// often not the best one to visit next when every look can change the belief.
     fn default() -> Self {
         TeamConfig {
             robots: 2,

@@ -161,12 +161,13 @@ fn table1_proposed_beats_heuristic_beats_random() {
 }
 
 #[test]
-fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
+fn fig5c_accuracy_falls_at_low_csr_and_only_current_beliefs_keep_gaining_above() {
     let w = world(SearchGrid::open(12, 12).unwrap());
-    let acc = |csr| {
+    let acc = |csr, sharing| {
         let config = TeamConfig {
             robots: 3,
             csr,
+            sharing,
             checkpoints: vec![3.0],
             prior: PriorSpec {
                 bias: 0.0,
@@ -178,13 +179,26 @@ fn fig5c_accuracy_falls_at_low_csr_and_flattens_above() {
             .unwrap()
             .accuracy[0]
     };
-    let (none, low, high) = (acc(0.0), acc(0.3), acc(1.0));
-    eprintln!("Fig. 5(c) check: CSR 0 {none:.3}, 0.3 {low:.3}, 1 {high:.3}");
+    let current = Sharing::Current;
+    let (none, low, high) = (acc(0.0, current), acc(0.3, current), acc(1.0, current));
+    let own = Sharing::OwnEvidence;
+    let (own_low, own_high) = (acc(0.3, own), acc(1.0, own));
+    eprintln!(
+        "Fig. 5(c) check: CSR 0 {none:.3}, 0.3 {low:.3}, 1 {high:.3}; own evidence 0.3 {own_low:.3}, 1 {own_high:.3}"
+    );
     assert!(low > none + 0.04, "CSR 0: {none}, 0.3: {low}");
     assert!(
         high - low < low - none,
         "CSR 0: {none}, 0.3: {low}, 1: {high}"
     );
+    // Packets with own evidence only: a fresher merge adds next to nothing above CSR 0.3, and exchanging
+    // current beliefs, whose updates compound, does better.
+    assert!(own_low > none + 0.02, "own evidence 0.3: {own_low}");
+    assert!(
+        (own_high - own_low).abs() < 0.03,
+        "own evidence {own_low} → {own_high}"
+    );
+    assert!(high > own_high, "current {high}, own evidence {own_high}");
 }
 
 #[test]
