@@ -49,6 +49,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
         .collect::<Result<Vec<_>, _>>()?;
     let mut rows = Vec::new();
     let mut series = Vec::new();
+    let mut ours = Vec::new();
     println!(
         "Table 1: 2 robots, 2 targets, {0}x{0}, CSR {1}, {2} trials per row; accuracy = fraction of targets localised",
         args.side, args.team.csr, trials
@@ -83,6 +84,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
                 PAPER[m][k].to_string(),
             ]);
         }
+        ours.push(summary.accuracy.clone());
         series.push(Series {
             label: format!("{} (ours)", method.name()),
             points: DISTANCES
@@ -97,6 +99,9 @@ pub fn run(mut args: Args) -> Result<(), String> {
         });
     }
     println!("(in parentheses: the paper's numbers)");
+    for line in acceptance(&ours) {
+        println!("{line}");
+    }
     let csv = args.out.join("table1.csv");
     vs_common::write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
     let png = args.out.join("table1.png");
@@ -110,4 +115,58 @@ pub fn run(mut args: Args) -> Result<(), String> {
     )?;
     println!("wrote {} and {}", csv.display(), png.display());
     Ok(())
+}
+
+/// The acceptance lines for Table 1, from our rows `ours` (Random, Heuristic, Proposed): Proposed
+/// at least the paper's and our Heuristic at every distance; Random and Heuristic within ±0.1 of the paper's.
+fn acceptance(ours: &[Vec<f64>]) -> Vec<String> {
+    let verdict = |ok: bool| if ok { "pass" } else { "FAIL" };
+    let proposed = &ours[2];
+    let mut lines = vec![
+        format!(
+            "check: Proposed >= paper at every distance: {}",
+            verdict(proposed.iter().zip(PAPER[2]).all(|(a, p)| *a >= p))
+        ),
+        format!(
+            "check: Proposed >= our Heuristic at every distance: {}",
+            verdict(proposed.iter().zip(&ours[1]).all(|(a, h)| a >= h))
+        ),
+    ];
+    for (m, method) in [Method::Random, Method::Heuristic].into_iter().enumerate() {
+        let worst = ours[m]
+            .iter()
+            .zip(PAPER[m])
+            .map(|(a, p)| (a - p).abs())
+            .fold(0.0, f64::max);
+        lines.push(format!(
+            "check: {} within ±0.1 of the paper at every distance: {} (largest gap {worst:.3})",
+            method.name(),
+            verdict(worst <= 0.1)
+        ));
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn acceptance_passes_the_papers_rows_and_names_a_gap() {
+        let paper: Vec<Vec<f64>> = PAPER.iter().map(|r| r.to_vec()).collect();
+        assert!(acceptance(&paper).iter().all(|l| l.contains("pass")));
+        let mut ours = paper.clone();
+        ours[0][3] -= 0.25;
+        ours[2][0] -= 0.01;
+        let lines = acceptance(&ours);
+        assert!(
+            lines[0].contains("FAIL") && lines[1].contains("pass"),
+            "{lines:?}"
+        );
+        assert!(
+            lines[2].contains("FAIL") && lines[2].contains("0.250"),
+            "{lines:?}"
+        );
+        assert!(lines[3].contains("pass"), "{lines:?}");
+    }
 }
