@@ -225,8 +225,13 @@ impl KnowledgeBase {
         Ok(())
     }
 
-    /// Records one perception result.
+    /// Records one perception result. A result for the same object, viewpoint and time as an earlier one
+    /// replaces it (the detector's latest verdict on that view): `seen(Object, Viewpoint, Now, Time)` is one
+    /// random variable, and giving it both values would make the evidence inconsistent.
     pub fn add_observation(&mut self, obs: Observation) {
+        self.observations.retain(|o| {
+            !(o.object == obs.object && o.viewpoint == obs.viewpoint && o.time == obs.time)
+        });
         self.observations.push(obs);
     }
 

@@ -29,12 +29,14 @@
 pub mod house;
 pub mod kb;
 pub mod kitchen;
+pub mod live;
 pub mod model;
 pub mod room;
 pub mod search;
 pub mod world;
 
 pub use kb::{read_map, KnowledgeBase, Observation};
+pub use live::{LiveMap, Marginal};
 pub use model::{PlannerConfig, RoomPomdp};
 pub use room::RoomModel;
 pub use search::{run_room, solve_and_run, PlanCache, RunRecord, StepRecord};
