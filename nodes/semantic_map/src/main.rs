@@ -1,0 +1,254 @@
+//! `semantic_map`: paper A's semantic map as a ROS node, over `roomsearch::LiveMap` (the knowledge base, its
+//! ProbLog reasoning and its file).
+//!
+//! Usage: `semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
+//! [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (default `semantic_map_kb.pl` in
+//! the node's working directory, `$ROS_HOME` under roslaunch) or starts it from `MAP.pl`; a corrupt file is
+//! reported and left alone (exit status 1).
+//!
+//! Subscribes `detections` (objsearch_msgs/DetectionArray): a reading taken from one of the map's viewpoints
+//! (the waypoint of `~layout` nearest to `sensor_pose_map`, within `~viewpoint_tolerance` metres) becomes
+//! evidence `seen(Object, Viewpoint, Now, Time)` for every object in `searched` (true when a detection has
+//! that `instance_id`), at the reading's stamp in units of `~seconds_per_unit` seconds (the knowledge base's
+//! clock; older evidence weighs less). The knowledge base is saved after every reading. Publishes, latched,
+//! `object_beliefs` (objsearch_msgs/BeliefArray: every object in every room, over the room's places and
+//! `p_none`) at start and after every reading; serves `get_room_prior` (objsearch_msgs/GetRoomPrior).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+
+use gridmap::layout::Layout;
+use roomsearch::{LiveMap, Marginal};
+use rosrust_msg::{geometry_msgs, objsearch_msgs, std_msgs};
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("semantic_map: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The map, its layout (for viewpoint and place positions) and the clock conversion.
+struct Node {
+    map: LiveMap,
+    layout: Layout,
+    seconds_per_unit: f64,
+    viewpoint_tolerance: f64,
+    beliefs: rosrust::Publisher<objsearch_msgs::BeliefArray>,
+}
+
+fn run() -> Result<(), String> {
+    let positional: Vec<String> = rosrust::args().into_iter().skip(1).collect();
+    let map_path = match positional.as_slice() {
+        [one] => PathBuf::from(one),
+        _ => {
+            return Err(format!(
+                "usage: semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
+                 [_viewpoint_tolerance:=0.5] (got {} positional arguments)",
+                positional.len()
+            ))
+        }
+    };
+    rosrust::try_init("semantic_map").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    let string_param = |name: &str| rosrust::param(name).and_then(|p| p.get::<String>().ok());
+    let number_param = |name: &str, default: f64| -> Result<f64, String> {
+        let v = rosrust::param(name)
+            .and_then(|p| p.get::<f64>().ok())
+            .unwrap_or(default);
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("{name} must be a positive number, got {v}"))
+        }
+    };
+    let kb_path = PathBuf::from(string_param("~kb").unwrap_or_else(|| "semantic_map_kb.pl".into()));
+    let layout_path = string_param("~layout")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| map_path.with_extension("layout.yaml"));
+    let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| e.to_string())?;
+    let map = LiveMap::open(&map_path, &kb_path).map_err(|e| e.to_string())?;
+    for room in map.rooms() {
+        for w in room.waypoints.iter().filter(|w| w.views.is_some()) {
+            if layout.waypoint_named(&w.name).is_none() {
+                return Err(format!(
+                    "{}: the map's viewpoint {} is not a waypoint of the layout",
+                    layout_path.display(),
+                    w.name
+                ));
+            }
+        }
+    }
+    let mut beliefs = rosrust::publish("object_beliefs", 1)
+        .map_err(|e| format!("cannot advertise object_beliefs: {e}"))?;
+    beliefs.set_latching(true);
+    let node = Arc::new(Mutex::new(Node {
+        map,
+        layout,
+        seconds_per_unit: number_param("~seconds_per_unit", 60.0)?,
+        viewpoint_tolerance: number_param("~viewpoint_tolerance", 0.5)?,
+        beliefs,
+    }));
+    node.lock().expect("node lock").publish_beliefs();
+
+    let _detections = {
+        let node = node.clone();
+        rosrust::subscribe(
+            "detections",
+            20,
+            move |msg: objsearch_msgs::DetectionArray| {
+                let mut n = node.lock().expect("node lock");
+                match n.take(&msg) {
+                    Ok(()) => n.publish_beliefs(),
+                    Err(why) => {
+                        rosrust::ros_warn!("semantic_map: reading ignored: {why}");
+                    }
+                }
+            },
+        )
+        .map_err(|e| format!("cannot subscribe to detections: {e}"))?
+    };
+    let _prior = {
+        let node = node.clone();
+        rosrust::service::<objsearch_msgs::GetRoomPrior, _>("get_room_prior", move |req| {
+            let n = node.lock().expect("node lock");
+            let now = req.time.floor() as i64; // already in the knowledge base's units
+            Ok(match n.map.marginals(&req.room, &req.objects, now) {
+                Ok(m) => objsearch_msgs::GetRoomPriorRes {
+                    success: true,
+                    message: String::new(),
+                    volumes: m.iter().map(|b| b.volume).collect(),
+                    beliefs: m.iter().map(|b| n.belief_msg(b)).collect(),
+                },
+                Err(e) => objsearch_msgs::GetRoomPriorRes {
+                    success: false,
+                    message: e.to_string(),
+                    beliefs: Vec::new(),
+                    volumes: Vec::new(),
+                },
+            })
+        })
+        .map_err(|e| format!("cannot advertise get_room_prior: {e}"))?
+    };
+    {
+        let n = node.lock().expect("node lock");
+        rosrust::ros_info!(
+            "semantic_map: {} ({} rooms), knowledge base {} ({} observations)",
+            map_path.display(),
+            n.map.rooms().len(),
+            kb_path.display(),
+            n.map.kb().observations().len()
+        );
+    }
+    rosrust::spin();
+    Ok(())
+}
+
+impl Node {
+    /// Records one reading as evidence.
+    fn take(&mut self, msg: &objsearch_msgs::DetectionArray) -> Result<(), String> {
+        if !msg.has_sensor_pose_map {
+            return Err(
+                "it has no sensor pose in the map frame (has_sensor_pose_map is false)".into(),
+            );
+        }
+        let p = &msg.sensor_pose_map.position;
+        let viewpoint = self.viewpoint_near(p.x, p.y).ok_or_else(|| {
+            format!(
+                "the sensor at ({:.2}, {:.2}) is not within {} m of a viewpoint of the map",
+                p.x, p.y, self.viewpoint_tolerance
+            )
+        })?;
+        let results: Vec<(String, bool)> = msg
+            .searched
+            .iter()
+            .map(|o| {
+                (
+                    o.clone(),
+                    msg.detections.iter().any(|d| &d.instance_id == o),
+                )
+            })
+            .collect();
+        let time = (msg.header.stamp.seconds() / self.seconds_per_unit).floor() as i64;
+        self.map
+            .record(&viewpoint, &results, time)
+            .map_err(|e| e.to_string())?;
+        rosrust::ros_info!(
+            "semantic_map: from {viewpoint} at {time}: {}",
+            results
+                .iter()
+                .map(|(o, s)| format!("{o} {}", if *s { "seen" } else { "not seen" }))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        Ok(())
+    }
+
+    /// The map's viewpoint nearest to (x, y), if within the tolerance.
+    fn viewpoint_near(&self, x: f64, y: f64) -> Option<String> {
+        self.map
+            .rooms()
+            .iter()
+            .flat_map(|r| r.waypoints.iter().filter(|w| w.views.is_some()))
+            .filter_map(|w| {
+                let pose = self.layout.waypoint_named(&w.name)?.pose();
+                Some(((pose.x - x).hypot(pose.y - y), &w.name))
+            })
+            .filter(|(d, _)| *d <= self.viewpoint_tolerance)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, name)| name.clone())
+    }
+
+    fn belief_msg(&self, m: &Marginal) -> objsearch_msgs::ObjectBelief {
+        objsearch_msgs::ObjectBelief {
+            object: m.object.clone(),
+            object_class: String::new(),
+            room: m.room.clone(),
+            locations: m.places.clone(),
+            positions: m
+                .places
+                .iter()
+                .map(|p| {
+                    let (x, y) = self
+                        .layout
+                        .furniture_named(p)
+                        .map_or((f64::NAN, f64::NAN), |f| f.centre());
+                    geometry_msgs::Point { x, y, z: 0.0 }
+                })
+                .collect(),
+            probabilities: m.probabilities.clone(),
+            p_none: m.p_none,
+            committed: String::new(),
+        }
+    }
+
+    /// Publishes every object's belief in every room at the knowledge base's clock.
+    fn publish_beliefs(&self) {
+        let now = self.map.kb().now();
+        let mut beliefs = Vec::new();
+        for room in self.map.rooms() {
+            match self.map.marginals(&room.name, &[], now) {
+                Ok(m) => beliefs.extend(m.iter().map(|b| self.belief_msg(b))),
+                Err(e) => {
+                    rosrust::ros_err!("semantic_map: room {}: {e}", room.name);
+                }
+            }
+        }
+        let msg = objsearch_msgs::BeliefArray {
+            header: std_msgs::Header {
+                seq: 0,
+                stamp: rosrust::now(),
+                frame_id: "map".into(),
+            },
+            source: "semantic_map".into(),
+            step: 0,
+            beliefs,
+        };
+        if let Err(e) = self.beliefs.send(msg) {
+            rosrust::ros_err!("semantic_map: cannot publish object_beliefs: {e}");
+        }
+    }
+}
