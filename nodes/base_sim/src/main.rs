@@ -23,13 +23,7 @@ use gridmap::Pose2;
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, nav_msgs, std_msgs, tf2_msgs};
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("base_sim: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    node_support::run("base_sim", run)
 }
 
 /// The node's parameters.
@@ -42,47 +36,32 @@ struct Params {
     base_frame: String,
 }
 
-fn param_f64(name: &str, default: f64) -> Result<f64, String> {
-    match rosrust::param(name) {
-        Some(p) if p.exists().unwrap_or(false) => p
-            .get::<f64>()
-            .map_err(|e| format!("parameter {name} must be a number: {e}")),
-        _ => Ok(default),
-    }
-}
-
-fn param_string(name: &str, default: &str) -> String {
-    rosrust::param(name)
-        .and_then(|p| p.get::<String>().ok())
-        .unwrap_or_else(|| default.to_string())
-}
-
 impl Params {
     fn read() -> Result<Params, String> {
         let d = BaseConfig::default();
         let base = BaseConfig {
-            robot_radius: param_f64("~robot_radius", d.robot_radius)?,
-            max_linear: param_f64("~max_linear", d.max_linear)?,
-            max_angular: param_f64("~max_angular", d.max_angular)?,
-            xy_tolerance: param_f64("~xy_tolerance", d.xy_tolerance)?,
-            yaw_tolerance: param_f64("~yaw_tolerance", d.yaw_tolerance)?,
+            robot_radius: node_support::number("~robot_radius", d.robot_radius)?,
+            max_linear: node_support::number("~max_linear", d.max_linear)?,
+            max_angular: node_support::number("~max_angular", d.max_angular)?,
+            xy_tolerance: node_support::number("~xy_tolerance", d.xy_tolerance)?,
+            yaw_tolerance: node_support::number("~yaw_tolerance", d.yaw_tolerance)?,
             ..d
         };
-        let rate = param_f64("~rate", 20.0)?;
+        let rate = node_support::number("~rate", 20.0)?;
         if !(rate.is_finite() && rate > 0.0 && rate <= 1000.0) {
             return Err(format!("~rate must be in (0, 1000] Hz, got {rate}"));
         }
         Ok(Params {
             start: Pose2 {
-                x: param_f64("~x", 0.0)?,
-                y: param_f64("~y", 0.0)?,
-                yaw: param_f64("~yaw", 0.0)?,
+                x: node_support::number("~x", 0.0)?,
+                y: node_support::number("~y", 0.0)?,
+                yaw: node_support::number("~yaw", 0.0)?,
             },
             rate,
             base,
-            global_frame: param_string("~global_frame", "map"),
-            odom_frame: param_string("~odom_frame", "odom"),
-            base_frame: param_string("~base_frame", "base_link"),
+            global_frame: node_support::string("~global_frame", "map"),
+            odom_frame: node_support::string("~odom_frame", "odom"),
+            base_frame: node_support::string("~base_frame", "base_link"),
         })
     }
 }

@@ -7,40 +7,21 @@
 
 mod script;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("detection_replay: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    node_support::run("detection_replay", run)
 }
 
 fn run() -> Result<(), String> {
-    let positional: Vec<String> = rosrust::args().into_iter().skip(1).collect();
-    let path = match positional.as_slice() {
-        [one] => PathBuf::from(one),
-        _ => {
-            return Err(format!(
-                "usage: detection_replay SCRIPT.yaml [_rate:=1.0] [_loop:=false] (got {} positional arguments)",
-                positional.len()
-            ))
-        }
-    };
+    let path = node_support::one_file_argument(
+        "detection_replay SCRIPT.yaml [_rate:=1.0] [_loop:=false]",
+    )?;
     let messages = script::load(&path)?;
 
     rosrust::try_init("detection_replay")
         .map_err(|e| format!("cannot reach the ROS master: {e}"))?;
-    let rate_hz = rosrust::param("~rate")
-        .and_then(|p| p.get::<f64>().ok())
-        .unwrap_or(1.0);
-    if !(rate_hz.is_finite() && rate_hz > 0.0) {
-        return Err(format!("~rate must be a positive number, got {rate_hz}"));
-    }
+    let rate_hz = node_support::positive("~rate", 1.0)?;
     let repeat = rosrust::param("~loop")
         .and_then(|p| p.get::<bool>().ok())
         .unwrap_or(false);

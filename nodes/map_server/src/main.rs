@@ -6,37 +6,18 @@
 //! on `map_metadata`, answers `nav_msgs/GetMap` on `static_map`, and spins.
 
 use rosrust_msg::{geometry_msgs, nav_msgs, std_msgs};
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("map_server: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    node_support::run("map_server", run)
 }
 
 fn run() -> Result<(), String> {
-    // rosrust::args() drops ROS remappings (`name:=value`), which roslaunch appends.
-    let positional: Vec<String> = rosrust::args().into_iter().skip(1).collect();
-    let yaml = match positional.as_slice() {
-        [one] => PathBuf::from(one),
-        _ => {
-            return Err(format!(
-                "usage: map_server MAP.yaml [_frame_id:=map] (got {} positional arguments)",
-                positional.len()
-            ))
-        }
-    };
+    let yaml = node_support::one_file_argument("map_server MAP.yaml [_frame_id:=map]")?;
     let (grid, _meta) = gridmap::load_map(&yaml).map_err(|e| e.to_string())?;
 
     rosrust::try_init("map_server").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
-    let frame_id = rosrust::param("~frame_id")
-        .and_then(|p| p.get::<String>().ok())
-        .unwrap_or_else(|| "map".to_string());
+    let frame_id = node_support::string("~frame_id", "map");
 
     let info = map_metadata(&grid, rosrust::now());
     let map = nav_msgs::OccupancyGrid {

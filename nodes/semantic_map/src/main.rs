@@ -23,13 +23,7 @@ use roomsearch::{LiveMap, Marginal};
 use rosrust_msg::{geometry_msgs, objsearch_msgs, std_msgs};
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("semantic_map: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    node_support::run("semantic_map", run)
 }
 
 /// The map, its layout (for viewpoint and place positions) and the clock conversion.
@@ -42,33 +36,17 @@ struct Node {
 }
 
 fn run() -> Result<(), String> {
-    let positional: Vec<String> = rosrust::args().into_iter().skip(1).collect();
-    let map_path = match positional.as_slice() {
-        [one] => PathBuf::from(one),
-        _ => {
-            return Err(format!(
-                "usage: semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
-                 [_viewpoint_tolerance:=0.5] (got {} positional arguments)",
-                positional.len()
-            ))
-        }
-    };
+    let map_path = node_support::one_file_argument(
+        "semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
+         [_viewpoint_tolerance:=0.5]",
+    )?;
     rosrust::try_init("semantic_map").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
-    let string_param = |name: &str| rosrust::param(name).and_then(|p| p.get::<String>().ok());
-    let number_param = |name: &str, default: f64| -> Result<f64, String> {
-        let v = rosrust::param(name)
-            .and_then(|p| p.get::<f64>().ok())
-            .unwrap_or(default);
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(format!("{name} must be a positive number, got {v}"))
-        }
-    };
-    let kb_path = PathBuf::from(string_param("~kb").unwrap_or_else(|| "semantic_map_kb.pl".into()));
-    let layout_path = string_param("~layout")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| map_path.with_extension("layout.yaml"));
+    let kb_path = PathBuf::from(node_support::string("~kb", "semantic_map_kb.pl"));
+    let default_layout = map_path.with_extension("layout.yaml");
+    let layout_path = PathBuf::from(node_support::string(
+        "~layout",
+        &default_layout.to_string_lossy(),
+    ));
     let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| e.to_string())?;
     let map = LiveMap::open(&map_path, &kb_path).map_err(|e| e.to_string())?;
     for room in map.rooms() {
@@ -88,8 +66,8 @@ fn run() -> Result<(), String> {
     let node = Arc::new(Mutex::new(Node {
         map,
         layout,
-        seconds_per_unit: number_param("~seconds_per_unit", 60.0)?,
-        viewpoint_tolerance: number_param("~viewpoint_tolerance", 0.5)?,
+        seconds_per_unit: node_support::positive("~seconds_per_unit", 60.0)?,
+        viewpoint_tolerance: node_support::positive("~viewpoint_tolerance", 0.5)?,
         beliefs,
     }));
     node.lock().expect("node lock").publish_beliefs();
