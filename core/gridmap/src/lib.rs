@@ -12,7 +12,7 @@ mod plan;
 
 pub use mapfile::{load_map, save_map, MapMetadata, Mode};
 pub use pgm::{read_pgm, write_pgm, Gray};
-pub use plan::{CellClass, Costmap, PlanError, SmallestFirst};
+pub use plan::{CellClass, Costmap, PlanError, SmallestFirst, EIGHT_NEIGHBOURS};
 
 use std::path::PathBuf;
 

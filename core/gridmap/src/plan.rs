@@ -172,7 +172,7 @@ impl Costmap {
                 continue; // a stale entry
             }
             let (x, y) = ((cell % w) as isize, (cell / w) as isize);
-            for (dx, dy) in NEIGHBOURS {
+            for (dx, dy) in EIGHT_NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
                 if nx < 0 || ny < 0 || nx as usize >= w || ny as usize >= g.height {
                     continue;
@@ -227,7 +227,8 @@ impl Costmap {
     }
 }
 
-const NEIGHBOURS: [(isize, isize); 8] = [
+/// The 8-connected neighbourhood of a grid cell as (dx, dy) offsets: the four sides, then the diagonals.
+pub const EIGHT_NEIGHBOURS: [(isize, isize); 8] = [
     (1, 0),
     (-1, 0),
     (0, 1),

@@ -5,20 +5,12 @@
 
 use pomdp::{solve, Belief, SolverOptions};
 use roomsearch::model::{RoomAction, RoomState};
-use roomsearch::{KnowledgeBase, PlannerConfig, RoomModel, RoomPomdp};
+use roomsearch::{PlannerConfig, RoomModel, RoomPomdp};
+
+mod common;
 
 fn kitchen() -> (RoomModel, RoomPomdp, PlannerConfig) {
-    let program = roomsearch::read_map(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../maps/kitchen.pl"
-    )))
-    .unwrap();
-    let kb = KnowledgeBase::from_program(&program).unwrap();
-    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
-    let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
-    let prior = kb
-        .joint_location_posterior("kitchen", &names, &room.location_names(), kb.now())
-        .unwrap();
+    let (_kb, room, prior) = common::kitchen();
     let cfg = PlannerConfig::default();
     let rp = RoomPomdp::build(&room, &cfg, &prior).unwrap();
     (room, rp, cfg)

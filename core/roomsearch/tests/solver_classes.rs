@@ -4,21 +4,13 @@
 //! solve exercises that grouping; it did not reproduce the panic with the old code at this work limit.
 
 use pomdp::{solve, SolverOptions};
-use roomsearch::{KnowledgeBase, PlannerConfig, RoomModel, RoomPomdp};
+use roomsearch::{PlannerConfig, RoomPomdp};
+
+mod common;
 
 #[test]
 fn kitchen_solves_with_states_grouped_by_all_the_robot_knows() {
-    let program = roomsearch::read_map(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../maps/kitchen.pl"
-    )))
-    .unwrap();
-    let kb = KnowledgeBase::from_program(&program).unwrap();
-    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
-    let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
-    let prior = kb
-        .joint_location_posterior("kitchen", &names, &room.location_names(), kb.now())
-        .unwrap();
+    let (_kb, room, prior) = common::kitchen();
     let rp = RoomPomdp::build(&room, &PlannerConfig::default(), &prior).unwrap();
     let mut known = std::collections::HashMap::new();
     let classes: Vec<u32> = (0..rp.model.n_states())

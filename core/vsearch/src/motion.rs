@@ -3,7 +3,7 @@
 
 use crate::error::{check, Error};
 use crate::grid::SearchGrid;
-use gridmap::{OccupancyGrid, SmallestFirst};
+use gridmap::{OccupancyGrid, SmallestFirst, EIGHT_NEIGHBOURS};
 use std::collections::BinaryHeap;
 
 /// Where the robot can drive, at map resolution, and which map cell stands for each search cell.
@@ -165,16 +165,8 @@ impl Traversability {
                 && y < self.height as i64
                 && self.free[y as usize * self.width + x as usize]
         };
-        for (dx, dy) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ] {
+        for (dx, dy) in EIGHT_NEIGHBOURS {
+            let (dx, dy) = (dx as i64, dy as i64);
             let (nx, ny) = (x + dx, y + dy);
             if !free(nx, ny) {
                 continue;
