@@ -37,8 +37,9 @@ test: build venv
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> simulated kitchen -> evidence) on the
-## simulated apartment's kitchen, after a tour of the simulated robot (map_server + base_sim through roslaunch,
-## move_base goals by actionlib). The semantic-map and planner nodes are not built yet, so the loop runs offline.
+## simulated apartment's kitchen, after the ROS part (launch/demo.launch: a tour of the simulated robot by
+## move_base goals, a recorded camera bag played into the semantic map). The planner node is not built yet, so
+## the search loop itself runs offline.
 demo: build
 	@scripts/demo-sim.sh
 	@echo "demo: the kitchen search of paper A (experiments A-D, two runs each), offline:"
