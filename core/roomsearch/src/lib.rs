@@ -40,7 +40,7 @@ pub use live::{LiveMap, Marginal};
 pub use model::{PlannerConfig, RoomPomdp};
 pub use room::RoomModel;
 pub use search::{run_room, solve_and_run, PlanCache, RunRecord, StepRecord};
-pub use world::World;
+pub use world::{Robot, World};
 
 /// Everything that can go wrong, each with a message naming the problem.
 #[derive(Debug, thiserror::Error)]

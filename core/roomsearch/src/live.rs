@@ -45,20 +45,8 @@ impl LiveMap {
             }
             Err(e) => return Err(e),
         };
-        let mut rooms = Vec::new();
-        for fact in kb.facts("room(R)")? {
-            let name = fact
-                .first()
-                .and_then(crate::kb::atom_name)
-                .ok_or_else(|| Error::Room("room/1 with a non-atom argument".into()))?;
-            rooms.push(RoomModel::from_kb(&kb, name)?);
-        }
-        if rooms.is_empty() {
-            return Err(Error::Room(format!(
-                "{}: the map declares no room(R)",
-                map.display()
-            )));
-        }
+        let rooms = RoomModel::all_from_kb(&kb)
+            .map_err(|e| Error::Room(format!("{}: {e}", map.display())))?;
         Ok(LiveMap {
             kb,
             rooms,

@@ -63,6 +63,22 @@ fn number_of(args: &[problog::Term], i: usize, what: &str) -> Result<f64, Error>
 }
 
 impl RoomModel {
+    /// Reads every room (`room(R)`) of the map; a map without rooms is an error.
+    pub fn all_from_kb(kb: &KnowledgeBase) -> Result<Vec<RoomModel>, Error> {
+        let mut rooms = Vec::new();
+        for fact in kb.facts("room(R)")? {
+            let name = fact
+                .first()
+                .and_then(crate::kb::atom_name)
+                .ok_or_else(|| Error::Room("room/1 with a non-atom argument".into()))?;
+            rooms.push(RoomModel::from_kb(kb, name)?);
+        }
+        if rooms.is_empty() {
+            return Err(Error::Room("the map declares no room(R)".into()));
+        }
+        Ok(rooms)
+    }
+
     /// Reads room `room` from the map.
     pub fn from_kb(kb: &KnowledgeBase, room: &str) -> Result<RoomModel, Error> {
         if kb.facts(&format!("room({room})"))?.is_empty() {

@@ -13,7 +13,7 @@ use std::time::Duration;
 use crate::kb::{KnowledgeBase, Observation};
 use crate::model::{PlannerConfig, RoomAction, RoomPomdp};
 use crate::room::RoomModel;
-use crate::world::World;
+use crate::world::Robot;
 use crate::Error;
 
 /// One step of a run.
@@ -179,14 +179,15 @@ fn solve_room(rp: &RoomPomdp, cfg: &PlannerConfig) -> Plan {
     }
 }
 
-/// Solves the room's POMDP-IR from `kb`'s posterior at the current time and runs it in `world`; every new
+/// Solves the room's POMDP-IR from `kb`'s posterior at the current time and runs it on `robot` (a simulated
+/// [`crate::World`] or a real robot); every new
 /// view is added to `kb` as evidence (time = the knowledge base's clock). Policies come from `cache` when a
 /// run with the same room and prior was solved before. Returns the run and the final
 /// joint location belief (same layout as [`KnowledgeBase::joint_location_posterior`]).
 pub fn run_room(
     kb: &mut KnowledgeBase,
     room_name: &str,
-    world: &mut World,
+    robot: &mut dyn Robot,
     cfg: &PlannerConfig,
     cache: &PlanCache,
 ) -> Result<(RunRecord, Vec<f64>), Error> {
@@ -212,7 +213,7 @@ pub fn run_room(
         &rp,
         &mut |b: &Belief| cache.get_or_solve(room_name, &model_key, &rp, b, cfg),
         true,
-        world,
+        robot,
         cfg,
         &mut record_view,
     )?;
@@ -221,11 +222,11 @@ pub fn run_room(
 }
 
 /// Solves a POMDP-IR that is not tied to the knowledge base (e.g. one flat model over several rooms) once,
-/// from its initial belief, and runs that one offline policy in `world` (no re-solving after views: a flat
+/// from its initial belief, and runs that one offline policy on `robot` (no re-solving after views: a flat
 /// model's solve is the cost being measured). Returns the run and its final joint location belief.
 pub fn solve_and_run(
     rp: &RoomPomdp,
-    world: &mut World,
+    robot: &mut dyn Robot,
     cfg: &PlannerConfig,
 ) -> Result<(RunRecord, Vec<f64>), Error> {
     let plan = Arc::new(solve_room(rp, cfg));
@@ -233,13 +234,13 @@ pub fn solve_and_run(
         rp,
         &mut |_| Ok(plan.clone()),
         false,
-        world,
+        robot,
         cfg,
         &mut |_, _| {},
     )
 }
 
-/// Runs the controller in `world` until its policy says doNothing; `on_view(viewpoint, detections)` is
+/// Runs the controller on `robot` until its policy says doNothing; `on_view(viewpoint, detections)` is
 /// called for every new view. `plan_at(b)` solves the room's model from belief `b`: once at the start, and,
 /// if `replan`, again after every new view (receding horizon), so every decision comes from a policy solved
 /// at the belief where it is taken. An offline policy's quality is good near the beliefs its solve sampled
@@ -248,14 +249,14 @@ fn execute(
     rp: &RoomPomdp,
     plan_at: &mut dyn FnMut(&Belief) -> Result<Arc<Plan>, Error>,
     replan: bool,
-    world: &mut World,
+    robot: &mut dyn Robot,
     cfg: &PlannerConfig,
     on_view: &mut dyn FnMut(&str, &[bool]),
 ) -> Result<(RunRecord, Vec<f64>), Error> {
     let room = &rp.room;
     let names: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
     let locations = room.location_names();
-    world.start_run();
+    robot.start_run();
     let marginals = |b: &pomdp::Belief| {
         (0..names.len())
             .map(|i| rp.marginal(b, i))
@@ -295,6 +296,7 @@ fn execute(
             // repeat it forever: it means the same as doNothing, and the run ends.
             RoomAction::Move(w) if w == at => break,
             RoomAction::Move(w) => {
+                robot.move_to(room, w)?;
                 at = w;
                 record.path.push(room.waypoints[w].name.clone());
                 rp.nothing_new()
@@ -305,8 +307,8 @@ fn execute(
                     break;
                 };
                 viewed |= 1 << k;
-                let seen = world
-                    .view(room, at)
+                let seen = robot
+                    .view(room, at)?
                     .ok_or_else(|| Error::Room("a viewpoint views no place".into()))?;
                 on_view(&room.waypoints[at].name, &seen);
                 let o = RoomPomdp::observation_index(&seen);

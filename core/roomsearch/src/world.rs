@@ -13,6 +13,33 @@ use rand_chacha::ChaCha8Rng;
 use crate::room::RoomModel;
 use crate::Error;
 
+/// What the room controller drives: the simulated [`World`], or a real robot (the `room_planner` ROS node
+/// drives `move_base` and waits for the camera's detections).
+pub trait Robot {
+    /// A run starts.
+    fn start_run(&mut self);
+    /// Goes to waypoint `w` of `room`; an error (the way is blocked) ends the run.
+    fn move_to(&mut self, room: &RoomModel, w: usize) -> Result<(), Error>;
+    /// Looks from waypoint `w`: for each of `room`'s objects, whether the detector reports it (`None` if `w`
+    /// views no place).
+    fn view(&mut self, room: &RoomModel, w: usize) -> Result<Option<Vec<bool>>, Error>;
+}
+
+impl Robot for World {
+    fn start_run(&mut self) {
+        World::start_run(self);
+    }
+
+    /// The simulated robot is where the controller says: moving always succeeds.
+    fn move_to(&mut self, _room: &RoomModel, _w: usize) -> Result<(), Error> {
+        Ok(())
+    }
+
+    fn view(&mut self, room: &RoomModel, w: usize) -> Result<Option<Vec<bool>>, Error> {
+        Ok(World::view(self, room, w))
+    }
+}
+
 /// The ground truth and the simulated detector.
 pub struct World {
     objects: Vec<String>,
