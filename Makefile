@@ -36,13 +36,12 @@ test: build venv
 	$(CARGO) test --release --workspace
 	@scripts/run-rostests.sh
 
-## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> simulated kitchen -> evidence) on the
-## simulated apartment's kitchen, after the ROS part (launch/demo.launch: a tour of the simulated robot by
-## move_base goals, a recorded camera bag played into the semantic map). The planner node is not built yet, so
-## the search loop itself runs offline.
+## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and
+## detector -> evidence) over ROS in the simulated apartment's kitchen (launch/kitchen_search.launch), then the
+## kitchen experiments A-D (two runs each) offline.
 demo: build
 	@scripts/demo-sim.sh
-	@echo "demo: the kitchen search of paper A (experiments A-D, two runs each), offline:"
+	@echo "demo: the kitchen experiments of paper A (A-D, two runs each), offline:"
 	target/release/objsearch experiment kitchen --exp all --out build/demo/kitchen
 	@echo "demo: belief plots and raw numbers are in build/demo/kitchen/"
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The ROS half of `make demo`: launches demo.launch (map_server on the kitchen map + base_sim at the entrance +
-# semantic_map) on a private master, prints what /map holds as ROS tools see it, drives the simulated robot
-# round the kitchen's waypoints through the move_base action (scripts/demo-tour.py, Python's actionlib client),
-# plays a recorded camera bag into the semantic map and prints its beliefs, then shuts down.
+# The ROS half of `make demo`: launches kitchen_search.launch on a private master (the simulated robot and
+# detector in the kitchen, the semantic map and the room's POMDP-IR controller), shows /map as ROS tools see
+# it, waits for the controller's committed answers, prints them with the semantic map's beliefs, then shuts
+# down. Usage: demo-sim.sh [TRUTH] (default "cereal:table_1 coke:table_2").
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -11,22 +11,20 @@ source scripts/ros-env.sh
 export ROS_HOME="${ROS_HOME:-$root/build/ros_home}"
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://localhost:$port"
+truth="${1:-cereal:table_1 coke:table_2}"
 
 kb="$ROS_HOME/demo_kb.pl"
 rm -f "$kb"
-echo "demo: roslaunch objsearch demo.launch kb:=$kb (log: $ROS_HOME/demo-roslaunch.log)"
-roslaunch -p "$port" objsearch demo.launch kb:="$kb" > "$ROS_HOME/demo-roslaunch.log" 2>&1 &
+echo "demo: roslaunch objsearch kitchen_search.launch truth:=\"$truth\" (log: $ROS_HOME/demo-roslaunch.log)"
+roslaunch -p "$port" objsearch kitchen_search.launch truth:="$truth" kb:="$kb" > "$ROS_HOME/demo-roslaunch.log" 2>&1 &
 launch_pid=$!
 trap 'kill "$launch_pid" 2>/dev/null; wait "$launch_pid" 2>/dev/null || true' EXIT
 
 for _ in $(seq 60); do rostopic list > /dev/null 2>&1 && break; sleep 0.5; done
 echo "demo: rostopic echo -n1 /map/info:"
 timeout 30 rostopic echo -n1 /map/info
-echo "demo: the robot tours the kitchen's waypoints (move_base goals to base_sim):"
-python3 scripts/demo-tour.py maps/kitchen.layout.yaml
-echo "demo: the semantic map's beliefs before and after a recorded camera bag (tests/data/kitchen_detections.bag):"
+echo "demo: the robot searches the kitchen (room_planner -> move_base -> base_sim; camera_sim -> detections):"
+timeout 240 rostopic echo -n1 /planner_beliefs | grep -E "source|step|object:|locations|probabilities|p_none|committed"
+grep -ho "room_planner: [0-9]* steps.*" "$ROS_HOME"/log/latest/room_planner-*.log 2>/dev/null || true
+echo "demo: the semantic map's beliefs after the search (knowledge base $kb):"
 timeout 30 rostopic echo -n1 /object_beliefs/beliefs | grep -E "object:|probabilities|p_none"
-rosbag play -q tests/data/kitchen_detections.bag
-sleep 1
-timeout 30 rostopic echo -n1 /object_beliefs/beliefs | grep -E "object:|probabilities|p_none"
-echo "demo: the knowledge base it saved: $kb ($(grep -c '^evidence' "$kb") evidence lines)"

@@ -20,7 +20,7 @@ use std::sync::{Arc, Mutex};
 
 use basesim::{Base, BaseConfig, GoalEnd, GoalTracker, Status};
 use gridmap::Pose2;
-use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, nav_msgs, std_msgs, tf2_msgs};
+use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, nav_msgs, tf2_msgs};
 
 fn main() -> ExitCode {
     node_support::run("base_sim", run)
@@ -239,7 +239,7 @@ fn take_goal(
     } else {
         None
     };
-    let pose = to_pose(&target.pose);
+    let pose = node_support::pose2(&target.pose);
     let refused = refused.or_else(|| pose.as_ref().err().map(|e| format!("the goal's {e}")));
     if let Some(why) = refused {
         rosrust::ros_warn!("base_sim: goal rejected: {why}");
@@ -290,17 +290,9 @@ fn goal_status(g: &basesim::Goal) -> actionlib_msgs::GoalStatus {
     }
 }
 
-fn header(frame: &str) -> std_msgs::Header {
-    std_msgs::Header {
-        seq: 0,
-        stamp: rosrust::now(),
-        frame_id: frame.to_string(),
-    }
-}
-
 fn send_result(out: &Outputs, g: &basesim::Goal) {
     let msg = move_base_msgs::MoveBaseActionResult {
-        header: header(""),
+        header: node_support::header(""),
         status: goal_status(g),
         result: move_base_msgs::MoveBaseResult {},
     };
@@ -311,7 +303,7 @@ fn send_result(out: &Outputs, g: &basesim::Goal) {
 
 fn publish_status(s: &mut Sim, out: &Outputs, now: f64) {
     let msg = actionlib_msgs::GoalStatusArray {
-        header: header(""),
+        header: node_support::header(""),
         status_list: s.goals.status_list(now).iter().map(goal_status).collect(),
     };
     if let Err(e) = out.status.send(msg) {
@@ -321,13 +313,13 @@ fn publish_status(s: &mut Sim, out: &Outputs, now: f64) {
 
 fn publish_plan(base: &Base, out: &Outputs, params: &Params) {
     let msg = nav_msgs::Path {
-        header: header(&params.global_frame),
+        header: node_support::header(&params.global_frame),
         poses: base
             .path()
             .iter()
             .map(|&(x, y)| geometry_msgs::PoseStamped {
-                header: header(&params.global_frame),
-                pose: to_msg_pose(Pose2 { x, y, yaw: 0.0 }),
+                header: node_support::header(&params.global_frame),
+                pose: node_support::pose_msg(Pose2 { x, y, yaw: 0.0 }),
             })
             .collect(),
     };
@@ -338,10 +330,10 @@ fn publish_plan(base: &Base, out: &Outputs, params: &Params) {
 
 /// Odometry, ground truth, the two transforms and the feedback of the goal in progress.
 fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
-    let pose = to_msg_pose(s.base.pose());
+    let pose = node_support::pose_msg(s.base.pose());
     let (v, w) = s.base.velocity();
     let odom = |frame: &str| nav_msgs::Odometry {
-        header: header(frame),
+        header: node_support::header(frame),
         child_frame_id: params.base_frame.clone(),
         pose: geometry_msgs::PoseWithCovariance {
             pose: pose.clone(),
@@ -365,7 +357,7 @@ fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
     };
     let transform =
         |parent: &str, child: &str, p: &geometry_msgs::Pose| geometry_msgs::TransformStamped {
-            header: header(parent),
+            header: node_support::header(parent),
             child_frame_id: child.to_string(),
             transform: geometry_msgs::Transform {
                 translation: geometry_msgs::Vector3 {
@@ -376,7 +368,7 @@ fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
                 rotation: p.orientation.clone(),
             },
         };
-    let identity = to_msg_pose(Pose2::default());
+    let identity = node_support::pose_msg(Pose2::default());
     let tf = tf2_msgs::TFMessage {
         transforms: vec![
             transform(&params.global_frame, &params.odom_frame, &identity),
@@ -393,11 +385,11 @@ fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
     }
     if let Some(goal) = s.goals.active() {
         let msg = move_base_msgs::MoveBaseActionFeedback {
-            header: header(""),
+            header: node_support::header(""),
             status: goal_status(goal),
             feedback: move_base_msgs::MoveBaseFeedback {
                 base_position: geometry_msgs::PoseStamped {
-                    header: header(&params.global_frame),
+                    header: node_support::header(&params.global_frame),
                     pose,
                 },
             },
@@ -405,44 +397,6 @@ fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
         if let Err(e) = out.feedback.send(msg) {
             rosrust::ros_err!("base_sim: cannot publish move_base/feedback: {e}");
         }
-    }
-}
-
-/// A ROS pose in the plane: its position and the yaw of its orientation (which must be a unit quaternion).
-fn to_pose(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
-    let q = &p.orientation;
-    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
-    if !(norm.is_finite() && (norm - 1.0).abs() < 1e-2) {
-        return Err(format!(
-            "orientation ({}, {}, {}, {}) is not a unit quaternion",
-            q.x, q.y, q.z, q.w
-        ));
-    }
-    let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-    if !(p.position.x.is_finite() && p.position.y.is_finite()) {
-        return Err("position is not finite".to_string());
-    }
-    Ok(Pose2 {
-        x: p.position.x,
-        y: p.position.y,
-        yaw,
-    })
-}
-
-fn to_msg_pose(p: Pose2) -> geometry_msgs::Pose {
-    let half = p.yaw / 2.0;
-    geometry_msgs::Pose {
-        position: geometry_msgs::Point {
-            x: p.x,
-            y: p.y,
-            z: 0.0,
-        },
-        orientation: geometry_msgs::Quaternion {
-            x: 0.0,
-            y: 0.0,
-            z: half.sin(),
-            w: half.cos(),
-        },
     }
 }
 
@@ -459,7 +413,7 @@ fn to_grid(msg: &nav_msgs::OccupancyGrid) -> Result<gridmap::OccupancyGrid, Stri
     if !(resolution.is_finite() && resolution > 0.0) {
         return Err(format!("resolution {resolution} is not positive"));
     }
-    let origin = to_pose(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
+    let origin = node_support::pose2(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
     Ok(gridmap::OccupancyGrid {
         width: w,
         height: h,

@@ -5,7 +5,7 @@
 //! without a master. Then publishes, latched, `nav_msgs/OccupancyGrid` on `map` and `nav_msgs/MapMetaData`
 //! on `map_metadata`, answers `nav_msgs/GetMap` on `static_map`, and spins.
 
-use rosrust_msg::{geometry_msgs, nav_msgs, std_msgs};
+use rosrust_msg::{nav_msgs, std_msgs};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -62,24 +62,11 @@ fn run() -> Result<(), String> {
 
 /// The `nav_msgs/MapMetaData` of `grid`, loaded at `load_time`; the origin's yaw becomes a rotation about z.
 fn map_metadata(grid: &gridmap::OccupancyGrid, load_time: rosrust::Time) -> nav_msgs::MapMetaData {
-    let half_yaw = grid.origin.yaw / 2.0;
     nav_msgs::MapMetaData {
         map_load_time: load_time,
         resolution: grid.resolution as f32,
         width: grid.width as u32,
         height: grid.height as u32,
-        origin: geometry_msgs::Pose {
-            position: geometry_msgs::Point {
-                x: grid.origin.x,
-                y: grid.origin.y,
-                z: 0.0,
-            },
-            orientation: geometry_msgs::Quaternion {
-                x: 0.0,
-                y: 0.0,
-                z: half_yaw.sin(),
-                w: half_yaw.cos(),
-            },
-        },
+        origin: node_support::pose_msg(grid.origin),
     }
 }

@@ -3,6 +3,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use gridmap::layout::Layout;
+use gridmap::Pose2;
+use rosrust_msg::{geometry_msgs, objsearch_msgs, std_msgs};
+
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
 /// shows it; `required="true"` nodes then bring the launch down).
 pub fn run(name: &str, body: impl FnOnce() -> Result<(), String>) -> ExitCode {
@@ -55,4 +59,83 @@ pub fn string(name: &str, default: &str) -> String {
     rosrust::param(name)
         .and_then(|p| p.get::<String>().ok())
         .unwrap_or_else(|| default.to_string())
+}
+
+/// A header stamped now in `frame`.
+pub fn header(frame: &str) -> std_msgs::Header {
+    std_msgs::Header {
+        seq: 0,
+        stamp: rosrust::now(),
+        frame_id: frame.to_string(),
+    }
+}
+
+/// A planar pose as a ROS pose (z = 0, rotation about z).
+pub fn pose_msg(p: Pose2) -> geometry_msgs::Pose {
+    let half = p.yaw / 2.0;
+    geometry_msgs::Pose {
+        position: geometry_msgs::Point {
+            x: p.x,
+            y: p.y,
+            z: 0.0,
+        },
+        orientation: geometry_msgs::Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: half.sin(),
+            w: half.cos(),
+        },
+    }
+}
+
+/// A ROS pose in the plane: its position and the yaw of its orientation, which must be a unit quaternion.
+pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
+    let q = &p.orientation;
+    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
+    if !(norm.is_finite() && (norm - 1.0).abs() < 1e-2) {
+        return Err(format!(
+            "orientation ({}, {}, {}, {}) is not a unit quaternion",
+            q.x, q.y, q.z, q.w
+        ));
+    }
+    if !(p.position.x.is_finite() && p.position.y.is_finite()) {
+        return Err("position is not finite".to_string());
+    }
+    let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    Ok(Pose2 {
+        x: p.position.x,
+        y: p.position.y,
+        yaw,
+    })
+}
+
+/// One object's belief over a room's places as a message, the places' centres taken from `layout` (NaN for a
+/// place the layout lacks).
+pub fn object_belief(
+    layout: &Layout,
+    room: &str,
+    object: &str,
+    places: &[String],
+    probabilities: &[f64],
+    p_none: f64,
+    committed: Option<&str>,
+) -> objsearch_msgs::ObjectBelief {
+    objsearch_msgs::ObjectBelief {
+        object: object.to_string(),
+        object_class: String::new(),
+        room: room.to_string(),
+        locations: places.to_vec(),
+        positions: places
+            .iter()
+            .map(|p| {
+                let (x, y) = layout
+                    .furniture_named(p)
+                    .map_or((f64::NAN, f64::NAN), |f| f.centre());
+                geometry_msgs::Point { x, y, z: 0.0 }
+            })
+            .collect(),
+        probabilities: probabilities.to_vec(),
+        p_none,
+        committed: committed.unwrap_or_default().to_string(),
+    }
 }

@@ -20,7 +20,7 @@ use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
 use roomsearch::{LiveMap, Marginal};
-use rosrust_msg::{geometry_msgs, objsearch_msgs, std_msgs};
+use rosrust_msg::objsearch_msgs;
 
 fn main() -> ExitCode {
     node_support::run("semantic_map", run)
@@ -181,26 +181,15 @@ impl Node {
     }
 
     fn belief_msg(&self, m: &Marginal) -> objsearch_msgs::ObjectBelief {
-        objsearch_msgs::ObjectBelief {
-            object: m.object.clone(),
-            object_class: String::new(),
-            room: m.room.clone(),
-            locations: m.places.clone(),
-            positions: m
-                .places
-                .iter()
-                .map(|p| {
-                    let (x, y) = self
-                        .layout
-                        .furniture_named(p)
-                        .map_or((f64::NAN, f64::NAN), |f| f.centre());
-                    geometry_msgs::Point { x, y, z: 0.0 }
-                })
-                .collect(),
-            probabilities: m.probabilities.clone(),
-            p_none: m.p_none,
-            committed: String::new(),
-        }
+        node_support::object_belief(
+            &self.layout,
+            &m.room,
+            &m.object,
+            &m.places,
+            &m.probabilities,
+            m.p_none,
+            None,
+        )
     }
 
     /// Publishes every object's belief in every room at the knowledge base's clock.
@@ -216,11 +205,7 @@ impl Node {
             }
         }
         let msg = objsearch_msgs::BeliefArray {
-            header: std_msgs::Header {
-                seq: 0,
-                stamp: rosrust::now(),
-                frame_id: "map".into(),
-            },
+            header: node_support::header("map"),
             source: "semantic_map".into(),
             step: 0,
             beliefs,

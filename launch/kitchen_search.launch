@@ -1,0 +1,23 @@
+<!-- Paper A's search loop over ROS in the simulated kitchen (the main job of `make demo`): the simulated robot
+     (map_server + base_sim), its simulated detector (camera_sim, ground truth `truth`), the semantic map and the
+     room's POMDP-IR controller (room_planner), which drives the robot through move_base until it commits.
+     roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=...] -->
+<launch>
+  <arg name="truth" default="cereal:table_1 coke:table_2" doc="where the objects really are (object:place ...)"/>
+  <arg name="seed" default="1" doc="seed of the simulated detector's noise and of the occlusions"/>
+  <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists)"/>
+  <arg name="map" value="$(find objsearch)/maps/kitchen.pl"/>
+  <include file="$(find objsearch)/launch/sim.launch"/>
+  <include file="$(find objsearch)/launch/semantic_map.launch">
+    <arg name="map" value="$(arg map)"/>
+    <arg name="kb" value="$(arg kb)"/>
+  </include>
+  <node pkg="objsearch" type="camera_sim" name="camera_sim" args="$(arg map)" required="true">
+    <param name="truth" value="$(arg truth)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+  <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)">
+    <param name="room" value="kitchen"/>
+    <param name="kb" value="$(arg kb)"/>
+  </node>
+</launch>

@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""rostest checker: the POMDP-IR loop over ROS ends with committed answers that are the truth, the robot took
+them from real views, and the semantic map, fed the same reports, agrees.
+
+Private parameter: truth (object -> place).
+"""
+import unittest
+
+import rospy
+import rostest
+from objsearch_msgs.msg import BeliefArray, DetectionArray
+
+
+class CheckRoomPlanner(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.truth = rospy.get_param("~truth")
+        cls.reports = []
+        rospy.Subscriber("detections", DetectionArray, cls.reports.append)
+        cls.planner = rospy.wait_for_message("planner_beliefs", BeliefArray, timeout=200.0)
+        rospy.sleep(1.0)
+        cls.map = rospy.wait_for_message("object_beliefs", BeliefArray, timeout=10.0)
+
+    def test_committed_answers_are_the_truth(self):
+        self.assertEqual(self.planner.source, "pomdp_ir/kitchen")
+        committed = {b.object: b.committed for b in self.planner.beliefs if b.committed}
+        self.assertTrue(committed, "the planner committed to no object: %s" % self.planner)
+        for obj, place in committed.items():
+            self.assertEqual(place, self.truth[obj], obj)
+        for b in self.planner.beliefs:
+            total = sum(b.probabilities) + b.p_none
+            self.assertAlmostEqual(total, 1.0, places=9)
+
+    def test_the_robot_looked_before_answering(self):
+        self.assertGreater(self.planner.step, 0)
+        self.assertTrue(self.reports, "no detector report was published")
+        places = {d.instance_id for r in self.reports for d in r.detections}
+        for obj, place in self.truth.items():
+            committed = [b for b in self.planner.beliefs if b.object == obj and b.committed]
+            if committed:
+                self.assertIn(obj, places, "%s committed without ever being reported" % obj)
+
+    def test_the_semantic_map_agrees(self):
+        beliefs = {b.object: b for b in self.map.beliefs if b.room == "kitchen"}
+        for b in self.planner.beliefs:
+            if b.committed and b.committed != "none":
+                m = beliefs[b.object]
+                p = m.probabilities[list(m.locations).index(b.committed)]
+                self.assertGreater(p, 0.9, "the semantic map's P(%s at %s)" % (b.object, b.committed))
+
+
+if __name__ == "__main__":
+    rospy.init_node("check_room_planner")
+    rostest.rosrun("objsearch", "check_room_planner", CheckRoomPlanner)
