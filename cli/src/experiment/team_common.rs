@@ -2,7 +2,7 @@
 //! building the world (trained baseline → kernel → convolutional policy), running a point with a progress
 //! bar, and the visit heat map.
 
-use super::vs_common::{self, SensorArgs, TrainArgs};
+use super::vs_common::{self, TrainArgs};
 use plotters::prelude::*;
 use std::path::Path;
 use std::time::Instant;
@@ -21,8 +21,8 @@ pub struct TeamArgs {
     /// Communication success rate (fraction of broadcasts received).
     #[arg(long, default_value_t = 0.5)]
     pub csr: f64,
-    /// A cell holds a target when its belief exceeds this.
-    #[arg(long, default_value_t = 0.8)]
+    /// A cell holds a target when its belief exceeds this (calibrated, see `team::TEAM_SENSOR`).
+    #[arg(long, default_value_t = TeamConfig::default().threshold)]
     pub threshold: f64,
     /// Distance charged for looking again from the same cell.
     #[arg(long, default_value_t = 1.0)]
@@ -60,7 +60,7 @@ pub struct TeamArgs {
     #[arg(long, default_value_t = 5)]
     pub kernel: usize,
     #[command(flatten)]
-    pub sensor: SensorArgs,
+    pub sensor: TeamSensorArgs,
     #[command(flatten)]
     pub train: TrainArgs,
 }
@@ -105,6 +105,44 @@ impl TeamArgs {
         };
         config.validate().map_err(|e| e.to_string())?;
         Ok(config)
+    }
+}
+
+/// The team experiments' Eq. 3 constants, as flags. Their defaults are the team's calibrated simulated
+/// world ([`team::TEAM_SENSOR`]), not the single-robot experiments' (`vs_common::SensorArgs`), so that
+/// calibrating the team world leaves Figs. 3–4 as they are.
+#[derive(clap::Args, Clone, Debug)]
+pub struct TeamSensorArgs {
+    /// Detection rate at distance zero (η).
+    #[arg(long, default_value_t = team::TEAM_SENSOR.eta)]
+    pub eta: f64,
+    /// Spread of detection with distance (σ, cells).
+    #[arg(long, default_value_t = team::TEAM_SENSOR.sigma)]
+    pub sigma: f64,
+    /// Sensor range (cells).
+    #[arg(long, default_value_t = team::TEAM_SENSOR.range)]
+    pub range: f64,
+    /// P(present) through an obstacle (β_block).
+    #[arg(long, default_value_t = team::TEAM_SENSOR.beta_block)]
+    pub beta_block: f64,
+    /// False-positive rate outside the view.
+    #[arg(long, default_value_t = team::TEAM_SENSOR.false_positive)]
+    pub false_positive: f64,
+}
+
+impl TeamSensorArgs {
+    /// The observation model these flags describe (360° field of view), checked.
+    pub fn model(&self) -> Result<ObservationModel, String> {
+        let m = ObservationModel {
+            eta: self.eta,
+            sigma: self.sigma,
+            range: self.range,
+            beta_block: self.beta_block,
+            false_positive: self.false_positive,
+            ..team::TEAM_SENSOR
+        };
+        m.validate().map_err(|e| e.to_string())?;
+        Ok(m)
     }
 }
 

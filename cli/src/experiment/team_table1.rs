@@ -31,6 +31,10 @@ pub struct Args {
     /// Side of the open square map.
     #[arg(long, default_value_t = 15)]
     side: usize,
+    /// Rows to run, comma-separated (random, heuristic, proposed); the acceptance checks need all three.
+    /// Calibrating the simulated world runs `--methods random` only (see `team::TEAM_SENSOR`).
+    #[arg(long, value_delimiter = ',', default_value = "random,heuristic,proposed", value_parser = parse_method)]
+    methods: Vec<Method>,
     #[command(flatten)]
     team: TeamArgs,
 }
@@ -43,9 +47,13 @@ pub fn run(mut args: Args) -> Result<(), String> {
     let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
     let world = baseline.world(grid)?;
     let trials = args.team.trials_or(1000);
-    let configs = Method::ALL
+    let methods: Vec<Method> = Method::ALL
         .into_iter()
-        .map(|method| args.team.config(method, 2, 2, DISTANCES.to_vec()))
+        .filter(|m| args.methods.contains(m))
+        .collect();
+    let configs = methods
+        .iter()
+        .map(|&method| args.team.config(method, 2, 2, DISTANCES.to_vec()))
         .collect::<Result<Vec<_>, _>>()?;
     let mut rows = Vec::new();
     let mut series = Vec::new();
@@ -58,13 +66,14 @@ pub fn run(mut args: Args) -> Result<(), String> {
         "{:<10} {:>8} {:>15} {:>15} {:>15} {:>15}",
         "algorithm", "secs", "0.5", "1.0", "1.5", "2.0"
     );
-    for (m, (method, config)) in Method::ALL.into_iter().zip(&configs).enumerate() {
+    for (&method, config) in methods.iter().zip(&configs) {
         let (summary, secs) =
             team_common::run_point(&world, config, None, trials, args.team.seed, method.name())?;
+        let paper = paper_row(method);
         let cells: Vec<String> = summary
             .accuracy
             .iter()
-            .zip(PAPER[m])
+            .zip(paper)
             .map(|(a, p)| format!("{a:.3} ({p:.3})"))
             .collect();
         println!(
@@ -81,7 +90,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
                 method.name().to_string(),
                 d.to_string(),
                 format!("{a:.4}"),
-                PAPER[m][k].to_string(),
+                paper[k].to_string(),
             ]);
         }
         ours.push(summary.accuracy.clone());
@@ -95,12 +104,17 @@ pub fn run(mut args: Args) -> Result<(), String> {
         });
         series.push(Series {
             label: format!("{} (paper)", method.name()),
-            points: DISTANCES.iter().copied().zip(PAPER[m]).collect(),
+            points: DISTANCES.iter().copied().zip(paper).collect(),
         });
     }
     println!("(in parentheses: the paper's numbers)");
-    for line in acceptance(&ours) {
-        println!("{line}");
+    if ours.len() == Method::ALL.len() {
+        for line in acceptance(&ours) {
+            println!("{line}");
+        }
+    } else {
+        let fit = fit_to_paper(&methods, &ours);
+        println!("sum of squared gaps to the paper over the rows run: {fit:.4}");
     }
     let csv = args.out.join("table1.csv");
     vs_common::write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
@@ -115,6 +129,35 @@ pub fn run(mut args: Args) -> Result<(), String> {
     )?;
     println!("wrote {} and {}", csv.display(), png.display());
     Ok(())
+}
+
+/// The paper's Table 1 row of `method`.
+fn paper_row(method: Method) -> [f64; 4] {
+    let m = Method::ALL.iter().position(|&a| a == method);
+    PAPER[m.expect("Method::ALL holds every method")]
+}
+
+/// Parses a Table 1 row name (case-insensitive).
+fn parse_method(name: &str) -> Result<Method, String> {
+    Method::ALL
+        .into_iter()
+        .find(|m| m.name().eq_ignore_ascii_case(name))
+        .ok_or_else(|| format!("unknown method '{name}' (random, heuristic, proposed)"))
+}
+
+/// Σ (ours − paper)² over every distance of the rows `methods` (our accuracies `ours`, in that order):
+/// the calibration's goodness of fit.
+fn fit_to_paper(methods: &[Method], ours: &[Vec<f64>]) -> f64 {
+    methods
+        .iter()
+        .zip(ours)
+        .map(|(&method, row)| {
+                row.iter()
+                .zip(paper_row(method))
+                .map(|(a, p)| (a - p).powi(2))
+                .sum::<f64>()
+        })
+        .sum()
 }
 
 /// The acceptance lines for Table 1, from our rows `ours` (Random, Heuristic, Proposed): Proposed
@@ -168,5 +211,20 @@ mod tests {
             "{lines:?}"
         );
         assert!(lines[3].contains("pass"), "{lines:?}");
+    }
+
+    #[test]
+    fn methods_parse_by_name_and_the_fit_sums_squared_gaps() {
+        assert_eq!(parse_method("Random").unwrap(), Method::Random);
+        assert_eq!(parse_method("proposed").unwrap(), Method::Proposed);
+        assert!(parse_method("greedy").unwrap_err().contains("greedy"));
+        let mut random = PAPER[0].to_vec();
+        assert_eq!(fit_to_paper(&[Method::Random], &[random.clone()]), 0.0);
+        random[1] += 0.1;
+        random[3] -= 0.2;
+        let fit = fit_to_paper(&[Method::Random], &[random]);
+        assert!((fit - 0.05).abs() < 1e-12, "{fit}");
+        let heuristic = PAPER[1].to_vec();
+        assert_eq!(fit_to_paper(&[Method::Heuristic], &[heuristic]), 0.0);
     }
 }

@@ -44,6 +44,6 @@ pub use packet::{GridInfo, TeamPacket};
 pub use path::{first_step, neighbours};
 pub use sim::{
     derive_seed, run_trial, run_trials, Method, PriorSpec, Scenario, Summary, TeamConfig,
-    TrialOutcome, World,
+    TrialOutcome, World, TEAM_SENSOR,
 };
 pub use state::{Receipt, Sharing, TargetChoice, TeamState, Teammate};

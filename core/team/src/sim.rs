@@ -24,6 +24,21 @@ use vsearch::{
     ObservationModel, Policy, SearchGrid, Traversability, View,
 };
 
+/// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
+/// both to simulate detections and for the robots' belief updates; with [`TeamConfig::default`]'s
+/// `threshold` they are the free sensing constants the paper leaves open.
+///
+/// **Calibrated** on the paper's Random row of Table 1 (procedure below), since that row depends on none of
+/// our design choices: only on the world (sensor, threshold, map, prior, distance).
+pub const TEAM_SENSOR: ObservationModel = ObservationModel {
+    eta: 0.9,
+    sigma: 1.0,
+    range: 2.0,
+    fov: std::f64::consts::TAU,
+    beta_block: 0.05,
+    false_positive: 0.01,
+};
+
 /// How robots choose targets and cells (the rows of the paper's Table 1).
 ///
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
@@ -147,7 +162,7 @@ pub struct TeamConfig {
     /// Normalised covered distances (mean distance travelled / map side) at which accuracy is recorded,
     /// increasing; the last is the travel budget.
     pub checkpoints: Vec<f64>,
-    /// A cell holds a target when its belief exceeds this (the paper: 0.8).
+    /// A cell holds a target when its belief exceeds this (calibrated with [`TEAM_SENSOR`]).
     pub threshold: f64,
     /// Distance charged for a tick spent looking again from the same cell (cells).
     pub look_cost: f64,
