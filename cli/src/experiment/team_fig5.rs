@@ -46,6 +46,9 @@ pub struct Args {
     /// Map sides of (d).
     #[arg(long, value_delimiter = ',', default_value = "4,7,10,15,20,25")]
     sides: Vec<usize>,
+    /// Panels to run, comma-separated (a, b, c, d).
+    #[arg(long, value_delimiter = ',', default_value = "a,b,c,d", value_parser = ["a", "b", "c", "d"])]
+    panels: Vec<String>,
     /// Normalised covered distances at which accuracy is recorded.
     #[arg(
         long,
@@ -195,141 +198,158 @@ pub fn run(args: Args) -> Result<(), String> {
         seed: args.team.seed,
         csv: Vec::new(),
     };
+    let runs = |panel: &str| args.panels.iter().any(|p| p == panel);
+    let mut written = Vec::new();
     let with = |csr: f64, bias: f64| {
         let mut team = args.team.clone();
         (team.csr, team.bias) = (csr, bias);
         team
     };
 
-    println!(
-        "Fig. 5(a): {0}x{0}, CSR {1}, bias {2}",
-        args.side, args.team.csr, args.team.bias
-    );
-    let settings = teams
-        .iter()
-        .map(|&(r, k)| {
-            Ok(Setting {
-                label: format!("{r}x{k}"),
-                world: &world,
-                config: args.team.config(Method::Proposed, r, k, d.clone())?,
+    if runs("a") {
+        println!(
+            "Fig. 5(a): {0}x{0}, CSR {1}, bias {2}",
+            args.side, args.team.csr, args.team.bias
+        );
+        let settings = teams
+            .iter()
+            .map(|&(r, k)| {
+                Ok(Setting {
+                    label: format!("{r}x{k}"),
+                    world: &world,
+                    config: args.team.config(Method::Proposed, r, k, d.clone())?,
+                })
             })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let png_a = args.out.join("fig5a.png");
-    panels.run_and_chart(
-        "a",
-        "robots x targets",
-        &settings,
-        &format!("Fig. 5(a): team sizes ({0}x{0})", args.side),
-        &png_a,
-    )?;
+            .collect::<Result<Vec<_>, String>>()?;
+        let png_a = args.out.join("fig5a.png");
+        panels.run_and_chart(
+            "a",
+            "robots x targets",
+            &settings,
+            &format!("Fig. 5(a): team sizes ({0}x{0})", args.side),
+            &png_a,
+        )?;
+        written.push(png_a);
+    }
 
-    println!(
-        "Fig. 5(b): {} robots, {} targets, bias levels",
-        args.robots, args.targets
-    );
-    let settings = args
-        .biases
-        .iter()
-        .map(|&b| {
-            Ok(Setting {
-                label: format!("bias {b}"),
-                world: &world,
-                config: with(args.team.csr, b).config(
-                    Method::Proposed,
-                    args.robots,
-                    args.targets,
-                    d.clone(),
-                )?,
-            })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let png_b = args.out.join("fig5b.png");
-    panels.run_and_chart("b", "bias", &settings, "Fig. 5(b): prior bias", &png_b)?;
-
-    println!(
-        "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots; \
-         packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
-        args.csr_robots, args.targets, args.csr_bias
-    );
-    let sharings = [
-        (Sharing::Current, ""),
-        (Sharing::OwnEvidence, " own evidence"),
-    ];
-    let settings = sharings
-        .iter()
-        .flat_map(|&(sharing, name)| args.csrs.iter().map(move |&c| (sharing, name, c)))
-        .map(|(sharing, name, c)| {
-            Ok(Setting {
-                label: format!("csr {c}{name}"),
-                world: &world,
-                config: TeamConfig {
-                    sharing,
-                    ..with(c, args.csr_bias).config(
+    if runs("b") {
+        println!(
+            "Fig. 5(b): {} robots, {} targets, bias levels",
+            args.robots, args.targets
+        );
+        let settings = args
+            .biases
+            .iter()
+            .map(|&b| {
+                Ok(Setting {
+                    label: format!("bias {b}"),
+                    world: &world,
+                    config: with(args.team.csr, b).config(
                         Method::Proposed,
-                        args.csr_robots,
+                        args.robots,
                         args.targets,
                         d.clone(),
-                    )?
-                },
-            })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let by_csr = panels.run("c", "CSR (packets carry)", &settings)?;
-    let csrs = &args.csrs;
-    let series: Vec<Series> = sharings
-        .iter()
-        .enumerate()
-        .flat_map(|(m, &(_, name))| {
-            let by_csr = &by_csr[m * csrs.len()..(m + 1) * csrs.len()];
-            d.iter()
-                .enumerate()
-                .filter(|(_, &x)| [1.0, 2.0, 3.0].contains(&x))
-                .map(move |(k, &x)| Series {
-                    label: format!("distance {x}{name}"),
-                    points: csrs
-                        .iter()
-                        .copied()
-                        .zip(by_csr.iter().map(|a| a[k]))
-                        .collect(),
+                    )?,
                 })
-        })
-        .collect();
-    let png_c = args.out.join("fig5c.png");
-    vs_common::line_chart(
-        &png_c,
-        "Fig. 5(c): communication success rate (CSR 0 = independent robots)",
-        "CSR",
-        "fraction of targets localised",
-        &series,
-        false,
-    )?;
-
-    println!(
-        "Fig. 5(d): {} robots, {} targets, map sides",
-        args.robots, args.targets
-    );
-    let worlds = args
-        .sides
-        .iter()
-        .map(|&side| baseline.world(SearchGrid::open(side, side).map_err(|e| e.to_string())?))
-        .collect::<Result<Vec<_>, String>>()?;
-    let settings = args
-        .sides
-        .iter()
-        .zip(&worlds)
-        .map(|(&side, world)| {
-            Ok(Setting {
-                label: format!("{side}x{side}"),
-                world,
-                config: args
-                    .team
-                    .config(Method::Proposed, args.robots, args.targets, d.clone())?,
             })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let png_d = args.out.join("fig5d.png");
-    panels.run_and_chart("d", "side", &settings, "Fig. 5(d): map sizes", &png_d)?;
+            .collect::<Result<Vec<_>, String>>()?;
+        let png_b = args.out.join("fig5b.png");
+        panels.run_and_chart("b", "bias", &settings, "Fig. 5(b): prior bias", &png_b)?;
+        written.push(png_b);
+    }
+
+    if runs("c") {
+        println!(
+            "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots; \
+             packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
+            args.csr_robots, args.targets, args.csr_bias
+        );
+        let sharings = [
+            (Sharing::Current, ""),
+            (Sharing::OwnEvidence, " own evidence"),
+        ];
+        let settings = sharings
+            .iter()
+            .flat_map(|&(sharing, name)| args.csrs.iter().map(move |&c| (sharing, name, c)))
+            .map(|(sharing, name, c)| {
+                Ok(Setting {
+                    label: format!("csr {c}{name}"),
+                    world: &world,
+                    config: TeamConfig {
+                        sharing,
+                        ..with(c, args.csr_bias).config(
+                            Method::Proposed,
+                            args.csr_robots,
+                            args.targets,
+                            d.clone(),
+                        )?
+                    },
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let by_csr = panels.run("c", "CSR (packets carry)", &settings)?;
+        let csrs = &args.csrs;
+        let series: Vec<Series> = sharings
+            .iter()
+            .enumerate()
+            .flat_map(|(m, &(_, name))| {
+                let by_csr = &by_csr[m * csrs.len()..(m + 1) * csrs.len()];
+                d.iter()
+                    .enumerate()
+                    .filter(|(_, &x)| [1.0, 2.0, 3.0].contains(&x))
+                    .map(move |(k, &x)| Series {
+                        label: format!("distance {x}{name}"),
+                        points: csrs
+                            .iter()
+                            .copied()
+                            .zip(by_csr.iter().map(|a| a[k]))
+                            .collect(),
+                    })
+            })
+            .collect();
+        let png_c = args.out.join("fig5c.png");
+        vs_common::line_chart(
+            &png_c,
+            "Fig. 5(c): communication success rate (CSR 0 = independent robots)",
+            "CSR",
+            "fraction of targets localised",
+            &series,
+            false,
+        )?;
+        written.push(png_c);
+    }
+
+    if runs("d") {
+        println!(
+            "Fig. 5(d): {} robots, {} targets, map sides",
+            args.robots, args.targets
+        );
+        let worlds = args
+            .sides
+            .iter()
+            .map(|&side| baseline.world(SearchGrid::open(side, side).map_err(|e| e.to_string())?))
+            .collect::<Result<Vec<_>, String>>()?;
+        let settings = args
+            .sides
+            .iter()
+            .zip(&worlds)
+            .map(|(&side, world)| {
+                Ok(Setting {
+                    label: format!("{side}x{side}"),
+                    world,
+                    config: args.team.config(
+                        Method::Proposed,
+                        args.robots,
+                        args.targets,
+                        d.clone(),
+                    )?,
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let png_d = args.out.join("fig5d.png");
+        panels.run_and_chart("d", "side", &settings, "Fig. 5(d): map sizes", &png_d)?;
+        written.push(png_d);
+    }
 
     let csv_path = args.out.join("fig5.csv");
     vs_common::write_csv(
@@ -345,13 +365,8 @@ pub fn run(args: Args) -> Result<(), String> {
         ],
         &panels.csv,
     )?;
-    println!(
-        "wrote {}, {}, {}, {}, {}",
-        csv_path.display(),
-        png_a.display(),
-        png_b.display(),
-        png_c.display(),
-        png_d.display()
-    );
+    written.push(csv_path);
+    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    println!("wrote {}", names.join(", "));
     Ok(())
 }

@@ -152,7 +152,7 @@ fn fit_to_paper(methods: &[Method], ours: &[Vec<f64>]) -> f64 {
         .iter()
         .zip(ours)
         .map(|(&method, row)| {
-                row.iter()
+            row.iter()
                 .zip(paper_row(method))
                 .map(|(a, p)| (a - p).powi(2))
                 .sum::<f64>()
