@@ -9,29 +9,31 @@
 //! - [`run_trial`], [`run_trials`]: the team simulator (R robots, K targets, CSR, travel budget, seeded).
 //!
 //! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
-//! - Sensing: vsearch's Eq. 3 defaults (η = 0.9, σ = 1 cell, range 2 cells, β_block = 0.05, false
-//!   positives 0.01) both to simulate and to update; every tick a robot analyses the scene from its cell for
-//!   every target (targets are distinguishable, observations independent); a miss updates by Eq. 4, a
-//!   detection by Eq. 16 at the cell where range and bearing put the target.
+//! - Sensing: Eq. 3 with the team world's calibrated constants [`TEAM_SENSOR`] (η = 0.9, σ = 1.5 cells,
+//!   range 4 cells, 360°, β_block = 0.05, false positives 0.002) both to simulate and to update; every tick
+//!   a robot analyses the scene from its cell for every target (targets are distinguishable, observations
+//!   independent); a miss updates by Eq. 4, a detection by Eq. 16 at the cell where range and bearing put
+//!   the target.
 //! - Prior ([`PriorSpec`]): Fig. 5's "Gaussian bias (20 %) ... in a 3×3 area around every target" is a 3×3
 //!   Gaussian bump of mass 0.2 (relative to the uniform part's 1) on each target's own cell in that target's
 //!   belief, then normalised; Table 1's "prior belief was assigned to multiple areas in the map (including
 //!   the target location)" adds the same bump on 2 random decoy cells (three areas, one true).
 //! - Distance: all robots move at the same speed, one cell per tick (diagonals √2, a look in place costs
 //!   one cell); normalised covered distance = the robots' mean travelled distance / map side.
-//! - Accuracy: the fraction of targets localised, i.e. discovered (belief > 0.8 in a cell) by some robot
+//! - Accuracy: the fraction of targets localised, i.e. discovered (belief > [`FOUND_THRESHOLD`] = 0.3 in a
+//!   cell) by some robot
 //!   at the true cell, by the last tick within the distance.
 //! - Baselines: see [`Method`] (Random: uniformly random reachable goal cells; Heuristic: the most probable
 //!   cell of the target with the highest peak). CSR 0.5 in Table 1; CSR = 0 makes every robot search exactly
 //!   as it would alone (tested), so "the team with CSR 0" is "independent robots".
 //!
-//! # Known gap to the paper's Table 1
-//! With these sensing constants a target counts as localised only after about six detections near it (σ = 1
-//! cell spreads each Eq. 16 update over the neighbours, and the threshold is 0.8), so a robot must dwell
-//! near a target; a policy that never dwells (uniformly random goals, as the paper's Random) localises
-//! about 0.05 of the targets by distance 2.0 where the paper reports 0.537. The paper's sensing constants
-//! are not given; `objsearch experiment team-table1 --sigma … --threshold … --decoys …` measures the
-//! sensitivity.
+//! # Calibration of the simulated world
+//! The paper gives none of its sensing constants (range, σ, η, field of view, found-threshold). They were
+//! calibrated on the paper's Random row of Table 1 alone, the row that depends on no design choice of
+//! ours, by least squares over its four distances (seeds 1–3), before Heuristic and Proposed were run with
+//! them; see [`TEAM_SENSOR`] for the grid, the fit and the commands. The best candidate still leaves Random
+//! 0.107 / 0.232 / 0.337 / 0.418 against the paper's 0.033 / 0.171 / 0.382 / 0.537: no candidate gave the
+//! paper's slow start together with its 0.537 at distance 2.0.
 
 mod error;
 mod packet;
@@ -44,6 +46,6 @@ pub use packet::{GridInfo, TeamPacket};
 pub use path::{first_step, neighbours};
 pub use sim::{
     derive_seed, run_trial, run_trials, Method, PriorSpec, Scenario, Summary, TeamConfig,
-    TrialOutcome, World, TEAM_SENSOR,
+    TrialOutcome, World, FOUND_THRESHOLD, TEAM_SENSOR,
 };
 pub use state::{Receipt, Sharing, TargetChoice, TeamState, Teammate};

@@ -25,19 +25,40 @@ use vsearch::{
 };
 
 /// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
-/// both to simulate detections and for the robots' belief updates; with [`TeamConfig::default`]'s
-/// `threshold` they are the free sensing constants the paper leaves open.
+/// both to simulate detections and for the robots' belief updates: η = 0.9, σ = 1.5 cells, range 4 cells,
+/// 360° field of view, β_block = 0.05, false positives 0.002; with [`FOUND_THRESHOLD`] (0.3) they are the
+/// sensing constants the paper leaves open. (The single-robot experiments keep vsearch's defaults.)
 ///
-/// **Calibrated** on the paper's Random row of Table 1 (procedure below), since that row depends on none of
-/// our design choices: only on the world (sensor, threshold, map, prior, distance).
+/// **Calibrated on the paper's Random row of Table 1.** That row depends on none of our design choices,
+/// only on the simulated world (sensor, found-threshold, map, prior, distance), so it is the row to fit the
+/// world on. Procedure: 143 candidates in three rounds (the field of view kept at 360°: simulated robots
+/// have no heading) — (1) σ ∈ {0.5, 0.75, 1, 1.5} cells × range ∈ {1, 2, 3} cells × η ∈ {0.8, 0.9} × false
+/// positives ∈ {0.01, 0.002} × found-threshold ∈ {0.5, 0.8}; every one stayed ≤ 0.26 at distance 2.0, so
+/// (2) lower thresholds: σ ∈ {0.75, 1, 1.25} × range ∈ {2, 3} × η ∈ {0.9, 0.99} × false positives 0.002 ×
+/// threshold ∈ {0.3, 0.4}; and (3) wider sensors: σ ∈ {1.5, 2} × range ∈ {3, 4} × η ∈ {0.9, 0.99} × false
+/// positives 0.002 × threshold ∈ {0.3, 0.4, 0.5};
+/// for each, only the Random row was run (`objsearch experiment team-table1 --methods random --seed S
+/// --sigma … --range … --eta … --false-positive … --threshold …`, 1000 trials, seeds 1–3), and the candidate
+/// with the least sum of squared gaps to the paper's row over the four distances (mean over the seeds) was
+/// taken; Heuristic and Proposed were not run while choosing. Every candidate's numbers are in
+/// `core/team/data/calibration_random_row.csv`. The best (mean squared-gap sum 0.0257) gives Random
+/// 0.107 / 0.232 / 0.337 / 0.418 at distance 0.5 / 1.0 / 1.5 / 2.0 (mean of seeds 1–3; the paper 0.033 /
+/// 0.171 / 0.382 / 0.537); the next were η = 0.99 (0.0264) and σ = 1, range 3 (0.0299). No candidate
+/// matched the paper's S-shaped row: sensors that localise a target from one pass start too fast, sensors
+/// that need several passes stay too low at 2.0. The previous constants (σ = 1, range 2, false positives
+/// 0.01, threshold 0.8) gave 0.001 / 0.008 / 0.028 / 0.051 (squared-gap sum 0.39).
 pub const TEAM_SENSOR: ObservationModel = ObservationModel {
     eta: 0.9,
-    sigma: 1.0,
-    range: 2.0,
+    sigma: 1.5,
+    range: 4.0,
     fov: std::f64::consts::TAU,
     beta_block: 0.05,
-    false_positive: 0.01,
+    false_positive: 0.002,
 };
+
+/// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
+/// interpretation): calibrated with [`TEAM_SENSOR`], see there.
+pub const FOUND_THRESHOLD: f64 = 0.3;
 
 /// How robots choose targets and cells (the rows of the paper's Table 1).
 ///
@@ -162,7 +183,7 @@ pub struct TeamConfig {
     /// Normalised covered distances (mean distance travelled / map side) at which accuracy is recorded,
     /// increasing; the last is the travel budget.
     pub checkpoints: Vec<f64>,
-    /// A cell holds a target when its belief exceeds this (calibrated with [`TEAM_SENSOR`]).
+    /// A cell holds a target when its belief exceeds this (default [`FOUND_THRESHOLD`]).
     pub threshold: f64,
     /// Distance charged for a tick spent looking again from the same cell (cells).
     pub look_cost: f64,
@@ -180,10 +201,11 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
-    /// 2.0, threshold 0.8, prior bumps of 0.2 on the true cell and 2 decoys ([`PriorSpec`]). The hot-spot
-    /// planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path through 4 hot spots
-    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot is
-    /// often not the best one to visit next when every look can change the belief.
+    /// 2.0, the calibrated [`FOUND_THRESHOLD`], prior bumps of 0.2 on the true cell and 2 decoys
+    /// ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: with
+    /// the pre-calibration sensing (σ = 1, range 2, threshold 0.8) the Eq. 10 path through 4 hot spots
+    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot
+    /// is often not the best one to visit next when every look can change the belief.
     fn default() -> Self {
         TeamConfig {
             robots: 2,
@@ -192,7 +214,7 @@ impl Default for TeamConfig {
             csr: 0.5,
             sharing: Sharing::Current,
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
-            threshold: 0.8,
+            threshold: FOUND_THRESHOLD,
             look_cost: 1.0,
             prior: PriorSpec {
                 bias: 0.2,

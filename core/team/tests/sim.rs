@@ -3,10 +3,12 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use team::{run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TeamConfig, World};
-use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
+use team::{
+    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TeamConfig, World, TEAM_SENSOR,
+};
+use vsearch::{ConvPolicy, Kernel, SearchGrid, TabularPolicy};
 
-/// A convolutional policy from a hand-made 5×5 baseline that looks where the belief is (W[s][a] falls off
+/// The team experiments' calibrated world ([`TEAM_SENSOR`]) with a convolutional policy from a hand-made 5×5 baseline that looks where the belief is (W[s][a] falls off
 /// with the distance from s to a), so the tests need no policy training.
 fn world(grid: SearchGrid) -> World {
     let base = SearchGrid::open(5, 5).unwrap();
@@ -16,7 +18,7 @@ fn world(grid: SearchGrid) -> World {
         .collect();
     let kernel = Kernel::extract(&TabularPolicy::new(&base, w).unwrap(), 3, true).unwrap();
     let policy = ConvPolicy::new(&kernel, &grid).unwrap();
-    World::new(grid, ObservationModel::default(), policy).unwrap()
+    World::new(grid, TEAM_SENSOR, policy).unwrap()
 }
 
 /// A 20×20 map with walls and blocks, as in the Fig. 6 experiment.
