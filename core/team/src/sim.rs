@@ -4,7 +4,9 @@
 //! Time runs in ticks. In each tick every robot in turn merges the packets that reached it, picks a target
 //! and a goal cell, moves one cell towards the goal (or stays and looks when it is there), analyses the scene
 //! from its new cell for every target (Eq. 3 sampled from the true target cells; an absence updates the belief
-//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target), and
+//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target: its true cell
+//! when it is in range and line of sight, else, a false positive, a random cell in view, as
+//! `ObservationModel::sample_located` draws it), and
 //! broadcasts its packet; each teammate receives it with probability CSR. A target is discovered when a
 //! robot's belief in some cell exceeds the threshold; it counts as localised when a robot discovered it at
 //! its true cell. Accuracy at a normalised covered distance d is the fraction of targets localised by the
@@ -21,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use vsearch::{
     Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
-    ObservationModel, Policy, SearchGrid, Traversability, View,
+    ObservationModel, Policy, SearchGrid, Sensed, Traversability, View,
 };
 
 /// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
@@ -646,12 +648,11 @@ fn step_robot(
     robot.path.push(next);
     let view = View::at(next);
     for (i, &t) in truth.iter().enumerate() {
-        match world.model.sample(grid, view, t, &mut robot.rng) {
-            Observation::Present => {
-                let at = detected_cell(world, view, t, &mut robot.rng);
+        match world.model.sample_located(grid, view, t, &mut robot.rng) {
+            Sensed::DetectedAt(at) => {
                 state.observe_detected_at(&world.model, i, at)?;
             }
-            Observation::Absent => {
+            Sensed::Absent => {
                 state.observe(&world.model, view, i, Observation::Absent);
             }
         }
@@ -659,20 +660,6 @@ fn step_robot(
     state.record_view(&world.model, view);
     state.decay_action_map();
     Ok(())
-}
-
-/// Where a detection of the target in `truth`, seen from `view`, places it (Eq. 16): range and bearing give
-/// the true cell when the target is within sensor range; a false positive (target out of range) appears in a
-/// cell of the view drawn at random.
-fn detected_cell(world: &World, view: View, truth: usize, rng: &mut impl Rng) -> usize {
-    if world.grid.cell_distance(view.cell, truth) <= world.model.range {
-        return truth;
-    }
-    let mut seen = Vec::new();
-    world
-        .model
-        .for_each_in_view(&world.grid, view, |j, _| seen.push(j));
-    *seen.choose(rng).unwrap_or(&view.cell)
 }
 
 /// Totals over many trials.
