@@ -58,6 +58,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
     let mut rows = Vec::new();
     let mut series = Vec::new();
     let mut ours = Vec::new();
+    let mut wrong = Vec::new();
     println!(
         "Table 1: 2 robots, 2 targets, {0}x{0}, CSR {1}, {2} trials per row; accuracy = fraction of targets localised",
         args.side, args.team.csr, trials
@@ -94,6 +95,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
             ]);
         }
         ours.push(summary.accuracy.clone());
+        wrong.push(format!("{} {:.3}", method.name(), summary.wrong));
         series.push(Series {
             label: format!("{} (ours)", method.name()),
             points: DISTANCES
@@ -108,6 +110,10 @@ pub fn run(mut args: Args) -> Result<(), String> {
         });
     }
     println!("(in parentheses: the paper's numbers)");
+    println!(
+        "targets first discovered at a wrong cell (by 2.0): {}",
+        wrong.join(", ")
+    );
     if ours.len() == Method::ALL.len() {
         for line in acceptance(&ours) {
             println!("{line}");

@@ -39,9 +39,9 @@
 //! mean of seeds 1–3 at distance 0.5 / 1.0 / 1.5 / 2.0): Random 0.107 / 0.233 / 0.338 / 0.421, Heuristic
 //! 0.229 / 0.481 / 0.636 / 0.722, Proposed 0.285 / 0.631 / 0.785 / 0.813 (the paper: 0.033 / 0.171 / 0.382
 //! / 0.537, 0.079 / 0.334 / 0.549 / 0.817, 0.153 / 0.544 / 0.825 / 0.957). Proposed beats Heuristic
-//! everywhere and the paper up to 1.0, but saturates near 0.8: with the low found-threshold about a fifth
-//! of the targets are declared at a wrong cell (often a neighbour of the true one), after which nobody
-//! looks for them again.
+//! everywhere and the paper up to 1.0, but saturates near 0.8: with the low found-threshold 0.16–0.18 of
+//! its targets are declared at a wrong cell (Heuristic 0.07–0.10, Random 0.10; printed by team-table1),
+//! after which nobody looks for them again.
 
 mod error;
 mod packet;
