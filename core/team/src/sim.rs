@@ -4,7 +4,9 @@
 //! Time runs in ticks. In each tick every robot in turn merges the packets that reached it, picks a target
 //! and a goal cell, moves one cell towards the goal (or stays and looks when it is there), analyses the scene
 //! from its new cell for every target (Eq. 3 sampled from the true target cells; an absence updates the belief
-//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target), and
+//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target: its true cell
+//! when it is in range and line of sight, else, a false positive, a random cell in view, as
+//! `ObservationModel::sample_located` draws it), and
 //! broadcasts its packet; each teammate receives it with probability CSR. A target is discovered when a
 //! robot's belief in some cell exceeds the threshold; it counts as localised when a robot discovered it at
 //! its true cell. Accuracy at a normalised covered distance d is the fraction of targets localised by the
@@ -21,8 +23,44 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use vsearch::{
     Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
-    ObservationModel, Policy, SearchGrid, Traversability, View,
+    ObservationModel, Policy, SearchGrid, Sensed, Traversability, View,
 };
+
+/// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
+/// both to simulate detections and for the robots' belief updates: η = 0.9, σ = 1.5 cells, range 4 cells,
+/// 360° field of view, β_block = 0.05, false positives 0.002; with [`FOUND_THRESHOLD`] (0.3) they are the
+/// sensing constants the paper leaves open. (The single-robot experiments keep vsearch's defaults.)
+///
+/// **Calibrated on the paper's Random row of Table 1.** That row depends on none of our design choices,
+/// only on the simulated world (sensor, found-threshold, map, prior, distance), so it is the row to fit the
+/// world on. Procedure: 143 candidates in three rounds (the field of view kept at 360°: simulated robots
+/// have no heading) — (1) σ ∈ {0.5, 0.75, 1, 1.5} cells × range ∈ {1, 2, 3} cells × η ∈ {0.8, 0.9} × false
+/// positives ∈ {0.01, 0.002} × found-threshold ∈ {0.5, 0.8}; every one stayed ≤ 0.26 at distance 2.0, so
+/// (2) lower thresholds: σ ∈ {0.75, 1, 1.25} × range ∈ {2, 3} × η ∈ {0.9, 0.99} × false positives 0.002 ×
+/// threshold ∈ {0.3, 0.4}; and (3) wider sensors: σ ∈ {1.5, 2} × range ∈ {3, 4} × η ∈ {0.9, 0.99} × false
+/// positives 0.002 × threshold ∈ {0.3, 0.4, 0.5};
+/// for each, only the Random row was run (`objsearch experiment team-table1 --methods random --seed S
+/// --sigma … --range … --eta … --false-positive … --threshold …`, 1000 trials, seeds 1–3), and the candidate
+/// with the least sum of squared gaps to the paper's row over the four distances (mean over the seeds) was
+/// taken; Heuristic and Proposed were not run while choosing. Every candidate's numbers are in
+/// `core/team/data/calibration_random_row.csv`. The best (mean squared-gap sum 0.0257) gives Random
+/// 0.107 / 0.232 / 0.337 / 0.418 at distance 0.5 / 1.0 / 1.5 / 2.0 (mean of seeds 1–3; the paper 0.033 /
+/// 0.171 / 0.382 / 0.537); the next were η = 0.99 (0.0264) and σ = 1, range 3 (0.0299). No candidate
+/// matched the paper's S-shaped row: sensors that localise a target from one pass start too fast, sensors
+/// that need several passes stay too low at 2.0. The previous constants (σ = 1, range 2, false positives
+/// 0.01, threshold 0.8) gave 0.001 / 0.008 / 0.028 / 0.051 (squared-gap sum 0.39).
+pub const TEAM_SENSOR: ObservationModel = ObservationModel {
+    eta: 0.9,
+    sigma: 1.5,
+    range: 4.0,
+    fov: std::f64::consts::TAU,
+    beta_block: 0.05,
+    false_positive: 0.002,
+};
+
+/// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
+/// interpretation): calibrated with [`TEAM_SENSOR`], see there.
+pub const FOUND_THRESHOLD: f64 = 0.3;
 
 /// How robots choose targets and cells (the rows of the paper's Table 1).
 ///
@@ -147,7 +185,7 @@ pub struct TeamConfig {
     /// Normalised covered distances (mean distance travelled / map side) at which accuracy is recorded,
     /// increasing; the last is the travel budget.
     pub checkpoints: Vec<f64>,
-    /// A cell holds a target when its belief exceeds this (the paper: 0.8).
+    /// A cell holds a target when its belief exceeds this (default [`FOUND_THRESHOLD`]).
     pub threshold: f64,
     /// Distance charged for a tick spent looking again from the same cell (cells).
     pub look_cost: f64,
@@ -165,10 +203,11 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
-    /// 2.0, threshold 0.8, prior bumps of 0.2 on the true cell and 2 decoys ([`PriorSpec`]). The hot-spot
-    /// planner climbs from 60 seeds and goes to the single best hot spot: the Eq. 10 path through 4 hot spots
-    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot is
-    /// often not the best one to visit next when every look can change the belief.
+    /// 2.0, the calibrated [`FOUND_THRESHOLD`], prior bumps of 0.2 on the true cell and 2 decoys
+    /// ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: with
+    /// the pre-calibration sensing (σ = 1, range 2, threshold 0.8) the Eq. 10 path through 4 hot spots
+    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot
+    /// is often not the best one to visit next when every look can change the belief.
     fn default() -> Self {
         TeamConfig {
             robots: 2,
@@ -177,7 +216,7 @@ impl Default for TeamConfig {
             csr: 0.5,
             sharing: Sharing::Current,
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
-            threshold: 0.8,
+            threshold: FOUND_THRESHOLD,
             look_cost: 1.0,
             prior: PriorSpec {
                 bias: 0.2,
@@ -609,12 +648,11 @@ fn step_robot(
     robot.path.push(next);
     let view = View::at(next);
     for (i, &t) in truth.iter().enumerate() {
-        match world.model.sample(grid, view, t, &mut robot.rng) {
-            Observation::Present => {
-                let at = detected_cell(world, view, t, &mut robot.rng);
+        match world.model.sample_located(grid, view, t, &mut robot.rng) {
+            Sensed::DetectedAt(at) => {
                 state.observe_detected_at(&world.model, i, at)?;
             }
-            Observation::Absent => {
+            Sensed::Absent => {
                 state.observe(&world.model, view, i, Observation::Absent);
             }
         }
@@ -622,20 +660,6 @@ fn step_robot(
     state.record_view(&world.model, view);
     state.decay_action_map();
     Ok(())
-}
-
-/// Where a detection of the target in `truth`, seen from `view`, places it (Eq. 16): range and bearing give
-/// the true cell when the target is within sensor range; a false positive (target out of range) appears in a
-/// cell of the view drawn at random.
-fn detected_cell(world: &World, view: View, truth: usize, rng: &mut impl Rng) -> usize {
-    if world.grid.cell_distance(view.cell, truth) <= world.model.range {
-        return truth;
-    }
-    let mut seen = Vec::new();
-    world
-        .model
-        .for_each_in_view(&world.grid, view, |j, _| seen.push(j));
-    *seen.choose(rng).unwrap_or(&view.cell)
 }
 
 /// Totals over many trials.
