@@ -823,22 +823,17 @@ mod tests {
         b.probs().to_vec()
     }
 
+    /// A robot `id` searching for one target ("coke") on `g` from a uniform belief.
+    fn one_target_robot(id: &str, g: &SearchGrid) -> TeamState {
+        let beliefs = vec![Belief::uniform(g)];
+        TeamState::new(id, g, GridInfo::of(g), vec!["coke".into()], beliefs, 1.0, 0).unwrap()
+    }
+
     #[test]
     fn merging_current_beliefs_every_step_never_counts_evidence_twice() {
         let g = SearchGrid::open(12, 1).unwrap();
         let model = ObservationModel::default();
-        let make = |id: &str| {
-            TeamState::new(
-                id,
-                &g,
-                GridInfo::of(&g),
-                vec!["coke".into()],
-                vec![Belief::uniform(&g)],
-                1.0,
-                0,
-            )
-            .unwrap()
-        };
+        let make = |id: &str| one_target_robot(id, &g);
         let rounds = 4;
         // (robot a's cell, robot b's cell, what both see): disjoint views, then one shared view with misses
         // and one with detections.
@@ -905,19 +900,7 @@ mod tests {
     fn own_evidence_sharing_sends_own_evidence_and_merges_every_teammates_newest() {
         let g = SearchGrid::open(12, 1).unwrap();
         let model = ObservationModel::default();
-        let make = |id: &str| {
-            TeamState::new(
-                id,
-                &g,
-                GridInfo::of(&g),
-                vec!["coke".into()],
-                vec![Belief::uniform(&g)],
-                1.0,
-                0,
-            )
-            .unwrap()
-            .with_sharing(Sharing::OwnEvidence)
-        };
+        let make = |id: &str| one_target_robot(id, &g).with_sharing(Sharing::OwnEvidence);
         let (mut a, mut b) = (make("robot_0"), make("robot_1"));
         let mut looks = Vec::new();
         for t in 0..3 {
