@@ -266,12 +266,7 @@ impl KnowledgeBase {
         values: &[String],
         now: i64,
     ) -> Result<Vec<f64>, Error> {
-        let vars: Vec<String> = (0..objects.len()).map(|i| format!("L{i}")).collect();
-        let body: Vec<String> = objects
-            .iter()
-            .zip(&vars)
-            .map(|(o, v)| format!("located({o},{room},{v})"))
-            .collect();
+        let (vars, body) = located_goals(objects, room);
         let extra = format!(
             "\nroom_state_query({}) :- {}.\nquery(room_state_query({})).\n",
             vars.join(","),
@@ -280,24 +275,17 @@ impl KnowledgeBase {
         );
         let mut engine = self.engine(now, &extra)?;
         let probs = engine.probabilities()?.to_vec();
-        let index: HashMap<&str, usize> = values
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.as_str(), i))
-            .collect();
-        let n = values.len();
-        let mut joint = vec![0.0; n.pow(objects.len() as u32)];
+        let combos = LocationCombos::new(values);
+        let mut joint = vec![0.0; values.len().pow(objects.len() as u32)];
         for (q, p) in engine.queries().iter().zip(probs) {
-            let mut k = 0;
-            for a in q.term.args() {
-                let name = atom_name(a).ok_or_else(|| {
+            let k = combos.index(q.term.args()).map_err(|bad| match bad {
+                BadLocation::NotAtom => {
                     Error::Room(format!("located/3 gave a non-atom location in {}", q.text))
-                })?;
-                let v = index.get(name).ok_or_else(|| {
+                }
+                BadLocation::Unknown(name) => {
                     Error::Room(format!("located/3 gave {name}, not a place of room {room}"))
-                })?;
-                k = k * n + v;
-            }
+                }
+            })?;
             joint[k] += p;
         }
         let total: f64 = joint.iter().sum();
@@ -376,12 +364,7 @@ impl KnowledgeBase {
         let values = room.location_names();
         let joint = self.joint_location_posterior(&room.name, &objects, &values, now)?;
         let m = objects.len();
-        let vars: Vec<String> = (0..m).map(|i| format!("L{i}")).collect();
-        let located: Vec<String> = objects
-            .iter()
-            .zip(&vars)
-            .map(|(o, v)| format!("located({o},{},{v})", room.name))
-            .collect();
+        let (vars, located) = located_goals(&objects, &room.name);
         let viewpoints = room.viewpoints();
         let mut extra = String::from("\n");
         for (k, &w) in viewpoints.iter().enumerate() {
@@ -400,12 +383,7 @@ impl KnowledgeBase {
         ));
         let mut engine = self.engine(now, &extra)?;
         let probs = engine.probabilities()?.to_vec();
-        let index: HashMap<&str, usize> = values
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.as_str(), i))
-            .collect();
-        let n = values.len();
+        let combos = LocationCombos::new(&values);
         let n_combos = joint.len();
         let mut table = vec![0.0; viewpoints.len() * m * n_combos];
         for (q, p) in engine.queries().iter().zip(probs) {
@@ -413,16 +391,59 @@ impl KnowledgeBase {
             let bad = || Error::Room(format!("unexpected answer {}", q.text));
             let k = int_value(&args[0]).ok_or_else(bad)? as usize;
             let i = int_value(&args[1]).ok_or_else(bad)? as usize;
-            let mut c = 0;
-            for a in &args[2..] {
-                let v = atom_name(a).and_then(|x| index.get(x)).ok_or_else(bad)?;
-                c = c * n + v;
-            }
+            let c = combos.index(&args[2..]).map_err(|_| bad())?;
             if joint[c] > 0.0 {
                 table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
             }
         }
         Ok(HiddenBelief::from_table(m, n_combos, table))
+    }
+}
+
+/// The variables `L0, L1, ...` of `objects`' locations and the goals `located(Object, Room, Li)` binding them.
+fn located_goals(objects: &[String], room: &str) -> (Vec<String>, Vec<String>) {
+    let vars: Vec<String> = (0..objects.len()).map(|i| format!("L{i}")).collect();
+    let goals = objects
+        .iter()
+        .zip(&vars)
+        .map(|(o, v)| format!("located({o},{room},{v})"))
+        .collect();
+    (vars, goals)
+}
+
+/// Why a location answer has no index.
+enum BadLocation<'t> {
+    /// The location is not an atom.
+    NotAtom,
+    /// The location is an atom that is not one of the values.
+    Unknown(&'t str),
+}
+
+/// Maps one location per object (ProbLog answer arguments) to the mixed-radix index of the combination over
+/// `values`, first object slowest: the layout of [`KnowledgeBase::joint_location_posterior`].
+struct LocationCombos<'v> {
+    index: HashMap<&'v str, usize>,
+    n: usize,
+}
+
+impl<'v> LocationCombos<'v> {
+    fn new(values: &'v [String]) -> Self {
+        LocationCombos {
+            index: values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.as_str(), i))
+                .collect(),
+            n: values.len(),
+        }
+    }
+
+    fn index<'t>(&self, locations: &'t [Term]) -> Result<usize, BadLocation<'t>> {
+        locations.iter().try_fold(0, |k, a| {
+            let name = atom_name(a).ok_or(BadLocation::NotAtom)?;
+            let v = self.index.get(name).ok_or(BadLocation::Unknown(name))?;
+            Ok(k * self.n + v)
+        })
     }
 }
 
