@@ -133,16 +133,14 @@ pub struct TeamSensorArgs {
 impl TeamSensorArgs {
     /// The observation model these flags describe (360° field of view), checked.
     pub fn model(&self) -> Result<ObservationModel, String> {
-        let m = ObservationModel {
+        let flags = vs_common::SensorArgs {
             eta: self.eta,
             sigma: self.sigma,
             range: self.range,
             beta_block: self.beta_block,
             false_positive: self.false_positive,
-            ..team::TEAM_SENSOR
         };
-        m.validate().map_err(|e| e.to_string())?;
-        Ok(m)
+        flags.model_over(team::TEAM_SENSOR)
     }
 }
 

@@ -30,13 +30,18 @@ pub struct SensorArgs {
 impl SensorArgs {
     /// The observation model these flags describe, checked.
     pub fn model(&self) -> Result<ObservationModel, String> {
+        self.model_over(ObservationModel::default())
+    }
+
+    /// `base` with these flags' constants (the rest, e.g. the field of view, from `base`), checked.
+    pub fn model_over(&self, base: ObservationModel) -> Result<ObservationModel, String> {
         let m = ObservationModel {
             eta: self.eta,
             sigma: self.sigma,
             range: self.range,
             beta_block: self.beta_block,
             false_positive: self.false_positive,
-            ..Default::default()
+            ..base
         };
         m.validate().map_err(|e| e.to_string())?;
         Ok(m)
