@@ -283,6 +283,26 @@ impl Layout {
     pub fn waypoint_named(&self, name: &str) -> Option<&Waypoint> {
         self.waypoints.iter().find(|w| w.name == name)
     }
+
+    /// Of the waypoints named in `among`, the one nearest to (x, y) if it is within `max_distance` metres
+    /// (names the layout lacks are skipped).
+    pub fn nearest_waypoint<'n>(
+        &self,
+        x: f64,
+        y: f64,
+        max_distance: f64,
+        among: impl IntoIterator<Item = &'n str>,
+    ) -> Option<&'n str> {
+        among
+            .into_iter()
+            .filter_map(|name| {
+                let p = self.waypoint_named(name)?.pose();
+                Some(((p.x - x).hypot(p.y - y), name))
+            })
+            .filter(|(d, _)| *d <= max_distance)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, name)| name)
+    }
 }
 
 fn check_rect(what: &str, r: &Rect) -> Result<(), String> {

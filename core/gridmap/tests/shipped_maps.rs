@@ -42,6 +42,26 @@ fn kitchen_has_the_papers_places() {
     assert_eq!(grid.get(30, 50), Some(FREE), "open floor at (1.0, 1.0)");
     assert!(layout.waypoint_named("entrance").is_some());
     assert_eq!(layout.room_at(2.0, 2.5).unwrap().name, "kitchen");
+    // table_1_south is at (2.0, 1.6), table_2_west at (3.5, 1.8).
+    let views = ["table_1_south", "table_2_west", "no_such_waypoint"];
+    assert_eq!(
+        layout.nearest_waypoint(2.1, 1.6, 0.5, views),
+        Some("table_1_south")
+    );
+    assert_eq!(
+        layout.nearest_waypoint(3.0, 1.7, 0.6, views),
+        Some("table_2_west")
+    );
+    assert_eq!(
+        layout.nearest_waypoint(2.1, 1.6, 0.05, views),
+        None,
+        "too far from any"
+    );
+    assert_eq!(
+        layout.nearest_waypoint(1.05, 0.5, 0.1, views),
+        None,
+        "the entrance is not among them"
+    );
 }
 
 #[test]

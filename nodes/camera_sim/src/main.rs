@@ -64,16 +64,15 @@ fn run() -> Result<(), String> {
     let mut world = World::new(&refs, seed as u64);
     world.start_run();
 
-    // Viewpoints: (room index, waypoint index, x, y, name).
+    // Viewpoints: (room index, waypoint index, name), each in the layout.
     let mut viewpoints = Vec::new();
     for (r, room) in rooms.iter().enumerate() {
         for (w, wp) in room.waypoints.iter().enumerate() {
             if wp.views.is_some() {
-                let p = layout
-                    .waypoint_named(&wp.name)
-                    .ok_or_else(|| format!("{layout_path}: no waypoint {}", wp.name))?
-                    .pose();
-                viewpoints.push((r, w, p.x, p.y, wp.name.clone()));
+                if layout.waypoint_named(&wp.name).is_none() {
+                    return Err(format!("{layout_path}: no waypoint {}", wp.name));
+                }
+                viewpoints.push((r, w, wp.name.as_str()));
             }
         }
     }
@@ -105,11 +104,11 @@ fn run() -> Result<(), String> {
             let p = &o.pose.pose.position;
             let t = &o.twist.twist;
             let stopped = t.linear.x.abs() < 1e-6 && t.angular.z.abs() < 1e-6;
-            let here = viewpoints
-                .iter()
-                .find(|v| (v.2 - p.x).hypot(v.3 - p.y) <= 0.1);
+            let here = layout
+                .nearest_waypoint(p.x, p.y, 0.1, viewpoints.iter().map(|v| v.2))
+                .and_then(|name| viewpoints.iter().find(|v| v.2 == name));
             match (here, stopped) {
-                (Some(&(r, w, _, _, ref name)), true) if reported_at.as_deref() != Some(name) => {
+                (Some(&(r, w, name)), true) if reported_at.as_deref() != Some(name) => {
                     let room = &rooms[r];
                     let seen = world.view(room, w).unwrap_or_default();
                     let place = &room.places[room.waypoints[w].views.expect("a viewpoint")];
@@ -119,7 +118,7 @@ fn run() -> Result<(), String> {
                         rosrust::ros_err!("camera_sim: cannot publish detections: {e}");
                     }
                     rosrust::ros_info!("camera_sim: at {name}: {seen:?}");
-                    reported_at = Some(name.clone());
+                    reported_at = Some(name.to_string());
                 }
                 (None, _) => reported_at = None,
                 _ => {}

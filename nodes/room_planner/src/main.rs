@@ -93,12 +93,12 @@ impl Robot for RosRobot {
         if room.waypoints[w].views.is_none() {
             return Ok(None);
         }
-        let name = &room.waypoints[w].name;
-        let at = self
-            .layout
-            .waypoint_named(name)
-            .map(|p| p.pose())
-            .ok_or_else(|| roomsearch::Error::Room(format!("the layout has no waypoint {name}")))?;
+        let name = room.waypoints[w].name.as_str();
+        if self.layout.waypoint_named(name).is_none() {
+            return Err(roomsearch::Error::Room(format!(
+                "the layout has no waypoint {name}"
+            )));
+        }
         let deadline = Instant::now() + Duration::from_secs(15);
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
@@ -106,7 +106,8 @@ impl Robot for RosRobot {
                 roomsearch::Error::Room(format!("no detector report from {name} within 15 s"))
             })?;
             // A report of this view: taken here, after the robot arrived (0.5 s of slack for clocks).
-            if (r.x - at.x).hypot(r.y - at.y) <= 0.3 && r.stamp >= self.arrived_at - 0.5 {
+            let taken_here = self.layout.nearest_waypoint(r.x, r.y, 0.3, [name]) == Some(name);
+            if taken_here && r.stamp >= self.arrived_at - 0.5 {
                 return Ok(Some(
                     room.objects
                         .iter()
@@ -194,8 +195,9 @@ fn run() -> Result<(), String> {
         record.answer,
         record.solve_seconds
     );
-    let model = RoomModel::from_kb(&kb, &room).map_err(|e| e.to_string())?;
-    let n_places = model.places.len();
+    // The run's location values are the room's places, then `none`.
+    let n_places = record.locations.len() - 1;
+    let places = &record.locations[..n_places];
     let msg = objsearch_msgs::BeliefArray {
         header: node_support::header("map"),
         source: format!("pomdp_ir/{room}"),
@@ -210,7 +212,7 @@ fn run() -> Result<(), String> {
                     &robot.layout,
                     &room,
                     object,
-                    &model.places,
+                    places,
                     &b[..n_places],
                     b[n_places],
                     answer.as_deref(),

@@ -167,17 +167,15 @@ impl Node {
 
     /// The map's viewpoint nearest to (x, y), if within the tolerance.
     fn viewpoint_near(&self, x: f64, y: f64) -> Option<String> {
-        self.map
+        let viewpoints = self
+            .map
             .rooms()
             .iter()
             .flat_map(|r| r.waypoints.iter().filter(|w| w.views.is_some()))
-            .filter_map(|w| {
-                let pose = self.layout.waypoint_named(&w.name)?.pose();
-                Some(((pose.x - x).hypot(pose.y - y), &w.name))
-            })
-            .filter(|(d, _)| *d <= self.viewpoint_tolerance)
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, name)| name.clone())
+            .map(|w| w.name.as_str());
+        self.layout
+            .nearest_waypoint(x, y, self.viewpoint_tolerance, viewpoints)
+            .map(str::to_string)
     }
 
     fn belief_msg(&self, m: &Marginal) -> objsearch_msgs::ObjectBelief {
