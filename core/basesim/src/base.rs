@@ -128,6 +128,11 @@ impl Base {
         self.task.as_ref().map(|t| t.goal)
     }
 
+    /// Whether a map has been given (goals need one).
+    pub fn has_map(&self) -> bool {
+        self.costmap.is_some()
+    }
+
     /// The planned path of the goal in progress (empty when idle).
     pub fn path(&self) -> &[(f64, f64)] {
         self.task.as_ref().map_or(&[], |t| &t.path)
@@ -217,7 +222,7 @@ impl Base {
                     .min(to_goal / dt.max(1e-9))
                     .min(2.0 * to_goal + 0.05)
             };
-            (v.min(cfg.max_linear), w)
+            (v, w)
         };
         let next = integrate(p, v, w, dt);
         if let Some(map) = &self.costmap {

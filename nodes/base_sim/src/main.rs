@@ -81,7 +81,6 @@ struct Outputs {
 struct Sim {
     base: Base,
     goals: GoalTracker,
-    has_map: bool,
 }
 
 fn run() -> Result<(), String> {
@@ -91,7 +90,6 @@ fn run() -> Result<(), String> {
     let sim = Arc::new(Mutex::new(Sim {
         base,
         goals: GoalTracker::new("base_sim", 5.0),
-        has_map: false,
     }));
     let adv = |what: &str, e: rosrust::error::Error| format!("cannot advertise {what}: {e}");
     let out = Arc::new(Outputs {
@@ -119,7 +117,6 @@ fn run() -> Result<(), String> {
             };
             let mut s = sim.lock().expect("simulation lock");
             let ended = s.base.set_map(&grid);
-            s.has_map = true;
             rosrust::ros_info!(
                 "base_sim: map {} x {} at {} m/cell",
                 grid.width,
@@ -234,7 +231,7 @@ fn take_goal(
             "the goal is in frame '{frame}', this base takes goals in '{}'",
             params.global_frame
         ))
-    } else if !s.has_map {
+    } else if !s.base.has_map() {
         Some("no map received yet on the map topic".to_string())
     } else {
         None
