@@ -51,6 +51,18 @@ impl KitchenExperiment {
             (Self::D, _) => vec![("cereal", Some("table_1")), ("coke", Some("table_1"))],
         }
     }
+
+    /// The experiment's staged occlusions, (viewpoint, hidden object), the same in both runs: the scenes the
+    /// paper reports. In Exp. A the coke stands behind the cereal box seen from the entrance side ("at
+    /// Table 1 it first detects only the cereal box and then moves to the opposite side of the table,
+    /// predicting a possible occlusion that indeed is happening"); the paper reports no occlusion in the
+    /// others. The robot does not know the scene: its model has the map's occlusion prior only.
+    pub fn occlusions(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            Self::A => &[("table_1_south", "coke")],
+            Self::B | Self::C | Self::D => &[],
+        }
+    }
 }
 
 /// Settings of an experiment.
@@ -107,12 +119,12 @@ pub fn run_once(
     };
     kb.set_now(run as i64 * cfg.run_interval)?;
     // The detector noise of each run has its own seed, so a run does not depend on the process that ran
-    // the others; the occlusions are the experiment's (the same arrangement shows the same occlusion).
+    // the others; the occlusions are the experiment's staged scene.
     let mut world = World::new(
         &exp.truth(run),
         seed.wrapping_mul(2).wrapping_add(run as u64),
     )
-    .with_arrangement_seed(seed);
+    .with_staged_occlusions(exp.occlusions());
     let (record, joint) = run_room(&mut kb, KITCHEN, &mut world, &cfg.planner, cache)?;
     let map = kb.joint_location_posterior(KITCHEN, &record.objects, &record.locations, kb.now())?;
     let gap = map

@@ -53,8 +53,6 @@ pub struct PlannerConfig {
     /// `doNothing`; a wrong commit costs r_i = r_c·β/(1 − β)). Default 2.4: a certain answer about one
     /// object is worth one sweep of a room with four viewpoints (4 × (move 0.5 + perceive 0.1)), i.e. the
     /// robot would look from every viewpoint of a paper-sized room once to settle one object, not more.
-    /// With it, confirming a belief of 0.955 from the opposite side pays (needs r_c > ≈0.75) while a
-    /// third view to raise 0.975 to 0.987 does not (needs r_c > ≈5).
     pub commit_reward: f64,
     /// β: commit(l) is chosen iff b(l) > β (paper: 0.9); r_i = r_c·β/(1 − β).
     pub beta: f64,

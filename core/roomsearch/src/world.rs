@@ -1,6 +1,6 @@
 //! A simulated house for the search: where the objects really are, a noisy detector, and occlusion that
 //! persists per viewpoint (a property of the arrangement: the same in every run while the objects stay, a
-//! separate draw for the opposite side). A view's detector result persists within a run (the same view shows
+//! separate draw for the opposite side; or a staged scene). A view's detector result persists within a run (the same view shows
 //! the same thing) and is drawn afresh in the next run. Objects can be moved between runs. Deterministic
 //! under its seeds.
 
@@ -45,41 +45,62 @@ pub struct World {
     objects: Vec<String>,
     at: Vec<Option<String>>,
     rng: ChaCha8Rng,
-    arrangement_seed: u64,
+    occlusion: Occlusion,
     views: HashMap<String, Vec<(String, bool)>>,
+}
+
+/// Which views hide a smaller object behind a larger one at the same place.
+#[derive(Clone, Debug)]
+enum Occlusion {
+    /// Drawn from this seed with the room model's occlusion probabilities: one fixed draw per (viewpoint,
+    /// objects, place).
+    Drawn(u64),
+    /// A staged scene: exactly these (viewpoint, hidden object) pairs, whenever an object that can hide it
+    /// shares the place that viewpoint views.
+    Staged(Vec<(String, String)>),
 }
 
 impl World {
     /// A world where object `placement[k].0` is at place `placement[k].1` (`None` = not in the house); the
-    /// detector's noise is drawn from `seed`, and so are the occlusions unless
-    /// [`World::with_arrangement_seed`] says otherwise.
+    /// detector's noise is drawn from `seed`, and so are the occlusions unless a staged scene
+    /// ([`World::with_staged_occlusions`]) fixes them.
     pub fn new(placement: &[(&str, Option<&str>)], seed: u64) -> World {
         World {
             objects: placement.iter().map(|p| p.0.to_string()).collect(),
             at: placement.iter().map(|p| p.1.map(str::to_string)).collect(),
             rng: ChaCha8Rng::seed_from_u64(seed),
-            arrangement_seed: seed,
+            occlusion: Occlusion::Drawn(seed),
             views: HashMap::new(),
         }
     }
 
-    /// The occlusions are drawn from `seed`: worlds with the same arrangement seed (e.g. the two runs of an
-    /// experiment, each with its own detector seed) have the same occlusion from a viewpoint whenever the
-    /// same two objects share the place it views.
-    pub fn with_arrangement_seed(mut self, seed: u64) -> World {
-        self.arrangement_seed = seed;
+    /// A staged scene instead of drawn occlusions: from viewpoint `hidden[k].0`, object `hidden[k].1` is
+    /// hidden whenever an object that can hide it shares the place that viewpoint views; no other view hides
+    /// anything.
+    pub fn with_staged_occlusions(mut self, hidden: &[(&str, &str)]) -> World {
+        self.occlusion = Occlusion::Staged(
+            hidden
+                .iter()
+                .map(|&(w, o)| (w.to_string(), o.to_string()))
+                .collect(),
+        );
         self
     }
 
     /// Whether `large` hides `small` at `place` seen from viewpoint `w` (prior probability `p`): one fixed draw
-    /// per (viewpoint, objects, place) and arrangement seed.
+    /// per (viewpoint, objects, place) and world seed, or what the staged scene says.
     fn hides(&self, w: &str, large: &str, small: &str, place: &str, p: f64) -> bool {
-        // FNV-1a over the names: a stable key, so the draw does not depend on the order of views.
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in [w, large, small, place].join("\u{1f}").bytes() {
-            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        match &self.occlusion {
+            Occlusion::Drawn(seed) => {
+                // FNV-1a over the names: a stable key, so the draw does not depend on the order of views.
+                let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+                for b in [w, large, small, place].join("\u{1f}").bytes() {
+                    h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+                }
+                ChaCha8Rng::seed_from_u64(seed ^ h).gen::<f64>() < p
+            }
+            Occlusion::Staged(hidden) => hidden.iter().any(|(v, o)| v == w && o == small),
         }
-        ChaCha8Rng::seed_from_u64(self.arrangement_seed ^ h).gen::<f64>() < p
     }
 
     /// Moves `object` to `place` (`None` = out of the house); takes effect from the next run.

@@ -175,8 +175,8 @@ fn the_room_model_comes_from_the_map() {
         ("cereal", "coke")
     );
     assert!((p - 0.2 * (1.0 - 6.6 / 16.6)).abs() < 1e-12);
-    assert!((room.objects[1].true_positive - 0.95).abs() < 1e-12);
-    assert!((room.objects[1].false_positive - 0.02).abs() < 1e-12);
+    assert!((room.objects[1].true_positive - 0.98).abs() < 1e-12);
+    assert!((room.objects[1].false_positive - 0.01).abs() < 1e-12);
 }
 
 #[test]
@@ -204,7 +204,7 @@ fn maps_share_their_rules_through_consult() {
     .unwrap();
     for map in [&kitchen, &house] {
         assert!(!map.contains(":- consult("));
-        assert_eq!(map.matches("detector(0.6, 0.35, 0.3, 0.28).").count(), 1);
+        assert_eq!(map.matches("detector(0.6, 0.38, 0.3, 0.29).").count(), 1);
     }
     let kb = KnowledgeBase::from_program(&kitchen).unwrap();
     let room = RoomModel::from_kb(&kb, "kitchen").unwrap();

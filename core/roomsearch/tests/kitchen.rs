@@ -5,16 +5,11 @@ use rayon::prelude::*;
 use roomsearch::kitchen::{run_experiment, ExperimentConfig, ExperimentRecord, KitchenExperiment};
 use roomsearch::PlanCache;
 
-/// Over 50 seeds every check holds in at least 90 % of the seeds except Exp. D's last belief (82 %); here,
-/// over 8 seeds, every check must hold in 5 (6 to 8 with the default planner) and Exp. D's last belief in 4
-/// (5). Solves are a fixed amount of work (`max_trials`), so the outcome under a seed is reproducible; the
-/// margins cover other machines' floats.
-fn required(what: &str, seeds: usize) -> usize {
-    if what.contains("run 2 ends") {
-        seeds / 2
-    } else {
-        seeds * 5 / 8
-    }
+/// Over 50 seeds (0–49, 50–99 and 100–149) every check holds in at least 90 % of the seeds; here, over 8
+/// seeds, every check must hold in 6 (7 or 8 with the default planner). Solves are a fixed amount of work
+/// (`max_trials`), so the outcome under a seed is reproducible; the margin covers other machines' floats.
+fn required(seeds: usize) -> usize {
+    seeds * 3 / 4
 }
 
 #[test]
@@ -63,7 +58,7 @@ fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
         for (k, (what, _)) in recs[0].checks.iter().enumerate() {
             let passed = recs.iter().filter(|r| r.checks[k].1).count();
             assert!(
-                passed >= required(what, seeds),
+                passed >= required(seeds),
                 "exp {}: '{what}' held in {passed}/{seeds} seeds",
                 exp.name()
             );

@@ -27,27 +27,24 @@ fn the_simulator_keeps_an_arrangements_occlusions_across_runs() {
     let coke = room.objects.iter().position(|o| o.name == "coke").unwrap();
     let truth = [("cereal", Some("table_1")), ("coke", Some("table_1"))];
     let views: Vec<usize> = room.viewpoints()[..2].to_vec();
-    let visible = |detector_seed: u64, arrangement_seed: u64| {
-        let mut world = World::new(&truth, detector_seed).with_arrangement_seed(arrangement_seed);
+    let look = |world: &mut World| {
         world.start_run();
         views
             .iter()
             .map(|&w| world.view(&room, w).unwrap()[coke])
             .collect::<Vec<bool>>()
     };
-    // Same arrangement, other runs (detector seeds): the same occlusions.
-    for arrangement in 0..20 {
-        let first = visible(100, arrangement);
-        for run in 101..104 {
-            assert_eq!(
-                visible(run, arrangement),
-                first,
-                "arrangement {arrangement}"
-            );
+    // One world, several runs (each drawing its views afresh): the same occlusions.
+    for seed in 0..20 {
+        let mut world = World::new(&truth, seed);
+        let first = look(&mut world);
+        for _ in 0..3 {
+            assert_eq!(look(&mut world), first, "seed {seed}");
         }
     }
-    // Other arrangements draw other occlusions, separately for the two sides.
-    let patterns: std::collections::HashSet<Vec<bool>> = (0..20).map(|a| visible(7, a)).collect();
+    // Other worlds draw other occlusions, separately for the two sides.
+    let patterns: std::collections::HashSet<Vec<bool>> =
+        (0..20).map(|s| look(&mut World::new(&truth, s))).collect();
     assert!(patterns.len() >= 3, "{patterns:?}");
 }
 
@@ -78,7 +75,11 @@ fn the_map_learns_which_view_hides_the_coke() {
     // P = p·(1 − FP) / (p·(1 − FP) + (1 − p)·(1 − TP)); the north view is untouched; the cereal box, the
     // largest object, is never hidden.
     let both_on_table_1 = 0;
-    let want = prior * 0.98 / (prior * 0.98 + (1.0 - prior) * 0.05);
+    let (tp, fp) = {
+        let c = &room.objects[obj("coke")];
+        (c.true_positive, c.false_positive)
+    };
+    let want = prior * (1.0 - fp) / (prior * (1.0 - fp) + (1.0 - prior) * (1.0 - tp));
     let got = hidden.get(k("table_1_south"), obj("coke"), both_on_table_1);
     assert!((got - want).abs() < 1e-9, "{got} vs {want}");
     let north = hidden.get(k("table_1_north"), obj("coke"), both_on_table_1);
@@ -86,4 +87,34 @@ fn the_map_learns_which_view_hides_the_coke() {
     for c in 0..n_loc * n_loc {
         assert_eq!(hidden.get(k("table_1_south"), obj("cereal"), c), 0.0);
     }
+}
+
+#[test]
+fn a_staged_scene_hides_exactly_its_views_and_only_behind_a_larger_object() {
+    let kb = kitchen();
+    let mut room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    for o in &mut room.objects {
+        o.true_positive = 1.0;
+        o.false_positive = 0.0;
+    }
+    let coke = room.objects.iter().position(|o| o.name == "coke").unwrap();
+    let cereal = room
+        .objects
+        .iter()
+        .position(|o| o.name == "cereal")
+        .unwrap();
+    let w = |name: &str| room.waypoints.iter().position(|p| p.name == name).unwrap();
+    let seen = |truth: &[(&str, Option<&str>)], view: &str| {
+        let mut world = World::new(truth, 1).with_staged_occlusions(&[("table_1_south", "coke")]);
+        world.start_run();
+        world.view(&room, w(view)).unwrap()
+    };
+    let together = [("cereal", Some("table_1")), ("coke", Some("table_1"))];
+    // Behind the cereal box from the south, in plain sight from the north; the box itself is never hidden.
+    assert!(!seen(&together, "table_1_south")[coke]);
+    assert!(seen(&together, "table_1_south")[cereal]);
+    assert!(seen(&together, "table_1_north")[coke]);
+    // Alone on the table the coke hides behind nothing.
+    let alone = [("cereal", Some("table_2")), ("coke", Some("table_1"))];
+    assert!(seen(&alone, "table_1_south")[coke]);
 }
