@@ -12,15 +12,20 @@ fn kitchen() -> KnowledgeBase {
     KnowledgeBase::from_program(&map).unwrap()
 }
 
-#[test]
-fn the_simulator_keeps_an_arrangements_occlusions_across_runs() {
-    let kb = kitchen();
-    let mut room = RoomModel::from_kb(&kb, "kitchen").unwrap();
-    // A perfect detector and a coin-flip occlusion: what the detector reports of the coke is its visibility.
+/// The kitchen's room model with a perfect detector: what a view reports of an object is its visibility.
+fn kitchen_with_perfect_detector() -> RoomModel {
+    let mut room = RoomModel::from_kb(&kitchen(), "kitchen").unwrap();
     for o in &mut room.objects {
         o.true_positive = 1.0;
         o.false_positive = 0.0;
     }
+    room
+}
+
+#[test]
+fn the_simulator_keeps_an_arrangements_occlusions_across_runs() {
+    // A perfect detector and a coin-flip occlusion.
+    let mut room = kitchen_with_perfect_detector();
     for occ in &mut room.occlusions {
         occ.2 = 0.5;
     }
@@ -91,12 +96,7 @@ fn the_map_learns_which_view_hides_the_coke() {
 
 #[test]
 fn a_staged_scene_hides_exactly_its_views_and_only_behind_a_larger_object() {
-    let kb = kitchen();
-    let mut room = RoomModel::from_kb(&kb, "kitchen").unwrap();
-    for o in &mut room.objects {
-        o.true_positive = 1.0;
-        o.false_positive = 0.0;
-    }
+    let room = kitchen_with_perfect_detector();
     let coke = room.objects.iter().position(|o| o.name == "coke").unwrap();
     let cereal = room
         .objects
