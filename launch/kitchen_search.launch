@@ -1,11 +1,14 @@
 <!-- Paper A's search loop over ROS in the simulated kitchen (the main job of `make demo`): the simulated robot
      (map_server + base_sim), its simulated detector (camera_sim, ground truth `truth`), the semantic map and the
      room's POMDP-IR controller (room_planner), which drives the robot through move_base until it commits.
-     roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=...] -->
+     The planner's beliefs are drawn for rviz on planner_belief_markers, the map's on object_belief_markers;
+     rviz:=true opens rviz with launch/objsearch.rviz (rviz is not installed by `make`: apt install rviz).
+     roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=...] [rviz:=true] -->
 <launch>
   <arg name="truth" default="cereal:table_1 coke:table_2" doc="where the objects really are (object:place ...)"/>
   <arg name="seed" default="1" doc="seed of the simulated detector's noise and of the occlusions"/>
   <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists)"/>
+  <arg name="rviz" default="false" doc="open rviz on the search"/>
   <arg name="map" value="$(find objsearch)/maps/kitchen.pl"/>
   <include file="$(find objsearch)/launch/sim.launch"/>
   <include file="$(find objsearch)/launch/semantic_map.launch">
@@ -20,4 +23,9 @@
     <param name="room" value="kitchen"/>
     <param name="kb" value="$(arg kb)"/>
   </node>
+  <node pkg="objsearch" type="belief_markers" name="planner_belief_markers">
+    <remap from="beliefs" to="planner_beliefs"/>
+    <remap from="markers" to="planner_belief_markers"/>
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find objsearch)/launch/objsearch.rviz"/>
 </launch>

@@ -1,6 +1,7 @@
 <!-- Paper A's semantic map: the knowledge base of MAP (a ProbLog program, default the kitchen), continued from
      KB when that file exists; takes objsearch_msgs/DetectionArray on detections, publishes object_beliefs and
-     serves get_room_prior. roslaunch objsearch semantic_map.launch [map:=...] [kb:=...] -->
+     serves get_room_prior; belief_markers draws those beliefs for rviz on object_belief_markers.
+     roslaunch objsearch semantic_map.launch [map:=...] [kb:=...] -->
 <launch>
   <arg name="map" default="$(find objsearch)/maps/kitchen.pl" doc="semantic map (ProbLog program)"/>
   <arg name="kb" default="semantic_map_kb.pl" doc="knowledge-base file; a relative path is in $ROS_HOME"/>
@@ -8,5 +9,9 @@
   <node pkg="objsearch" type="semantic_map" name="semantic_map" args="$(arg map)" required="true">
     <param name="kb" value="$(arg kb)"/>
     <param name="seconds_per_unit" value="$(arg seconds_per_unit)"/>
+  </node>
+  <node pkg="objsearch" type="belief_markers" name="object_belief_markers">
+    <remap from="beliefs" to="object_beliefs"/>
+    <remap from="markers" to="object_belief_markers"/>
   </node>
 </launch>

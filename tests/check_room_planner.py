@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest checker: the POMDP-IR loop over ROS ends with committed answers that are the truth, the robot took
-them from real views, and the semantic map, fed the same reports, agrees.
+them from real views, the semantic map, fed the same reports, agrees, and the rviz markers show the answers.
 
 Private parameter: truth (object -> place).
 """
@@ -9,6 +9,7 @@ import unittest
 import rospy
 import rostest
 from objsearch_msgs.msg import BeliefArray, DetectionArray
+from visualization_msgs.msg import MarkerArray
 
 
 class CheckRoomPlanner(unittest.TestCase):
@@ -47,6 +48,17 @@ class CheckRoomPlanner(unittest.TestCase):
                 m = beliefs[b.object]
                 p = m.probabilities[list(m.locations).index(b.committed)]
                 self.assertGreater(p, 0.9, "the semantic map's P(%s at %s)" % (b.object, b.committed))
+
+    def test_the_rviz_markers_mark_the_committed_answers(self):
+        markers = rospy.wait_for_message("planner_belief_markers", MarkerArray, timeout=10.0).markers
+        labels = {m.text.split("\n")[0]: m.text for m in markers if m.ns == "labels"}
+        marked = 0
+        for b in self.planner.beliefs:
+            if b.committed and b.committed != "none":
+                p = b.probabilities[list(b.locations).index(b.committed)]
+                self.assertIn("%s %.2f \u2713" % (b.object, p), labels[b.committed])
+                marked += 1
+        self.assertEqual(marked, sum(m.text.count("\u2713") for m in markers))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """rostest checker: semantic_map turns the readings of a recorded bag into evidence, saves it, and its beliefs
-(topic object_beliefs and service get_room_prior) equal real ProbLog 2's answers on the saved knowledge base.
+(topic object_beliefs and service get_room_prior) equal real ProbLog 2's answers on the saved knowledge base;
+belief_markers draws those beliefs for rviz (object_belief_markers).
 
 Private parameter: kb (the knowledge-base file the node writes). Real ProbLog: $OBJSEARCH_PROBLOG, else the
 repository's .venv/bin/problog (`make venv`).
@@ -17,6 +18,7 @@ import rospy
 import rostest
 from objsearch_msgs.msg import BeliefArray
 from objsearch_msgs.srv import GetRoomPrior
+from visualization_msgs.msg import Marker, MarkerArray
 
 EVIDENCE = re.compile(r"^evidence\(seen\((\w+),(\w+),(-?\d+),(-?\d+)\),(true|false)\)\.$")
 
@@ -97,6 +99,28 @@ class CheckSemanticMap(unittest.TestCase):
         bad = ask(room="garage", objects=[], time=now)
         self.assertFalse(bad.success)
         self.assertIn("garage", bad.message)
+
+    def test_the_markers_draw_the_beliefs(self):
+        deadline = time.time() + 10
+        while True:
+            markers = rospy.wait_for_message("object_belief_markers", MarkerArray, timeout=10.0).markers
+            labels = {m.text.split("\n")[0]: m for m in markers if m.ns == "labels"}
+            coke = [b for b in self.beliefs.beliefs if b.object == "coke"][0]
+            want = "coke %.2f" % coke.probabilities[0]
+            if want in labels.get("table_1", Marker()).text or time.time() > deadline:
+                break
+            time.sleep(0.2)
+        # All old markers go first; then a label per place and a bar per object and place.
+        self.assertEqual(markers[0].action, Marker.DELETEALL)
+        self.assertEqual(sorted(labels), ["table_1", "table_2"])
+        self.assertIn(want, labels["table_1"].text)
+        bars = [m for m in markers if m.ns == "bars"]
+        self.assertEqual(len(bars), 4)
+        heights = sorted(round(m.scale.z, 6) for m in bars)
+        expected = sorted(round(max(p, 0.005), 6) for b in self.beliefs.beliefs for p in b.probabilities)
+        self.assertEqual(heights, expected)
+        for m in markers[1:]:
+            self.assertEqual(m.header.frame_id, "map")
 
 
 if __name__ == "__main__":
