@@ -37,11 +37,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.1)]
     travel_weight: f64,
     /// POMDP-IR reward r_c of a final answer committing to the right location (given once, at the end).
-    /// Default 10, above the kitchen's 2.4: in a house the map sends the robot into a room where an object
-    /// may have a low prior (e.g. the cereal at the office desk, 0.19 after the kitchen and living room came
-    /// up empty); settling it there takes up to a full sweep of the room at low odds of success, which an
-    /// answer worth one sweep (2.4) does not pay for, so the room's controller would stop at once.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = PlannerConfig::default().commit_reward)]
     commit_reward: f64,
 }
 
