@@ -56,9 +56,9 @@ class CheckRoomPlanner(unittest.TestCase):
         for b in self.planner.beliefs:
             if b.committed and b.committed != "none":
                 p = b.probabilities[list(b.locations).index(b.committed)]
-                self.assertIn("%s %.2f \u2713" % (b.object, p), labels[b.committed])
+                self.assertIn("%s %.2f (answer)" % (b.object, p), labels[b.committed])
                 marked += 1
-        self.assertEqual(marked, sum(m.text.count("\u2713") for m in markers))
+        self.assertEqual(marked, sum(m.text.count("(answer)") for m in markers))
 
 
 if __name__ == "__main__":

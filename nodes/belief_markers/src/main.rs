@@ -4,7 +4,7 @@
 //! (objsearch_msgs/BeliefArray: remap it to `object_beliefs` for the semantic map's view, or to
 //! `planner_beliefs` for the room planner's) and publishes, latched, `markers` (visualization_msgs/MarkerArray):
 //! at every place, one bar per object whose height is the probability that the object is there (`~bar_height`
-//! metres for certainty), and a label listing the place and each object's probability, with a check mark on the
+//! metres for certainty), and a label listing the place and each object's probability, marking the
 //! planner's committed answers. Every message replaces all markers of the one before. A belief whose lists do
 //! not line up, or whose probabilities are not in [0, 1], is skipped with a warning naming it; places without a
 //! position (NaN) are not drawn.
@@ -84,7 +84,7 @@ fn draw(msg: &objsearch_msgs::BeliefArray, bar_height: f64) -> visualization_msg
         action: visualization_msgs::Marker::DELETEALL as i32,
         ..Default::default()
     }];
-    let width = 0.12;
+    let width = 0.2;
     for (id, ((_, name), place)) in places.iter().enumerate() {
         let n = place.objects.len() as f64;
         let mut label = name.clone();
@@ -112,7 +112,7 @@ fn draw(msg: &objsearch_msgs::BeliefArray, bar_height: f64) -> visualization_msg
             });
             label.push_str(&format!(
                 "\n{object} {p:.2}{}",
-                if *committed { " ✓" } else { "" }
+                if *committed { " (answer)" } else { "" }
             ));
         }
         out.push(visualization_msgs::Marker {
@@ -125,7 +125,7 @@ fn draw(msg: &objsearch_msgs::BeliefArray, bar_height: f64) -> visualization_msg
             scale: geometry_msgs::Vector3 {
                 x: 0.0,
                 y: 0.0,
-                z: 0.15,
+                z: 0.2,
             },
             color: std_msgs::ColorRGBA {
                 r: 1.0,
