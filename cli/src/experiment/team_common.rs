@@ -44,6 +44,9 @@ pub struct TeamArgs {
     /// Factor on the belief of cells nearer to a teammate than to the robot.
     #[arg(long, default_value_t = TargetChoice::default().territory_factor)]
     pub territory_factor: f64,
+    /// Belief above which a robot goes to verify its target's most probable cell (1: never).
+    #[arg(long, default_value_t = TargetChoice::default().verify_level)]
+    pub verify_level: f64,
     /// Random seeds of the hot-spot hill climbing.
     #[arg(long, default_value_t = TeamConfig::default().hot_spots.seeds)]
     pub hot_spot_seeds: usize,
@@ -95,6 +98,7 @@ impl TeamArgs {
                 gamma: self.target_gamma,
                 teammate_factor: self.teammate_factor,
                 territory_factor: self.territory_factor,
+                verify_level: self.verify_level,
             },
             hot_spots: HotSpotParams {
                 seeds: self.hot_spot_seeds,

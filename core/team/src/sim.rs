@@ -27,40 +27,51 @@ use vsearch::{
 };
 
 /// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
-/// both to simulate detections and for the robots' belief updates: η = 0.9, σ = 1.5 cells, range 4 cells,
-/// 360° field of view, β_block = 0.05, false positives 0.002; with [`FOUND_THRESHOLD`] (0.3) they are the
-/// sensing constants the paper leaves open. (The single-robot experiments keep vsearch's defaults.)
+/// both to simulate detections and for the robots' belief updates: η = 0.9, σ = 3 cells, range 6 cells,
+/// 360° field of view, β_block = 0.05, false positives 0.3; with [`FOUND_THRESHOLD`] (0.25) they are the
+/// sensing constants the paper leaves open. (The single-robot experiments keep vsearch's defaults.) A noisy
+/// sensor: a look reports a target out of view 30 % of the time (at a random cell in view), so one detection
+/// moves a cell's belief by a factor of at most η / 0.3 = 3 and a target is declared only after many
+/// detections; the detection rate falls below the false-positive rate beyond 4.4 cells.
 ///
 /// **Calibrated on the paper's Random row of Table 1.** That row depends on none of our design choices,
 /// only on the simulated world (sensor, found-threshold, map, prior, distance), so it is the row to fit the
-/// world on. Procedure: 143 candidates in three rounds (the field of view kept at 360°: simulated robots
-/// have no heading) — (1) σ ∈ {0.5, 0.75, 1, 1.5} cells × range ∈ {1, 2, 3} cells × η ∈ {0.8, 0.9} × false
-/// positives ∈ {0.01, 0.002} × found-threshold ∈ {0.5, 0.8}; every one stayed ≤ 0.26 at distance 2.0, so
-/// (2) lower thresholds: σ ∈ {0.75, 1, 1.25} × range ∈ {2, 3} × η ∈ {0.9, 0.99} × false positives 0.002 ×
-/// threshold ∈ {0.3, 0.4}; and (3) wider sensors: σ ∈ {1.5, 2} × range ∈ {3, 4} × η ∈ {0.9, 0.99} × false
-/// positives 0.002 × threshold ∈ {0.3, 0.4, 0.5};
-/// for each, only the Random row was run (`objsearch experiment team-table1 --methods random --seed S
-/// --sigma … --range … --eta … --false-positive … --threshold …`, 1000 trials, seeds 1–3), and the candidate
-/// with the least sum of squared gaps to the paper's row over the four distances (mean over the seeds) was
-/// taken; Heuristic and Proposed were not run while choosing. Every candidate's numbers are in
-/// `core/team/data/calibration_random_row.csv`. The best (mean squared-gap sum 0.0257) gives Random
-/// 0.107 / 0.232 / 0.337 / 0.418 at distance 0.5 / 1.0 / 1.5 / 2.0 (mean of seeds 1–3; the paper 0.033 /
-/// 0.171 / 0.382 / 0.537); the next were η = 0.99 (0.0264) and σ = 1, range 3 (0.0299). No candidate
-/// matched the paper's S-shaped row: sensors that localise a target from one pass start too fast, sensors
-/// that need several passes stay too low at 2.0. The previous constants (σ = 1, range 2, false positives
-/// 0.01, threshold 0.8) gave 0.001 / 0.008 / 0.028 / 0.051 (squared-gap sum 0.39).
+/// world on. For each candidate only the Random row was run (`objsearch experiment team-table1 --methods
+/// random --seed S --sigma … --range … --eta … --false-positive … --threshold …`, 1000 trials), and the
+/// candidate with the least sum of squared gaps to the paper's row over the four distances (mean over seeds
+/// 1–3) was taken; Heuristic and Proposed were not run while choosing. Field of view 360° throughout
+/// (simulated robots have no heading). Rounds (every candidate's numbers, with its round, are in
+/// `core/team/data/calibration_random_row.csv`; rounds 4–11 are rerun by `scripts/calibrate-team-sensor.sh`):
+/// (1) σ ∈ {0.5, 0.75, 1, 1.5} cells × range ∈ {1, 2, 3} × η ∈ {0.8, 0.9} × false positives ∈ {0.01,
+/// 0.002} × threshold ∈ {0.5, 0.8}; (2) σ ∈ {0.75, 1, 1.25} × range ∈ {2, 3} × η ∈ {0.9, 0.99} × false
+/// positives 0.002 × threshold ∈ {0.3, 0.4}; (3) σ ∈ {1.5, 2} × range ∈ {3, 4} × η ∈ {0.9, 0.99} × false
+/// positives 0.002 × threshold ∈ {0.3, 0.4, 0.5} (rounds 1–3 on seeds 1–3; their best, σ 1.5, range 4,
+/// false positives 0.002, threshold 0.3, mean squared-gap sum 0.0257, were the constants before);
+/// (4) noisy sensors: false positives ∈ {0.002, 0.01, 0.03, 0.1} × threshold ∈ {0.3, 0.5, 0.7, 0.8, 0.9} ×
+/// η ∈ {0.6, 0.8, 0.9} × σ ∈ {1, 1.5, 2, 3} × range ∈ {2, 3, 4, 6} on seed 1 (960), (5) its best 20 on
+/// seeds 2–3; the best sat on the grid's edges (false positives 0.1, range 6, threshold 0.3), so three small
+/// rounds went past them, each screened on seed 1 and its best confirmed on seeds 2–3: (6, 7) false
+/// positives ∈ {0.1, 0.2} × threshold ∈ {0.2, 0.25, 0.3} × η ∈ {0.9, 1} × σ ∈ {2, 2.5} × range ∈ {6, 8};
+/// (8, 9) false positives ∈ {0.2, 0.3} × threshold ∈ {0.2, 0.25} × η ∈ {0.9, 1} × σ ∈ {2.5, 3} × range 6;
+/// (10, 11) false positives ∈ {0.3, 0.4} × threshold ∈ {0.25, 0.3} × σ ∈ {3, 4} × range ∈ {6, 8}, η 0.9,
+/// where the best stopped improving. The best (mean squared-gap sum 0.0062) gives Random 0.040 / 0.219 /
+/// 0.378 / 0.476 at distance 0.5 / 1.0 / 1.5 / 2.0 (mean of seeds 1–3; the paper 0.033 / 0.171 / 0.382 /
+/// 0.537): the paper's slow start, still short at 2.0. The next were range 8 (0.0063) and false positives
+/// 0.4 (0.0079). **What it costs:** located detections spread over σ = 3 cells (Eq. 16), so the belief
+/// localises a target only to about a cell: 10–20 % of targets (every method) are declared at a cell next
+/// to their true one (`Summary::wrong`), which caps every row of Table 1.
 pub const TEAM_SENSOR: ObservationModel = ObservationModel {
     eta: 0.9,
-    sigma: 1.5,
-    range: 4.0,
+    sigma: 3.0,
+    range: 6.0,
     fov: std::f64::consts::TAU,
     beta_block: 0.05,
-    false_positive: 0.002,
+    false_positive: 0.3,
 };
 
 /// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
 /// interpretation): calibrated with [`TEAM_SENSOR`], see there.
-pub const FOUND_THRESHOLD: f64 = 0.3;
+pub const FOUND_THRESHOLD: f64 = 0.25;
 
 /// How robots choose targets and cells (the rows of the paper's Table 1).
 ///
@@ -83,7 +94,8 @@ pub enum Method {
     Heuristic,
     /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
     /// the convolutional policy's action weights (less near teammates), discounted by travel distance
-    /// (Eq. 9b), through the hot-spot planner (Eq. 10).
+    /// (Eq. 9b), through the hot-spot planner (Eq. 10), until the target's belief peaks above
+    /// [`TargetChoice::verify_level`]; then the peak itself ([`TeamState::verify_cell`]), to verify it.
     Proposed,
 }
 
@@ -595,6 +607,10 @@ fn step_robot(
     let Some(target) = target else {
         return Ok(());
     };
+    let verify = match config.method {
+        Method::Proposed => state.verify_cell(target, &field, &territory, &config.choice),
+        _ => None,
+    };
     let goal = match config.method {
         Method::Random => match robot.goal {
             Some(g) if g != robot.cell => g,
@@ -621,6 +637,7 @@ fn step_robot(
             }
             best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
         }
+        Method::Proposed if verify.is_some() => verify.unwrap_or(robot.cell),
         Method::Proposed => {
             world.policy.action_weights(state.belief(target), weights);
             weights

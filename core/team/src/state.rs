@@ -53,6 +53,15 @@ pub struct TargetChoice {
     /// other and spread over the map. 1 ignores teammates. **Interpretation** of "an additional cost is
     /// included to trade-off distance of travel against expected likelihood of locating the target".
     pub territory_factor: f64,
+    /// Belief (in \[0, 1\]) above which a robot goes to verify its target's most probable cell
+    /// ([`TeamState::verify_cell`]) instead of following the action weights: standing on a cell is the
+    /// sensor's most telling look. 1 never does. The default, 0.01, lies above the uniform beliefs of Figs.
+    /// 5–6 (1/225 … 1/400), so an uninformed robot first explores by the action weights, and below Table 1's
+    /// prior peaks. In the calibrated world ([`crate::TEAM_SENSOR`]) a robot that looks at a peak from a
+    /// distance sees misses that push the belief outwards, and the target is declared a cell off: Table 1
+    /// (seed 1) Proposed localised 0.484 of the targets at distance 2.0 with level 1, 0.714 with 0.1, 0.793
+    /// with 0.01.
+    pub verify_level: f64,
 }
 
 impl Default for TargetChoice {
@@ -61,6 +70,7 @@ impl Default for TargetChoice {
             gamma: 1.0,
             teammate_factor: 0.005,
             territory_factor: 0.02,
+            verify_level: 0.01,
         }
     }
 }
@@ -82,6 +92,11 @@ impl TargetChoice {
             (0.0..=1.0).contains(&self.territory_factor),
             "territory factor",
             || format!("must be in [0, 1], got {}", self.territory_factor),
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.verify_level),
+            "verify level",
+            || format!("must be in [0, 1], got {}", self.verify_level),
         )
     }
 }
@@ -647,6 +662,25 @@ impl TeamState {
         best.map(|(i, _)| i)
     }
 
+    /// The cell where the robot verifies target `i` when its belief peak reaches
+    /// [`TargetChoice::verify_level`]: the reachable cell of the highest belief × [`TeamState::territory`]
+    /// factor, not discounted by travel (a discount would pick the near side of a peak, where the misses
+    /// seen on the way in have pushed belief outwards; standing on the peak corrects that). `None` below the
+    /// level or when no cell with belief is reachable.
+    pub fn verify_cell(
+        &self,
+        i: usize,
+        field: &DistanceField,
+        territory: &[f64],
+        choice: &TargetChoice,
+    ) -> Option<usize> {
+        let b = &self.beliefs[i];
+        if b.get(b.argmax()) < choice.verify_level {
+            return None;
+        }
+        best_discounted(b.probs(), territory, field, 0.0).map(|(_, cell)| cell)
+    }
+
     /// True when some teammate pursues target `i` and has precedence: its id sorts before this robot's, or
     /// it is no farther than `d` from the target's `peak` cell.
     fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
@@ -1052,6 +1086,18 @@ mod tests {
         c.set_current_target(Some(0));
         b.receive(&c.packet(0.0, Pose2::default())).unwrap();
         assert_eq!(b.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // Verifying: nothing below the level; above it the peak.
+        let strict = TargetChoice {
+            verify_level: 0.5,
+            ..choice
+        };
+        let mut d = make("robot_2", 0);
+        assert_eq!(d.verify_cell(0, &field, &ones, &strict), None);
+        for _ in 0..8 {
+            d.observe_detected_at(&model, 0, 6).unwrap();
+        }
+        assert!(d.belief(0).get(6) > 0.5);
+        assert_eq!(d.verify_cell(0, &field, &ones, &strict), Some(6));
         // Territory: the cells nearer robot_0 (at x = 0) get the factor, robot_1 standing at x = 8.
         let far = DistanceField::new(&trav, 8).unwrap();
         let t = b.territory(&trav, &far, &choice).unwrap();

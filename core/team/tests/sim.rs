@@ -4,7 +4,8 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use team::{
-    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TeamConfig, World, TEAM_SENSOR,
+    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TargetChoice, TeamConfig, World,
+    TEAM_SENSOR,
 };
 use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
@@ -169,10 +170,8 @@ fn table1_proposed_beats_heuristic_beats_random() {
 
 /// The sharing mechanism (Eq. 13 merges over a lossy link) in the pre-calibration world, vsearch's Eq. 3
 /// defaults (σ = 1 cell, range 2, false positives 0.01) with a found-threshold of 0.8, where a target is
-/// declared only on strong evidence. In the calibrated world ([`TEAM_SENSOR`], threshold 0.3) this property
-/// does not hold at distance 3.0 on this map: merged beliefs cross the low threshold at wrong cells more
-/// often (wrong discoveries 0.11 at CSR 0, 0.27 at CSR 0.3, 0.20 at CSR 1; accuracy 0.86, 0.73, 0.79), as
-/// `experiment team-fig5 --panels c` also shows at its longest distances.
+/// declared only on strong evidence. In the calibrated world ([`TEAM_SENSOR`], threshold 0.25) accuracy
+/// keeps rising with the CSR instead (`experiment team-fig5 --panels c`).
 #[test]
 fn fig5c_pre_calibration_accuracy_falls_at_low_csr_and_only_current_beliefs_keep_gaining_above() {
     let w = world_with(
@@ -186,6 +185,12 @@ fn fig5c_pre_calibration_accuracy_falls_at_low_csr_and_only_current_beliefs_keep
             sharing,
             threshold: 0.8,
             checkpoints: vec![3.0],
+            // Goals from the action weights throughout, as the property was measured (going to verify a
+            // peak, the default since the calibration, follows the belief wherever the merge put it).
+            choice: TargetChoice {
+                verify_level: 1.0,
+                ..TargetChoice::default()
+            },
             prior: PriorSpec {
                 bias: 0.0,
                 decoys: 0,
