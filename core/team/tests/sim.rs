@@ -269,3 +269,54 @@ fn each_prior_points_at_its_own_target_and_its_decoys() {
         );
     }
 }
+
+/// The world's constants are the calibration's pick: of the candidates in
+/// `data/calibration_random_row.csv` run on seeds 1–3, the one with the least mean squared-gap sum to the
+/// paper's Random row (see [`TEAM_SENSOR`]).
+#[test]
+fn team_sensor_is_the_best_calibration_candidate() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/calibration_random_row.csv"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("sigma,range,eta,fp,threshold,seed,a05,a10,a15,a20,sse,round")
+    );
+    // Per candidate (sigma, range, eta, fp, threshold): its (seed, sse) runs.
+    type Runs = Vec<(u64, f64)>;
+    let mut runs: Vec<([f64; 5], Runs)> = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 12, "{path}:{}: {line}", n + 2);
+        let num = |k: usize| f[k].parse::<f64>().unwrap();
+        let key = [num(0), num(1), num(2), num(3), num(4)];
+        let seed: u64 = f[5].parse().unwrap();
+        match runs.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, seeds)) if seeds.iter().any(|&(s, _)| s == seed) => {}
+            Some((_, seeds)) => seeds.push((seed, num(10))),
+            None => runs.push((key, vec![(seed, num(10))])),
+        }
+    }
+    let best = runs
+        .iter()
+        .filter(|(_, seeds)| (1..=3).all(|s| seeds.iter().any(|&(t, _)| t == s)))
+        .map(|(k, seeds)| {
+            (
+                k,
+                seeds.iter().map(|s| s.1).sum::<f64>() / seeds.len() as f64,
+            )
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let ours = [
+        TEAM_SENSOR.sigma,
+        TEAM_SENSOR.range,
+        TEAM_SENSOR.eta,
+        TEAM_SENSOR.false_positive,
+        team::FOUND_THRESHOLD,
+    ];
+    assert_eq!(*best.0, ours, "best mean squared-gap sum {}", best.1);
+}
