@@ -4,7 +4,8 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use team::{
-    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TeamConfig, World, TEAM_SENSOR,
+    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TargetChoice, TeamConfig, World,
+    TEAM_SENSOR,
 };
 use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
@@ -169,10 +170,8 @@ fn table1_proposed_beats_heuristic_beats_random() {
 
 /// The sharing mechanism (Eq. 13 merges over a lossy link) in the pre-calibration world, vsearch's Eq. 3
 /// defaults (σ = 1 cell, range 2, false positives 0.01) with a found-threshold of 0.8, where a target is
-/// declared only on strong evidence. In the calibrated world ([`TEAM_SENSOR`], threshold 0.3) this property
-/// does not hold at distance 3.0 on this map: merged beliefs cross the low threshold at wrong cells more
-/// often (wrong discoveries 0.11 at CSR 0, 0.27 at CSR 0.3, 0.20 at CSR 1; accuracy 0.86, 0.73, 0.79), as
-/// `experiment team-fig5 --panels c` also shows at its longest distances.
+/// declared only on strong evidence. In the calibrated world ([`TEAM_SENSOR`], threshold 0.25) accuracy
+/// keeps rising with the CSR instead (`experiment team-fig5 --panels c`).
 #[test]
 fn fig5c_pre_calibration_accuracy_falls_at_low_csr_and_only_current_beliefs_keep_gaining_above() {
     let w = world_with(
@@ -186,6 +185,12 @@ fn fig5c_pre_calibration_accuracy_falls_at_low_csr_and_only_current_beliefs_keep
             sharing,
             threshold: 0.8,
             checkpoints: vec![3.0],
+            // Goals from the action weights throughout, as the property was measured (going to verify a
+            // peak, the default since the calibration, follows the belief wherever the merge put it).
+            choice: TargetChoice {
+                verify_level: 1.0,
+                ..TargetChoice::default()
+            },
             prior: PriorSpec {
                 bias: 0.0,
                 decoys: 0,
@@ -263,4 +268,55 @@ fn each_prior_points_at_its_own_target_and_its_decoys() {
             "target {i}: {p:?}"
         );
     }
+}
+
+/// The world's constants are the calibration's pick: of the candidates in
+/// `data/calibration_random_row.csv` run on seeds 1–3, the one with the least mean squared-gap sum to the
+/// paper's Random row (see [`TEAM_SENSOR`]).
+#[test]
+fn team_sensor_is_the_best_calibration_candidate() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/calibration_random_row.csv"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("sigma,range,eta,fp,threshold,seed,a05,a10,a15,a20,sse,round")
+    );
+    // Per candidate (sigma, range, eta, fp, threshold): its (seed, sse) runs.
+    type Runs = Vec<(u64, f64)>;
+    let mut runs: Vec<([f64; 5], Runs)> = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 12, "{path}:{}: {line}", n + 2);
+        let num = |k: usize| f[k].parse::<f64>().unwrap();
+        let key = [num(0), num(1), num(2), num(3), num(4)];
+        let seed: u64 = f[5].parse().unwrap();
+        match runs.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, seeds)) if seeds.iter().any(|&(s, _)| s == seed) => {}
+            Some((_, seeds)) => seeds.push((seed, num(10))),
+            None => runs.push((key, vec![(seed, num(10))])),
+        }
+    }
+    let best = runs
+        .iter()
+        .filter(|(_, seeds)| (1..=3).all(|s| seeds.iter().any(|&(t, _)| t == s)))
+        .map(|(k, seeds)| {
+            (
+                k,
+                seeds.iter().map(|s| s.1).sum::<f64>() / seeds.len() as f64,
+            )
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let ours = [
+        TEAM_SENSOR.sigma,
+        TEAM_SENSOR.range,
+        TEAM_SENSOR.eta,
+        TEAM_SENSOR.false_positive,
+        team::FOUND_THRESHOLD,
+    ];
+    assert_eq!(*best.0, ours, "best mean squared-gap sum {}", best.1);
 }
