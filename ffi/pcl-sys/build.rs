@@ -4,7 +4,16 @@
 use std::path::PathBuf;
 
 /// The PCL pkg-config modules whose libraries the shim calls into.
-const PCL_MODULES: [&str; 3] = ["pcl_common", "pcl_io", "pcl_filters"];
+const PCL_MODULES: [&str; 8] = [
+    "pcl_common",
+    "pcl_io",
+    "pcl_filters",
+    "pcl_features",
+    "pcl_kdtree",
+    "pcl_search",
+    "pcl_recognition",
+    "pcl_registration",
+];
 
 fn main() {
     let mut include_paths: Vec<PathBuf> = Vec::new();

@@ -9,20 +9,38 @@
 
 #include "objsearch_shim_guard.hpp"
 
+// GCC 12 reports a false -Warray-bounds in Eigen's unaligned SSE loads once PCL's TransformationEstimationSVD (ICP)
+// is inlined; the diagnostic state follows the headers' text, so it is silenced for PCL's headers only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#include <pcl/common/centroid.h>
 #include <pcl/common/common.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/common/transforms.h>
 #include <pcl/console/print.h>
+#include <pcl/correspondence.h>
 #include <pcl/exceptions.h>
+#include <pcl/features/board.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/features/shot_omp.h>
 #include <pcl/filters/filter.h>
 #include <pcl/filters/passthrough.h>
+#include <pcl/filters/uniform_sampling.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
+#include <pcl/recognition/cg/hough_3d.h>
+#include <pcl/registration/correspondence_estimation.h>
+#include <pcl/registration/icp.h>
+#include <pcl/search/kdtree.h>
+#pragma GCC diagnostic pop
 
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -295,6 +313,366 @@ void remove_nans(const PclShimCloudView &view, PclShimCloud *out) {
   from_pcl(filtered, out);
 }
 
+// ---- Recognition by correspondence grouping -------------------------------------------------------------------
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Normals = pcl::PointCloud<pcl::Normal>;
+using Descriptors = pcl::PointCloud<pcl::SHOT352>;
+using Frames = pcl::PointCloud<pcl::ReferenceFrame>;
+using Pose = Eigen::Matrix4f;
+using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+
+/// A number as printed by iostreams (6 significant digits, scientific when small), for messages.
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+/// Fails with a library error naming `what`, with PCL's console text when it printed any.
+void fail_library(const std::string &what, ConsoleCapture &console) {
+  const std::string why = console.text();
+  fail(OBJSEARCH_SHIM_LIBRARY, what + (why.empty() ? "" : ": " + why));
+}
+
+void check_params(const PclShimRecognitionParams &p) {
+  if (p.normal_neighbours < 1)
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
+         "recognition parameter normal_neighbours must be at least 1, got " + std::to_string(p.normal_neighbours));
+  if (p.icp_max_iterations < 1)
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
+         "recognition parameter icp_max_iterations must be at least 1, got " + std::to_string(p.icp_max_iterations));
+  const std::pair<const char *, float> positive[] = {
+      {"model_sampling_radius", p.model_sampling_radius},
+      {"scene_sampling_radius", p.scene_sampling_radius},
+      {"descriptor_radius", p.descriptor_radius},
+      {"max_descriptor_distance_squared", p.max_descriptor_distance_squared},
+      {"reference_frame_radius", p.reference_frame_radius},
+      {"hough_bin_size", p.hough_bin_size},
+      {"hough_threshold", p.hough_threshold},
+      {"icp_max_correspondence_distance", p.icp_max_correspondence_distance},
+      {"inlier_distance", p.inlier_distance},
+      {"min_inlier_fraction", p.min_inlier_fraction},
+  };
+  for (const auto &param : positive)
+    if (!(std::isfinite(param.second) && param.second > 0))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string("recognition parameter ") + param.first +
+                                                " must be finite and positive, got " + number(param.second));
+  if (p.min_inlier_fraction > 1)
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
+         "recognition parameter min_inlier_fraction must be at most 1, got " + number(p.min_inlier_fraction));
+}
+
+/// The finite points of `view` as an unorganised cloud; fails when there are none.
+Cloud::Ptr finite_cloud(const PclShimCloudView &view, const char *which) {
+  Cloud::Ptr cloud(new Cloud);
+  cloud->reserve(view.num_points);
+  for (std::size_t i = 0; i < view.num_points; ++i) {
+    const float *p = view.xyz + 3 * i;
+    if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+  }
+  if (cloud->empty())
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string("the ") + which + " cloud has no finite point (" +
+                                              std::to_string(view.num_points) + " points in all)");
+  cloud->width = static_cast<uint32_t>(cloud->size());
+  cloud->height = 1;
+  cloud->is_dense = true;
+  return cloud;
+}
+
+Normals::Ptr estimate_normals(const Cloud::ConstPtr &cloud, int neighbours, const char *which) {
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setKSearch(neighbours);
+  estimation.setInputCloud(cloud);
+  Normals::Ptr normals(new Normals);
+  ConsoleCapture console;
+  estimation.compute(*normals);
+  if (normals->size() != cloud->size()) fail_library(std::string("normal estimation of the ") + which + " failed", console);
+  return normals;
+}
+
+Cloud::Ptr uniform_keypoints(const Cloud::ConstPtr &cloud, float radius, const char *which) {
+  pcl::UniformSampling<pcl::PointXYZ> sampling;
+  sampling.setInputCloud(cloud);
+  sampling.setRadiusSearch(radius);
+  Cloud::Ptr keypoints(new Cloud);
+  ConsoleCapture console;
+  sampling.filter(*keypoints);
+  if (keypoints->empty()) {
+    const std::string why = console.text();
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string("uniform sampling of the ") + which + " with radius " +
+                                              number(radius) + " kept no keypoint" + (why.empty() ? "" : ": " + why));
+  }
+  return keypoints;
+}
+
+Descriptors::Ptr shot_descriptors(const Cloud::ConstPtr &keypoints, const Normals::ConstPtr &normals,
+                                  const Cloud::ConstPtr &surface, float radius, const char *which) {
+  pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot;
+  shot.setRadiusSearch(radius);
+  shot.setInputCloud(keypoints);
+  shot.setInputNormals(normals);
+  shot.setSearchSurface(surface);
+  Descriptors::Ptr descriptors(new Descriptors);
+  ConsoleCapture console;
+  shot.compute(*descriptors);
+  if (descriptors->size() != keypoints->size())
+    fail_library(std::string("SHOT estimation of the ") + which + " failed", console);
+  return descriptors;
+}
+
+Frames::Ptr board_frames(const Cloud::ConstPtr &keypoints, const Normals::ConstPtr &normals,
+                         const Cloud::ConstPtr &surface, float radius, const char *which) {
+  pcl::BOARDLocalReferenceFrameEstimation<pcl::PointXYZ, pcl::Normal, pcl::ReferenceFrame> board;
+  board.setFindHoles(true);
+  board.setRadiusSearch(radius);
+  board.setInputCloud(keypoints);
+  board.setInputNormals(normals);
+  board.setSearchSurface(surface);
+  Frames::Ptr frames(new Frames);
+  ConsoleCapture console;
+  board.compute(*frames);
+  if (frames->size() != keypoints->size())
+    fail_library(std::string("BOARD reference frames of the ") + which + " failed", console);
+  return frames;
+}
+
+bool finite_descriptor(const pcl::SHOT352 &d) {
+  return std::all_of(std::begin(d.descriptor), std::end(d.descriptor), [](float v) { return std::isfinite(v); });
+}
+
+bool finite_frame(const pcl::ReferenceFrame &f) {
+  return std::all_of(std::begin(f.rf), std::end(f.rf), [](float v) { return std::isfinite(v); });
+}
+
+/// Pairs every scene descriptor with its nearest model descriptor (query = model keypoint, match = scene
+/// keypoint) when their squared distance is below `max_squared`; non-finite descriptors take no part.
+pcl::Correspondences match_descriptors(const Descriptors &model, const Descriptors &scene, float max_squared) {
+  Descriptors::Ptr finite(new Descriptors);
+  std::vector<int> model_index;
+  for (std::size_t i = 0; i < model.size(); ++i)
+    if (finite_descriptor(model[i])) {
+      finite->push_back(model[i]);
+      model_index.push_back(static_cast<int>(i));
+    }
+  pcl::Correspondences matches;
+  if (finite->empty()) return matches;
+  finite->width = static_cast<uint32_t>(finite->size());
+  finite->height = 1;
+  finite->is_dense = true;
+  pcl::KdTreeFLANN<pcl::SHOT352> tree;
+  ConsoleCapture console;
+  tree.setInputCloud(finite);
+  pcl::Indices nearest(1);
+  std::vector<float> squared(1);
+  for (std::size_t i = 0; i < scene.size(); ++i) {
+    if (!finite_descriptor(scene[i])) continue;
+    if (tree.nearestKSearch(scene[i], 1, nearest, squared) == 1 && squared[0] < max_squared)
+      matches.emplace_back(model_index[nearest[0]], static_cast<int>(i), squared[0]);
+  }
+  return matches;
+}
+
+/// Hough3DGrouping allocates one double per bin of the box spanning the votes, without checking the count. The
+/// votes lie within the model's keypoint radius of the scene's keypoints: fail before PCL would allocate more
+/// than 5e7 bins (400 MB).
+void check_hough_space(const Cloud &model_keypoints, const Cloud &scene_keypoints, float bin_size) {
+  Eigen::Vector4f centroid;
+  pcl::compute3DCentroid(model_keypoints, centroid);
+  double radius = 0;
+  for (const auto &p : model_keypoints)
+    radius = std::max(radius, static_cast<double>((p.getVector3fMap() - centroid.head<3>()).norm()));
+  Eigen::Vector4f min, max;
+  pcl::getMinMax3D(scene_keypoints, min, max);
+  double bins = 1;
+  for (int k = 0; k < 3; ++k) bins *= std::ceil((max[k] - min[k] + 2 * radius) / bin_size) + 1;
+  const double limit = 5e7;
+  if (bins > limit)
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "recognition parameter hough_bin_size " + number(bin_size) +
+                                              " is too small for these clouds: the Hough space would have " +
+                                              number(bins) + " bins (at most " + number(limit) + ")");
+}
+
+struct Hypothesis {
+  Pose pose;
+  std::size_t correspondences;
+};
+
+/// Number of the correspondences whose model keypoint lands within `tolerance` of its scene keypoint under `pose`.
+std::size_t agreeing(const pcl::Correspondences &cluster, const Pose &pose, const Cloud &model_keypoints,
+                     const Cloud &scene_keypoints, float tolerance) {
+  std::size_t count = 0;
+  for (const auto &c : cluster) {
+    const Eigen::Vector3f moved = pose.topLeftCorner<3, 3>() * model_keypoints[c.index_query].getVector3fMap() +
+                                  pose.topRightCorner<3, 1>();
+    if ((moved - scene_keypoints[c.index_match].getVector3fMap()).norm() <= tolerance) ++count;
+  }
+  return count;
+}
+
+/// Hough3D voting over the correspondences whose keypoints both have a finite reference frame. Hough3D's RANSAC
+/// returns the identity and all of a cluster's correspondences when it finds no pose, so each pose is checked
+/// against its cluster: a hypothesis needs at least 3 correspondences (the fewest that fix a rigid pose) that agree
+/// with it to within a Hough bin, and counts only those.
+std::vector<Hypothesis> group(const Cloud::ConstPtr &model_keypoints, const Frames::ConstPtr &model_frames,
+                              const Cloud::ConstPtr &scene_keypoints, const Frames::ConstPtr &scene_frames,
+                              const pcl::Correspondences &matches, const PclShimRecognitionParams &params) {
+  pcl::CorrespondencesPtr usable(new pcl::Correspondences);
+  for (const auto &m : matches)
+    if (finite_frame((*model_frames)[m.index_query]) && finite_frame((*scene_frames)[m.index_match])) usable->push_back(m);
+  std::vector<Hypothesis> hypotheses;
+  if (usable->empty()) return hypotheses;
+  check_hough_space(*model_keypoints, *scene_keypoints, params.hough_bin_size);
+
+  pcl::Hough3DGrouping<pcl::PointXYZ, pcl::PointXYZ, pcl::ReferenceFrame, pcl::ReferenceFrame> hough;
+  hough.setHoughBinSize(params.hough_bin_size);
+  hough.setHoughThreshold(params.hough_threshold);
+  hough.setUseInterpolation(true);
+  hough.setUseDistanceWeight(false);
+  hough.setInputCloud(model_keypoints);
+  hough.setInputRf(model_frames);
+  hough.setSceneCloud(scene_keypoints);
+  hough.setSceneRf(scene_frames);
+  hough.setModelSceneCorrespondences(usable);
+  Poses poses;
+  std::vector<pcl::Correspondences> clusters;
+  {
+    // recognize() is false both when no bin reaches the threshold and when an input is missing (never: all are set).
+    ConsoleCapture console;
+    hough.recognize(poses, clusters);
+  }
+  for (std::size_t i = 0; i < poses.size() && i < clusters.size(); ++i) {
+    if (!poses[i].allFinite()) continue;
+    const std::size_t support =
+        agreeing(clusters[i], poses[i], *model_keypoints, *scene_keypoints, params.hough_bin_size);
+    if (support >= 3) hypotheses.push_back({poses[i], support});
+  }
+  return hypotheses;
+}
+
+/// Fraction of `points` that have a point of `tree` within `distance`. The search is bounded by the distance:
+/// an unbounded nearest-neighbour query visits most of the kd-tree for a point far from its cloud.
+float fraction_near(const Cloud &points, pcl::search::KdTree<pcl::PointXYZ> &tree, float distance) {
+  pcl::Indices nearest(1);
+  std::vector<float> squared(1);
+  std::size_t near = 0;
+  for (const auto &p : points)
+    if (tree.radiusSearch(p, distance, nearest, squared, 1) > 0) ++near;
+  return points.empty() ? 0.0f : static_cast<float>(near) / static_cast<float>(points.size());
+}
+
+/// ICP's closest-point pairing, with the search bounded by the pairing distance. PCL's own pairing runs an
+/// unbounded nearest-neighbour query per point, which took seconds per wrong hypothesis (its model far from the
+/// scene's points).
+class BoundedClosestPoints : public pcl::registration::CorrespondenceEstimation<pcl::PointXYZ, pcl::PointXYZ> {
+ public:
+  void determineCorrespondences(pcl::Correspondences &pairs, double max_distance) override {
+    if (!initCompute()) return;
+    pairs.clear();
+    pairs.reserve(indices_->size());
+    pcl::Indices nearest(1);
+    std::vector<float> squared(1);
+    for (const auto i : *indices_)
+      if (tree_->radiusSearch((*input_)[i], max_distance, nearest, squared, 1) > 0)
+        pairs.emplace_back(i, nearest[0], squared[0]);
+    deinitCompute();
+  }
+
+  pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr clone() const override {
+    return pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(
+        new BoundedClosestPoints(*this));
+  }
+};
+
+/// Refines every hypothesis by ICP (the model's keypoints to the scene's points) and checks it by the fraction of
+/// the model's points that land within inlier_distance of a scene point. Returns the instances best first
+/// (accepted, then by inlier fraction and correspondences), without those that cover the same points as a better
+/// one (at least half of their moved keypoints within inlier_distance of the better one's moved model):
+/// hypotheses from neighbouring Hough bins converge onto the same object.
+std::vector<PclShimInstance> verify(const std::vector<Hypothesis> &hypotheses, const Cloud::ConstPtr &model,
+                                    const Cloud::ConstPtr &model_keypoints, const Cloud::ConstPtr &scene,
+                                    const PclShimRecognitionParams &params) {
+  using Tree = pcl::search::KdTree<pcl::PointXYZ>;
+  struct Verified {
+    PclShimInstance instance;
+    Pose pose;
+  };
+  std::vector<Verified, Eigen::aligned_allocator<Verified>> verified;
+  if (hypotheses.empty()) return {};
+  Tree::Ptr scene_tree(new Tree);
+  ConsoleCapture console;  // ICP reports a hypothesis without close pairs as an error; it then keeps its pose
+  scene_tree->setInputCloud(scene);
+  for (const auto &hypothesis : hypotheses) {
+    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+    icp.setCorrespondenceEstimation(
+        pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(new BoundedClosestPoints));
+    icp.setInputSource(model_keypoints);
+    icp.setInputTarget(scene);
+    icp.setSearchMethodTarget(scene_tree, true);
+    icp.setMaximumIterations(params.icp_max_iterations);
+    icp.setMaxCorrespondenceDistance(params.icp_max_correspondence_distance);
+    icp.setTransformationEpsilon(1e-12);
+    Cloud aligned;
+    icp.align(aligned, hypothesis.pose);
+    Verified v{};
+    v.pose = icp.hasConverged() && icp.getFinalTransformation().allFinite() ? icp.getFinalTransformation()
+                                                                             : hypothesis.pose;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) v.instance.pose[4 * r + c] = v.pose(r, c);
+    v.instance.correspondences = static_cast<uint32_t>(hypothesis.correspondences);
+    Cloud moved;
+    pcl::transformPointCloud(*model, moved, v.pose);
+    v.instance.inlier_fraction = fraction_near(moved, *scene_tree, params.inlier_distance);
+    v.instance.accepted = v.instance.inlier_fraction >= params.min_inlier_fraction ? 1 : 0;
+    verified.push_back(v);
+  }
+  std::stable_sort(verified.begin(), verified.end(), [](const Verified &a, const Verified &b) {
+    const auto &x = a.instance, &y = b.instance;
+    if (x.accepted != y.accepted) return x.accepted > y.accepted;
+    if (x.inlier_fraction != y.inlier_fraction) return x.inlier_fraction > y.inlier_fraction;
+    return x.correspondences > y.correspondences;
+  });
+  std::vector<PclShimInstance> instances;
+  std::vector<Tree::Ptr> kept;  // the moved model of every instance kept so far
+  for (const auto &v : verified) {
+    Cloud moved_keypoints;
+    pcl::transformPointCloud(*model_keypoints, moved_keypoints, v.pose);
+    const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](const Tree::Ptr &tree) {
+      return fraction_near(moved_keypoints, *tree, params.inlier_distance) >= 0.5f;
+    });
+    if (duplicate) continue;
+    Cloud::Ptr moved(new Cloud);
+    pcl::transformPointCloud(*model, *moved, v.pose);
+    Tree::Ptr tree(new Tree);
+    tree->setInputCloud(moved);
+    kept.push_back(tree);
+    instances.push_back(v.instance);
+  }
+  return instances;
+}
+
+/// Times the stages of one recognition into `stats` and reports their start and end to the caller's callback.
+class Stages {
+ public:
+  Stages(PclShimStageCallback on_stage, void *user, PclShimRecognitionStats &stats)
+      : on_stage_(on_stage), user_(user), stats_(stats) {}
+
+  template <typename Body>
+  void run(PclShimStage stage, Body body) {
+    if (on_stage_ != nullptr) on_stage_(user_, stage, 0, 0.0);
+    const auto start = std::chrono::steady_clock::now();
+    body();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats_.seconds[stage] = seconds;
+    if (on_stage_ != nullptr) on_stage_(user_, stage, 1, seconds);
+  }
+
+ private:
+  PclShimStageCallback on_stage_;
+  void *user_;
+  PclShimRecognitionStats &stats_;
+};
+
 }  // namespace
 
 extern "C" {
@@ -424,6 +802,74 @@ int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, O
     else
       remove_nans<pcl::PointXYZ>(*cloud, out);
   });
+}
+
+int32_t pcl_shim_recognize(const PclShimCloudView *model_view, const PclShimCloudView *scene_view,
+                           const PclShimRecognitionParams *params_ptr, PclShimStageCallback on_stage, void *user,
+                           PclShimRecognition *out, ObjsearchShimError *err) {
+  return guarded(err, [&] {
+    require_out(out);
+    std::memset(out, 0, sizeof *out);
+    if (params_ptr == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "recognition parameters pointer is NULL");
+    const PclShimRecognitionParams params = *params_ptr;
+    check_params(params);
+    check_view(model_view);
+    check_view(scene_view);
+    const Cloud::ConstPtr model = finite_cloud(*model_view, "model");
+    const Cloud::ConstPtr scene = finite_cloud(*scene_view, "scene");
+    PclShimRecognitionStats stats{};
+    stats.model_points = model->size();
+    stats.scene_points = scene->size();
+    Stages stages(on_stage, user, stats);
+
+    Normals::Ptr model_normals, scene_normals;
+    stages.run(PCL_SHIM_STAGE_NORMALS, [&] {
+      model_normals = estimate_normals(model, params.normal_neighbours, "model");
+      scene_normals = estimate_normals(scene, params.normal_neighbours, "scene");
+    });
+    Cloud::Ptr model_keypoints, scene_keypoints;
+    stages.run(PCL_SHIM_STAGE_KEYPOINTS, [&] {
+      model_keypoints = uniform_keypoints(model, params.model_sampling_radius, "model");
+      scene_keypoints = uniform_keypoints(scene, params.scene_sampling_radius, "scene");
+    });
+    stats.model_keypoints = model_keypoints->size();
+    stats.scene_keypoints = scene_keypoints->size();
+    Descriptors::Ptr model_descriptors, scene_descriptors;
+    stages.run(PCL_SHIM_STAGE_DESCRIPTORS, [&] {
+      model_descriptors = shot_descriptors(model_keypoints, model_normals, model, params.descriptor_radius, "model");
+      scene_descriptors = shot_descriptors(scene_keypoints, scene_normals, scene, params.descriptor_radius, "scene");
+    });
+    pcl::Correspondences matches;
+    stages.run(PCL_SHIM_STAGE_MATCHING, [&] {
+      matches = match_descriptors(*model_descriptors, *scene_descriptors, params.max_descriptor_distance_squared);
+    });
+    stats.correspondences = matches.size();
+    Frames::Ptr model_frames, scene_frames;
+    stages.run(PCL_SHIM_STAGE_REFERENCE_FRAMES, [&] {
+      model_frames = board_frames(model_keypoints, model_normals, model, params.reference_frame_radius, "model");
+      scene_frames = board_frames(scene_keypoints, scene_normals, scene, params.reference_frame_radius, "scene");
+    });
+    std::vector<Hypothesis> hypotheses;
+    stages.run(PCL_SHIM_STAGE_GROUPING, [&] {
+      hypotheses = group(model_keypoints, model_frames, scene_keypoints, scene_frames, matches, params);
+    });
+    std::vector<PclShimInstance> instances;
+    stages.run(PCL_SHIM_STAGE_VERIFICATION, [&] { instances = verify(hypotheses, model, model_keypoints, scene, params); });
+
+    if (!instances.empty()) {
+      out->instances = static_cast<PclShimInstance *>(std::malloc(instances.size() * sizeof(PclShimInstance)));
+      if (out->instances == nullptr) throw std::bad_alloc();
+      std::copy(instances.begin(), instances.end(), out->instances);
+    }
+    out->num_instances = instances.size();
+    out->stats = stats;
+  });
+}
+
+void pcl_shim_recognition_release(PclShimRecognition *recognition) {
+  if (recognition == nullptr) return;
+  std::free(recognition->instances);
+  std::memset(recognition, 0, sizeof *recognition);
 }
 
 void pcl_shim_cloud_release(PclShimCloud *cloud) {

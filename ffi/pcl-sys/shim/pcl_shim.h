@@ -66,6 +66,106 @@ int32_t pcl_shim_pass_through(const PclShimCloudView *cloud, int32_t axis, float
 /** pcl::removeNaNFromPointCloud: drops points with a non-finite coordinate (the result is unorganised). */
 int32_t pcl_shim_remove_nans(const PclShimCloudView *cloud, PclShimCloud *out, ObjsearchShimError *err);
 
+/** Tuning of pcl_shim_recognize (the correspondence-grouping pipeline). Lengths are in the clouds' unit
+ * (metres); every value must be finite and positive, and min_inlier_fraction at most 1. */
+typedef struct PclShimRecognitionParams {
+  /** Neighbours per normal estimate (pcl::NormalEstimationOMP, k-nearest). */
+  int32_t normal_neighbours;
+  /** Uniform-sampling radius of the model's keypoints. */
+  float model_sampling_radius;
+  /** Uniform-sampling radius of the scene's keypoints. */
+  float scene_sampling_radius;
+  /** Support radius of the SHOT descriptors. */
+  float descriptor_radius;
+  /** A scene keypoint matches its nearest model descriptor when their squared SHOT distance is below this. */
+  float max_descriptor_distance_squared;
+  /** Support radius of the BOARD local reference frames. */
+  float reference_frame_radius;
+  /** Edge length of a Hough3D bin. */
+  float hough_bin_size;
+  /** Minimum (interpolated) votes of a Hough3D bin to make it an instance hypothesis. */
+  float hough_threshold;
+  /** Iterations of the ICP refinement of each hypothesis (the model's keypoints to the scene's points). */
+  int32_t icp_max_iterations;
+  /** ICP pairs model keypoints and scene points up to this distance. */
+  float icp_max_correspondence_distance;
+  /** A model point is an inlier when a scene point lies within this distance of it (after ICP). */
+  float inlier_distance;
+  /** A hypothesis is accepted when at least this fraction of the model's points are inliers. */
+  float min_inlier_fraction;
+} PclShimRecognitionParams;
+
+/** The stages of pcl_shim_recognize, in order (indices into PclShimRecognitionStats.seconds). */
+typedef enum PclShimStage {
+  /** Surface normals of the model and the scene. */
+  PCL_SHIM_STAGE_NORMALS = 0,
+  /** Uniform-sampling keypoints of the model and the scene. */
+  PCL_SHIM_STAGE_KEYPOINTS = 1,
+  /** SHOT descriptors at the keypoints. */
+  PCL_SHIM_STAGE_DESCRIPTORS = 2,
+  /** Nearest model descriptor of every scene descriptor (KdTreeFLANN). */
+  PCL_SHIM_STAGE_MATCHING = 3,
+  /** BOARD local reference frames at the keypoints. */
+  PCL_SHIM_STAGE_REFERENCE_FRAMES = 4,
+  /** Hough3D voting and clustering into instance hypotheses. */
+  PCL_SHIM_STAGE_GROUPING = 5,
+  /** ICP refinement and the inlier-fraction check of every hypothesis. */
+  PCL_SHIM_STAGE_VERIFICATION = 6,
+  /** Number of stages. */
+  PCL_SHIM_STAGE_COUNT = 7
+} PclShimStage;
+
+/** Called when a stage starts (finished == 0, seconds == 0) and when it ends (finished == 1, seconds it took).
+ * It runs on the calling thread and must not call back into the shim. */
+typedef void (*PclShimStageCallback)(void *user, int32_t stage, int32_t finished, double seconds);
+
+/** One instance hypothesis of the model in the scene. */
+typedef struct PclShimInstance {
+  /** Row-major 4x4 rigid transform taking model coordinates to scene coordinates (after ICP). */
+  float pose[16];
+  /** Model-scene keypoint correspondences of the hypothesis's Hough3D cluster that agree with its Hough pose to
+   * within a Hough bin (at least 3). */
+  uint32_t correspondences;
+  /** Fraction of the model's points with a scene point within inlier_distance, under `pose`. */
+  float inlier_fraction;
+  /** 1 when inlier_fraction >= min_inlier_fraction. */
+  int32_t accepted;
+} PclShimInstance;
+
+/** Sizes and timings of one pcl_shim_recognize run. */
+typedef struct PclShimRecognitionStats {
+  /** Finite points of the model and the scene. */
+  size_t model_points;
+  size_t scene_points;
+  /** Uniform-sampling keypoints of the model and the scene. */
+  size_t model_keypoints;
+  size_t scene_keypoints;
+  /** Scene keypoints that matched a model descriptor. */
+  size_t correspondences;
+  /** Wall-clock seconds of each PclShimStage. */
+  double seconds[PCL_SHIM_STAGE_COUNT];
+} PclShimRecognitionStats;
+
+/** The result of pcl_shim_recognize: the verified hypotheses, best first (accepted, then by inlier fraction and
+ * correspondences), without those that cover the same points as a better one. The instances belong to the shim:
+ * free them with pcl_shim_recognition_release. */
+typedef struct PclShimRecognition {
+  PclShimInstance *instances;
+  size_t num_instances;
+  PclShimRecognitionStats stats;
+} PclShimRecognition;
+
+/** Finds instances of `model` in `scene` by correspondence grouping (PCL's tutorial pipeline): normals, uniform
+ * sampling, SHOT, descriptor matching, BOARD frames, Hough3D grouping, then ICP and an inlier-fraction check of
+ * each hypothesis. Non-finite points of either cloud are ignored. `on_stage` may be NULL. Fails when a cloud has no
+ * finite point or a parameter is out of its domain. */
+int32_t pcl_shim_recognize(const PclShimCloudView *model, const PclShimCloudView *scene,
+                           const PclShimRecognitionParams *params, PclShimStageCallback on_stage, void *user,
+                           PclShimRecognition *out, ObjsearchShimError *err);
+
+/** Frees the instances of a recognition the shim filled and zeroes it; safe on a zeroed one. */
+void pcl_shim_recognition_release(PclShimRecognition *recognition);
+
 /** Frees the buffers of a cloud the shim filled and zeroes it; safe on a zeroed cloud. */
 void pcl_shim_cloud_release(PclShimCloud *cloud);
 

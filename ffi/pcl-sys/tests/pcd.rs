@@ -1,41 +1,13 @@
-//! PCD reading/writing and PCL filters on PCL's own test clouds.
-//!
-//! `tests/data/milk.pcd` is bundled; the 640×480 scene is read from `data/pcl` of the shared directory (the
-//! repository's sibling `../shared`, or `$OBJSEARCH_SHARED_DIR` when set) and the tests that need it print a
-//! message and return when it is absent.
+//! PCD reading/writing and PCL filters on PCL's own test clouds (see `common` for where they come from).
 
+mod common;
+
+use common::{bundled_milk, scene, shared_pcl};
 use pcl_sys::{Axis, PcdFormat, PointCloud, ShimErrorKind};
 use std::collections::HashSet;
 use std::path::PathBuf;
 
 const MILK_POINTS: usize = 13_704;
-
-fn bundled_milk() -> PointCloud {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/milk.pcd");
-    PointCloud::read_pcd(path).expect("bundled milk.pcd reads")
-}
-
-/// A file of `<shared>/data/pcl`, or `None` (with a printed reason) when the shared data is not there.
-fn shared_pcl(name: &str) -> Option<PathBuf> {
-    let shared = std::env::var_os("OBJSEARCH_SHARED_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"));
-    let path = shared.join("data/pcl").join(name);
-    if path.is_file() {
-        Some(path)
-    } else {
-        println!(
-            "SKIP: {} not found (set OBJSEARCH_SHARED_DIR or put shared/ next to the repo)",
-            path.display()
-        );
-        None
-    }
-}
-
-fn scene() -> Option<PointCloud> {
-    shared_pcl("milk_cartoon_all_small_clorox.pcd")
-        .map(|p| PointCloud::read_pcd(p).expect("scene reads"))
-}
 
 /// Bit-for-bit equality (NaN equals NaN), layout included.
 fn assert_identical(a: &PointCloud, b: &PointCloud) {
