@@ -98,9 +98,9 @@ impl Detector {
             .map(|i| detection(i, self.model_centroid, &labels))
             .collect();
         rosrust::ros_info!(
-            "object_recognition_3d: {} hypotheses, {} accepted, {} scene keypoints, {} correspondences, {:.2} s",
-            found.instances.len(),
+            "object_recognition_3d: {} of {} hypotheses accepted, {} scene keypoints, {} correspondences, {:.2} s",
             detections.len(),
+            found.instances.len(),
             found.scene_keypoints,
             found.correspondences,
             found.total_time().as_secs_f64()
