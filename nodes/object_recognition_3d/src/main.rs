@@ -4,7 +4,7 @@
 //! Usage: `object_recognition_3d _model:=MODEL.pcd [_object_class:=NAME] [_instance_id:=ID]
 //! [_<parameter>:=VALUE ...]`, where the parameters are the fields of `pcl_sys::RecognitionParams`
 //! (`_hough_threshold:=5`, `_min_inlier_fraction:=0.9`, ...; the defaults are PCL's tutorial on its milk scene).
-//! `~object_class` defaults to the model file's stem. At start the model is recognised in itself, which checks
+//! `~object_class` defaults (also when empty) to the model file's stem. At start the model is recognised in itself, which checks
 //! the parameters (an invalid one ends the node with status 1).
 //!
 //! Subscribes `points` (sensor_msgs/PointCloud2 with FLOAT32 x, y, z, in a camera optical frame; queue of one,
@@ -158,7 +158,9 @@ fn run() -> Result<(), String> {
         model,
         model_centroid,
         params,
-        object_class: node_support::string("~object_class", &stem),
+        object_class: Some(node_support::string("~object_class", ""))
+            .filter(|class| !class.is_empty())
+            .unwrap_or(stem),
         instance_id: node_support::string("~instance_id", ""),
     };
     rosrust::ros_info!(
