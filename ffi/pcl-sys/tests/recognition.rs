@@ -329,15 +329,34 @@ fn bad_inputs_give_clear_errors() {
     );
 }
 
+/// Clouds without a surface to describe (5 points, all points equal, a line, a flat square) run through every
+/// stage (NaN normals, descriptors and frames are left out) and give no instance.
 #[test]
-fn clouds_too_small_to_describe_give_no_instance() {
+fn degenerate_clouds_give_no_instance() {
     let milk = bundled_milk();
-    let few: Vec<f32> = milk.xyz()[..3 * 5].to_vec();
-    let few = PointCloud::from_xyz(few).unwrap();
+    let few = PointCloud::from_xyz(milk.xyz()[..3 * 5].to_vec()).unwrap();
+    let same = PointCloud::from_xyz([0.1, -0.2, 0.8].repeat(3000)).unwrap();
+    let line: Vec<f32> = (0..3000)
+        .flat_map(|i| [i as f32 * 1e-3, 0.0, 1.0])
+        .collect();
+    let square: Vec<f32> = (0..100)
+        .flat_map(|i| (0..100).flat_map(move |j| [i as f32 * 3e-3, j as f32 * 3e-3, 1.0]))
+        .collect();
+    let (line, square) = (
+        PointCloud::from_xyz(line).unwrap(),
+        PointCloud::from_xyz(square).unwrap(),
+    );
     let params = RecognitionParams::default();
-    for (model, scene) in [(&few, &milk), (&milk, &few), (&few, &few)] {
-        let found = recognize(model, scene, &params).unwrap();
-        assert!(found.instances.is_empty(), "{:?}", found.instances);
+    for (name, cloud) in [
+        ("5 points", &few),
+        ("one point repeated", &same),
+        ("line", &line),
+        ("square", &square),
+    ] {
+        for (model, scene) in [(cloud, &milk), (&milk, cloud), (cloud, cloud)] {
+            let found = recognize(model, scene, &params).unwrap();
+            assert!(found.instances.is_empty(), "{name}: {:?}", found.instances);
+        }
     }
 }
 
