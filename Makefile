@@ -7,6 +7,8 @@ export PATH := /usr/bin:$(PATH)
 # (.cargo/config.toml) and regenerates every type when they change: build with neither, so a shell that has
 # sourced scripts/ros-env.sh (or any ROS setup) neither rebuilds the messages nor picks up other packages.
 CARGO ?= env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH cargo
+# The objsearch program's subcommands over C++ libraries (plain `cargo build` leaves them out).
+FEATURES := --features objsearch/pcl
 
 .PHONY: deps build test demo bench fmt lint venv
 
@@ -21,7 +23,7 @@ deps:
 ## build: build every crate (release), then install the ROS package (node binaries, launch files, maps,
 ## genpy message classes) into the catkin-style workspace build/ws (see scripts/install-ros-package.sh).
 build: deps
-	$(CARGO) build --release --workspace
+	$(CARGO) build --release --workspace $(FEATURES)
 	@scripts/install-ros-package.sh
 
 ## venv: a Python virtual environment with problog==2.3.0 from PyPI (idempotent).
@@ -33,7 +35,7 @@ $(VENV)/.stamp:
 
 ## test: everything `build` does, then every test (the problog crate's against ProbLog 2.3.0).
 test: build venv
-	$(CARGO) test --release --workspace
+	$(CARGO) test --release --workspace $(FEATURES)
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and
@@ -53,11 +55,11 @@ bench: build venv
 	target/release/objsearch bench vsearch
 	target/release/objsearch bench team
 	@scene=../shared/data/pcl/milk_cartoon_all_small_clorox.pcd; if [ -f $$scene ]; then \
-	  target/release/objsearch-perceive3d --model ../shared/data/pcl/milk.pcd --scene $$scene --repeat 5 \
+	  target/release/objsearch perceive3d --model ../shared/data/pcl/milk.pcd --scene $$scene --repeat 5 \
 	    --json build/bench/perceive3d.json; \
 	else echo "bench perceive3d: SKIP ($$scene not found)"; fi
 
 ## lint: formatting and clippy, as CI would want them.
 lint:
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	$(CARGO) clippy --workspace --all-targets $(FEATURES) -- -D warnings

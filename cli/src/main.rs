@@ -4,6 +4,8 @@ mod bench;
 mod experiment;
 mod font;
 mod map;
+#[cfg(feature = "pcl")]
+mod perceive3d;
 mod pomdp;
 mod problog;
 
@@ -37,6 +39,10 @@ enum Command {
     /// Solve POMDPs and evaluate policies.
     #[command(subcommand)]
     Pomdp(pomdp::PomdpCommand),
+    /// Find a model point cloud in a scene (PCL 3D keypoints, correspondence grouping, ICP): poses and the
+    /// time of every stage.
+    #[cfg(feature = "pcl")]
+    Perceive3d(perceive3d::Perceive3d),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +53,8 @@ fn main() -> ExitCode {
         Command::Bench(b) => bench::run(b),
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
+        #[cfg(feature = "pcl")]
+        Command::Perceive3d(args) => perceive3d::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,15 +1,17 @@
-//! `objsearch-perceive3d` end to end on the milk carton bundled with pcl-sys (the model used as its own scene,
-//! where it is found at the identity).
+//! `objsearch perceive3d` end to end on the milk carton bundled with pcl-sys (the model used as its own scene,
+//! where it is found at the identity). Needs the `pcl` feature.
+#![cfg(feature = "pcl")]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn milk() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../ffi/pcl-sys/tests/data/milk.pcd")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../ffi/pcl-sys/tests/data/milk.pcd")
 }
 
 fn perceive3d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_objsearch-perceive3d"))
+    Command::new(env!("CARGO_BIN_EXE_objsearch"))
+        .arg("perceive3d")
         .args(args)
         .output()
         .expect("the binary runs")
@@ -87,7 +89,7 @@ fn errors_name_the_file_or_the_parameter() {
     assert_eq!(out.status.code(), Some(1));
     assert!(
         stderr.contains(
-            "objsearch-perceive3d: cannot read the model: cannot open '/nonexistent/model.pcd': No such file"
+            "objsearch: cannot read the model: cannot open '/nonexistent/model.pcd': No such file"
         ),
         "{stderr}"
     );
