@@ -1,0 +1,174 @@
+//! The checked reference pairs from Debian's `opencv-doc` samples (BSD-licensed, read from
+//! /usr/share/doc/opencv-doc/examples/data, never copied into the repository). Each test prints `SKIP: ...` and
+//! passes when the samples are not installed (`apt-get install opencv-doc`).
+
+use std::path::PathBuf;
+use vision2d::*;
+
+const DATA: &str = "/usr/share/doc/opencv-doc/examples/data";
+
+/// The sample files, or `None` (after a SKIP line) when any is missing.
+fn samples(names: &[&str]) -> Option<Vec<PathBuf>> {
+    let paths: Vec<PathBuf> = names.iter().map(|n| PathBuf::from(DATA).join(n)).collect();
+    if let Some(missing) = paths.iter().find(|p| !p.exists()) {
+        eprintln!(
+            "SKIP: {} is missing (Debian package opencv-doc)",
+            missing.display()
+        );
+        return None;
+    }
+    Some(paths)
+}
+
+fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Distance from `p` to the line through `a` and `b`.
+fn to_line(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((b[0] - a[0]) * (a[1] - p[1]) - (a[0] - p[0]) * (b[1] - a[1])).abs() / distance(a, b)
+}
+
+#[test]
+fn graf1_to_graf3_recovers_the_ground_truth_homography() {
+    let Some(p) = samples(&["graf1.png", "graf3.png", "H1to3p.xml"]) else {
+        return;
+    };
+    let truth = read_opencv_homography(&p[2]).unwrap();
+    let model = ObjectModel::train(&load_gray(&p[0]).unwrap(), &TrainParams::default()).unwrap();
+    let detection = model
+        .detect(&load_gray(&p[1]).unwrap(), &DetectParams::default())
+        .unwrap();
+    let inliers: Vec<_> = detection
+        .matches
+        .iter()
+        .zip(&detection.inliers)
+        .filter(|(_, &f)| f)
+        .map(|(m, _)| *m)
+        .collect();
+    let correct = fraction_within(&detection.matches, &truth, 3.0);
+    let correct_inliers = fraction_within(&inliers, &truth, 3.0);
+    eprintln!(
+        "graf1->graf3: {} matches, {} inliers, {:.1} % of matches and {:.1} % of inliers within 3 px of H1to3p",
+        detection.matches.len(),
+        inliers.len(),
+        100.0 * correct,
+        100.0 * correct_inliers
+    );
+    // OpenCV's ORB gets 47 % of its cross-checked matches within 3 px on this pair.
+    assert!(correct > 0.5, "{:.3} of the matches within 3 px", correct);
+    assert!(
+        inliers.len() >= 50 && correct_inliers > 0.95,
+        "{} inliers, {correct_inliers:.3} correct",
+        inliers.len()
+    );
+    let location = detection
+        .location
+        .as_ref()
+        .expect("graf1 is found in graf3");
+    for (got, o) in location.corners.iter().zip(model.corners()) {
+        let want = truth.project(o).unwrap();
+        assert!(
+            distance(*got, want) < 3.0,
+            "corner {o:?} maps to {got:?}, truth {want:?}"
+        );
+    }
+}
+
+#[test]
+fn box_is_found_in_box_in_scene() {
+    let Some(p) = samples(&["box.png", "box_in_scene.png"]) else {
+        return;
+    };
+    let model = ObjectModel::train(&load_gray(&p[0]).unwrap(), &TrainParams::default()).unwrap();
+    let scene = load_gray(&p[1]).unwrap();
+    let detection = model.detect(&scene, &DetectParams::default()).unwrap();
+    eprintln!(
+        "box: {} matches, {} inliers",
+        detection.matches.len(),
+        detection.inlier_count()
+    );
+    // OpenCV's ORB + cross-check + RANSAC finds 46 inliers on this pair.
+    assert!(
+        detection.inlier_count() >= 40,
+        "{} inliers",
+        detection.inlier_count()
+    );
+    let [tl, tr, br, bl] = detection
+        .location
+        .as_ref()
+        .expect("the box is found")
+        .corners;
+    assert!(is_convex_quad(&[tl, tr, br, bl]));
+    for c in [tl, tr, br, bl] {
+        assert!(
+            c[0] >= 0.0
+                && c[1] >= 0.0
+                && c[0] < scene.width() as f64
+                && c[1] < scene.height() as f64,
+            "{c:?}"
+        );
+    }
+    // Reference read off box_in_scene.png by eye (zoomed 4x and 12x with a 2 px / 10 px grid, about ±2 px):
+    // the box's top-left corner is visible at (118.5, 161.5); its top-right and bottom-right corners are hidden
+    // under the Basmati box, whose edge cuts the box's top edge at about (257.5, 177.5) and its bottom edge at
+    // about (255, 292.5); the left edge passes about (100, 250) before the white bag hides the bottom-left corner.
+    assert!(distance(tl, [118.5, 161.5]) < 5.0, "top-left {tl:?}");
+    assert!(
+        to_line([257.5, 177.5], tl, tr) < 8.0,
+        "top edge {tl:?}-{tr:?}"
+    );
+    assert!(
+        to_line([255.0, 292.5], bl, br) < 8.0,
+        "bottom edge {bl:?}-{br:?}"
+    );
+    assert!(
+        to_line([100.0, 250.0], tl, bl) < 8.0,
+        "left edge {tl:?}-{bl:?}"
+    );
+    // Matches inside the detected box: the paper's reason for training on rotated and scaled copies.
+    let inside = detection
+        .matches
+        .iter()
+        .filter(|(_, s)| inside_quad(*s, &[tl, tr, br, bl]))
+        .count();
+    let upright =
+        ObjectModel::train(&load_gray(&p[0]).unwrap(), &TrainParams::single_view()).unwrap();
+    let plain = upright.detect(&scene, &DetectParams::default()).unwrap();
+    let plain_inside = plain
+        .matches
+        .iter()
+        .filter(|(_, s)| inside_quad(*s, &[tl, tr, br, bl]))
+        .count();
+    eprintln!(
+        "box: multi-view {inside}/{} matches inside the box; single-view BRIEF {plain_inside}/{} ({} inliers)",
+        detection.matches.len(),
+        plain.matches.len(),
+        plain.inlier_count()
+    );
+    assert!(inside as f64 > 0.6 * detection.matches.len() as f64);
+    assert!(plain.inlier_count() < detection.inlier_count() / 2);
+}
+
+fn inside_quad(p: [f64; 2], q: &[[f64; 2]; 4]) -> bool {
+    let side =
+        |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+    let s: Vec<f64> = (0..4).map(|i| side(q[i], q[(i + 1) % 4])).collect();
+    s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0)
+}
+
+#[test]
+fn colour_graf1_is_closer_to_graf3_than_to_fruits() {
+    let Some(p) = samples(&["graf1.png", "graf3.png", "fruits.jpg"]) else {
+        return;
+    };
+    let hist = |path: &PathBuf| HsHistogram::of_image(&load_rgb(path).unwrap());
+    let (g1, g3, fruits) = (hist(&p[0]), hist(&p[1]), hist(&p[2]));
+    let (near, far) = (bhattacharyya(&g1, &g3), bhattacharyya(&g1, &fruits));
+    eprintln!("Bhattacharyya graf1-graf3 {near:.3}, graf1-fruits {far:.3} (OpenCV: 0.17, 0.74)");
+    assert!(near < far);
+    assert!(
+        (near - 0.17).abs() < 0.05 && (far - 0.74).abs() < 0.05,
+        "{near}, {far}"
+    );
+}
