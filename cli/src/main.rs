@@ -1,6 +1,7 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
 mod bench;
+mod detect2d;
 mod experiment;
 mod font;
 mod map;
@@ -37,6 +38,8 @@ enum Command {
     /// Solve POMDPs and evaluate policies.
     #[command(subcommand)]
     Pomdp(pomdp::PomdpCommand),
+    /// Find an object image in a scene image (BRIEF keypoints, RANSAC homography); optionally draw it.
+    Detect2d(detect2d::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +50,7 @@ fn main() -> ExitCode {
         Command::Bench(b) => bench::run(b),
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
+        Command::Detect2d(args) => detect2d::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

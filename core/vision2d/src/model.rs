@@ -150,6 +150,15 @@ impl ObjectModel {
     /// image (corners off the object are dropped). Fails when the image is smaller than the patch or the
     /// parameters are out of range.
     pub fn train(object: &GrayImage, params: &TrainParams) -> Result<Self, Vision2dError> {
+        Self::train_with_progress(object, params, |_, _| {})
+    }
+
+    /// [`ObjectModel::train`], calling `progress(views done, views in all)` after each training view.
+    pub fn train_with_progress(
+        object: &GrayImage,
+        params: &TrainParams,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Self, Vision2dError> {
         check_size(object, "object image")?;
         if params.rotations == 0
             || params.scales.is_empty()
@@ -229,6 +238,7 @@ impl ObjectModel {
                     });
                 }
                 views += 1;
+                progress(views, params.scales.len() * params.rotations);
             }
         }
         if features.len() < 4 {
