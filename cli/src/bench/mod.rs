@@ -3,6 +3,7 @@
 mod pomdp;
 pub mod problog;
 mod team;
+mod vision2d;
 mod vsearch;
 
 use clap::Subcommand;
@@ -18,6 +19,8 @@ pub enum Bench {
     Pomdp(pomdp::Args),
     /// Multirobot search: 1000 trials of one Table 1 column per method.
     Team(team::Args),
+    /// 2D detection: our BRIEF (multi-view and single-view) beside OpenCV's ORB on the opencv-doc image pairs.
+    Vision2d(vision2d::Args),
 }
 
 /// Runs a benchmark.
@@ -27,5 +30,6 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Problog(args) => problog::run(args),
         Bench::Pomdp(args) => pomdp::run(args),
         Bench::Team(args) => team::run(args),
+        Bench::Vision2d(args) => vision2d::run(args),
     }
 }

@@ -18,7 +18,7 @@ pub struct Descriptor(pub [u64; 4]);
 
 impl Descriptor {
     /// The number of differing bits.
-    #[inline]
+    #[inline(always)]
     pub fn hamming(&self, other: &Descriptor) -> u32 {
         (0..4).map(|i| (self.0[i] ^ other.0[i]).count_ones()).sum()
     }

@@ -1,6 +1,7 @@
 //! Brute-force Hamming matching with Lowe's ratio test and a cross-check.
 
 use crate::brief::Descriptor;
+use std::collections::HashMap;
 
 /// A described keypoint: where it is and its descriptor.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,35 +49,69 @@ pub struct Match {
     pub distance: u32,
 }
 
+/// The index and distance of the nearest descriptor in `among` (the first on ties); `None` when it is empty.
+#[inline(always)]
 fn nearest(d: &Descriptor, among: &[Feature]) -> Option<(usize, u32)> {
-    among
-        .iter()
-        .enumerate()
-        .map(|(i, o)| (i, d.hamming(&o.descriptor)))
-        .min_by_key(|&(i, dist)| (dist, i))
+    let mut best: Option<(usize, u32)> = None;
+    let mut best_distance = u32::MAX;
+    for (i, o) in among.iter().enumerate() {
+        let distance = d.hamming(&o.descriptor);
+        if distance < best_distance {
+            best_distance = distance;
+            best = Some((i, distance));
+        }
+    }
+    best
 }
 
 /// Matches every query feature to the train feature with the nearest descriptor and keeps the matches passing
 /// `params`' tests, ordered by query index.
 pub fn match_descriptors(query: &[Feature], train: &[Feature], params: &MatchParams) -> Vec<Match> {
-    let reverse: Vec<Option<usize>> = if params.cross_check {
-        train
-            .iter()
-            .map(|t| nearest(&t.descriptor, query).map(|(i, _)| i))
-            .collect()
-    } else {
-        Vec::new()
-    };
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("popcnt") {
+        // SAFETY: the CPU has the popcnt instruction (checked just above).
+        return unsafe { match_with_popcnt(query, train, params) };
+    }
+    match_all(query, train, params)
+}
+
+/// [`match_all`] compiled with the popcnt instruction (the baseline x86-64 target counts bits without it, about
+/// four times slower); only called after checking that the CPU has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt")]
+unsafe fn match_with_popcnt(
+    query: &[Feature],
+    train: &[Feature],
+    params: &MatchParams,
+) -> Vec<Match> {
+    match_all(query, train, params)
+}
+
+#[inline(always)]
+fn match_all(query: &[Feature], train: &[Feature], params: &MatchParams) -> Vec<Match> {
+    let forward: Vec<Option<(usize, u32)>> = query
+        .iter()
+        .map(|q| nearest(&q.descriptor, train))
+        .collect();
+    // The cross-check only needs the nearest query of train features that are some query's nearest.
+    let mut reverse: HashMap<usize, Option<usize>> = HashMap::new();
+    if params.cross_check {
+        for &(best, _) in forward.iter().flatten() {
+            reverse
+                .entry(best)
+                .or_insert_with(|| nearest(&train[best].descriptor, query).map(|(i, _)| i));
+        }
+    }
     let radius2 = params.distinct_radius * params.distinct_radius;
     let mut matches = Vec::new();
     for (qi, q) in query.iter().enumerate() {
-        let Some((best, distance)) = nearest(&q.descriptor, train) else {
+        let Some((best, distance)) = forward[qi] else {
             continue;
         };
         if distance > params.max_distance {
             continue;
         }
-        if params.cross_check && reverse[best] != Some(qi) {
+        if params.cross_check && reverse[&best] != Some(qi) {
             continue;
         }
         if params.ratio < 1.0 {
