@@ -380,3 +380,82 @@ fn colour_histograms_and_the_blob_detector() {
         "no pure green anywhere"
     );
 }
+
+#[test]
+fn matching_ratio_test_distinct_radius_and_cross_check() {
+    let flip = |d: Descriptor, bits: &[usize]| {
+        let mut v = d.0;
+        for &b in bits {
+            v[b / 64] ^= 1 << (b % 64);
+        }
+        Descriptor(v)
+    };
+    let a = Descriptor([
+        0x0123_4567_89ab_cdef,
+        0xfedc_ba98_7654_3210,
+        0x0f0f_0f0f_0f0f_0f0f,
+        0x3333_5555_aaaa_cccc,
+    ]);
+    let feature = |position: [f32; 2], descriptor| Feature {
+        position,
+        descriptor,
+    };
+    // The same object point seen in two training views (1 px apart), and an unrelated point far away.
+    let train = [
+        feature([10.0, 10.0], a),
+        feature([11.0, 10.0], flip(a, &[0, 1])),
+        feature(
+            [200.0, 10.0],
+            flip(a, &(0..40).map(|i| i * 6).collect::<Vec<_>>()),
+        ),
+    ];
+    let query = [feature([5.0, 5.0], flip(a, &[0]))];
+    let params = MatchParams {
+        cross_check: false,
+        ..MatchParams::default()
+    };
+    let m = match_descriptors(&query, &train, &params);
+    assert_eq!(
+        m,
+        vec![Match {
+            query: 0,
+            train: 0,
+            distance: 1
+        }],
+        "second best is the far point"
+    );
+    let no_radius = MatchParams {
+        distinct_radius: 0.0,
+        ..params.clone()
+    };
+    assert!(
+        match_descriptors(&query, &train, &no_radius).is_empty(),
+        "the near copy fails the ratio test"
+    );
+    assert!(match_descriptors(
+        &query,
+        &train,
+        &MatchParams {
+            max_distance: 0,
+            ..params.clone()
+        }
+    )
+    .is_empty());
+
+    // A second query identical to train[0] wins the cross-check for it.
+    let two = [query[0], feature([6.0, 6.0], a)];
+    let crossed = match_descriptors(&two, &train, &MatchParams::default());
+    assert_eq!(
+        crossed,
+        vec![Match {
+            query: 1,
+            train: 0,
+            distance: 0
+        }]
+    );
+    assert_eq!(
+        match_descriptors(&two, &train, &params).len(),
+        2,
+        "without the cross-check both match"
+    );
+}
