@@ -172,3 +172,47 @@ fn colour_graf1_is_closer_to_graf3_than_to_fruits() {
         "{near}, {far}"
     );
 }
+
+#[test]
+fn colour_blobs_find_the_fruit_a_patch_was_cut_from() {
+    let Some(p) = samples(&["fruits.jpg"]) else {
+        return;
+    };
+    let scene = load_rgb(&p[0]).unwrap();
+    // (fruit, patch cut from its inside, the fruit's visible extent read off fruits.jpg by eye: [x0, y0, x1, y1]).
+    let cases = [
+        ("lime", [380, 160, 460, 240], [325, 120, 511, 300]),
+        ("lemon", [360, 300, 480, 420], [318, 245, 511, 455]),
+        ("kiwi", [10, 320, 90, 440], [0, 275, 110, 479]),
+    ];
+    let area = |b: [usize; 4]| ((b[2] - b[0] + 1) * (b[3] - b[1] + 1)) as f64;
+    for (fruit, [x0, y0, x1, y1], reference) in cases {
+        let patch = (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .map(|(x, y)| scene.get(x, y));
+        let blob = detect_colour_blob(
+            &scene,
+            &HsHistogram::of_pixels(patch),
+            &BlobParams::default(),
+        )
+        .unwrap_or_else(|| panic!("no blob for the {fruit}"));
+        let b = blob.bbox;
+        let overlap = [
+            b[0].max(reference[0]),
+            b[1].max(reference[1]),
+            b[2].min(reference[2]),
+            b[3].min(reference[3]),
+        ];
+        let inter = if overlap[0] <= overlap[2] && overlap[1] <= overlap[3] {
+            area(overlap)
+        } else {
+            0.0
+        };
+        let iou = inter / (area(b) + area(reference) - inter);
+        eprintln!("{fruit}: blob {b:?}, reference {reference:?}, IoU {iou:.2}");
+        assert!(
+            iou > 0.75,
+            "{fruit}: blob {b:?} vs {reference:?} (IoU {iou:.2})"
+        );
+    }
+}
