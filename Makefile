@@ -52,7 +52,7 @@ bench: build venv
 	target/release/objsearch bench pomdp --csv build/bench/pomdp.csv --png build/bench/pomdp.png
 	target/release/objsearch bench vsearch
 	target/release/objsearch bench team
-	target/release/objsearch bench vision2d --csv build/bench/vision2d.csv
+	target/release/objsearch bench vision2d --csv build/bench/vision2d.csv --png build/bench/vision2d.png
 
 ## lint: formatting and clippy, as CI would want them.
 lint:

@@ -27,6 +27,9 @@ pub struct Args {
     /// Write the figures as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Draw inliers, correct matches and times as bar charts (PNG).
+    #[arg(long)]
+    png: Option<PathBuf>,
     /// Our model's options.
     #[command(flatten)]
     train: TrainArgs,
@@ -324,11 +327,116 @@ pub fn run(args: Args) -> Result<(), String> {
         std::fs::write(path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
+    if let Some(path) = &args.png {
+        plot(path, &rows)?;
+        println!("wrote {}", path.display());
+    }
     if peer_missing {
         return Err(format!(
             "{}: the ORB peer is not built (cargo build --release -p opencv-peer; needs libopencv-dev and libclang)",
             peer.display()
         ));
     }
+    Ok(())
+}
+
+/// Three bar charts (RANSAC inliers, matches within 3 px of the truth, scene milliseconds), a group of bars per
+/// image pair and a colour per method.
+fn plot(path: &Path, rows: &[Row]) -> Result<(), String> {
+    use plotters::prelude::*;
+    crate::font::register();
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let pairs: Vec<&str> = rows.iter().fold(Vec::new(), |mut v, r| {
+        if !v.contains(&r.pair) {
+            v.push(r.pair);
+        }
+        v
+    });
+    let methods: Vec<&str> = rows.iter().fold(Vec::new(), |mut v, r| {
+        if !v.contains(&r.method.as_str()) {
+            v.push(r.method.as_str());
+        }
+        v
+    });
+    let colours = [
+        RGBColor(40, 110, 200),
+        RGBColor(150, 170, 200),
+        RGBColor(220, 90, 40),
+    ];
+    let root = BitMapBackend::new(path, (1500, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let panels = root.split_evenly((1, 3));
+    type Metric = fn(&Row) -> Option<f64>;
+    let metrics: [(&str, &str, Metric); 3] = [
+        ("RANSAC inliers", "inliers", |r| Some(r.inliers as f64)),
+        ("matches within 3 px of H1to3p", "% of matches", |r| {
+            r.correct.map(|c| 100.0 * c.0)
+        }),
+        ("scene detection (median)", "ms", |r| Some(r.scene_ms)),
+    ];
+    let width = 0.8 / methods.len().max(1) as f64;
+    for ((title, unit, metric), area) in metrics.iter().zip(panels.iter()) {
+        let top = rows
+            .iter()
+            .filter_map(metric)
+            .fold(0.0f64, f64::max)
+            .max(1.0)
+            * 1.15;
+        let names = pairs.clone();
+        let mut chart = ChartBuilder::on(area)
+            .caption(*title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(30)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..pairs.len() as f64, 0.0..top)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(2 * pairs.len() + 1)
+            .x_label_formatter(&move |x| {
+                let i = x.floor() as usize;
+                if (x.fract() - 0.5).abs() < 1e-6 && i < names.len() {
+                    names[i].to_string()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(*unit)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (k, method) in methods.iter().enumerate() {
+            let colour = colours[k % colours.len()];
+            let bars: Vec<_> = rows
+                .iter()
+                .filter(|r| r.method == *method)
+                .filter_map(|r| {
+                    let g = pairs.iter().position(|p| *p == r.pair)? as f64;
+                    let x0 = g + 0.1 + k as f64 * width;
+                    Some(Rectangle::new(
+                        [(x0, 0.0), (x0 + 0.9 * width, metric(r)?)],
+                        colour.filled(),
+                    ))
+                })
+                .collect();
+            chart
+                .draw_series(bars)
+                .map_err(|e| err(&e))?
+                .label(*method)
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
     Ok(())
 }

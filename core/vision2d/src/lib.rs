@@ -7,6 +7,8 @@
 //! Pure Rust: images are decoded with the `image` crate (PNG and JPEG), linear algebra uses nalgebra, every random
 //! choice comes from an explicitly seeded ChaCha8 generator.
 
+#![warn(missing_docs)]
+
 mod brief;
 mod colour;
 mod error;
