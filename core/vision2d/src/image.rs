@@ -90,6 +90,9 @@ impl GrayImage {
 
     /// Bilinear interpolation at a real position; `None` outside the image.
     pub fn sample(&self, x: f64, y: f64) -> Option<f32> {
+        if self.width == 0 || self.height == 0 || !(x.is_finite() && y.is_finite()) {
+            return None;
+        }
         if x < 0.0 || y < 0.0 || x > (self.width - 1) as f64 || y > (self.height - 1) as f64 {
             return None;
         }

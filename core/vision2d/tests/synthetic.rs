@@ -306,6 +306,21 @@ fn bad_input_gives_errors_naming_the_problem() {
         Err(Vision2dError::ImageTooSmall { .. })
     ));
     assert!(GrayImage::from_vec(3, 3, vec![0.0; 8]).is_err());
+    let empty = GrayImage::from_vec(0, 0, Vec::new()).unwrap();
+    assert_eq!(empty.sample(0.0, 0.0), None);
+    assert!(detect_fast(&empty.gaussian_blur(2.0), 20.0, 10, 3).is_empty());
+    assert!(matches!(
+        ObjectModel::train(&empty, &TrainParams::default()),
+        Err(Vision2dError::ImageTooSmall { .. })
+    ));
+    assert_eq!(
+        detect_colour_blob(
+            &empty.to_rgb(),
+            &HsHistogram::of_pixels([[255, 0, 0]]),
+            &BlobParams::default()
+        ),
+        None
+    );
     let flat = GrayImage::from_vec(100, 100, vec![128.0; 10_000]).unwrap();
     assert!(matches!(
         ObjectModel::train(&flat, &TrainParams::default()),
