@@ -216,3 +216,46 @@ fn colour_blobs_find_the_fruit_a_patch_was_cut_from() {
         );
     }
 }
+
+#[test]
+fn box_is_found_in_a_rotated_box_in_scene() {
+    let Some(p) = samples(&["box.png", "box_in_scene.png"]) else {
+        return;
+    };
+    let scene = load_gray(&p[1]).unwrap();
+    // The scene turned by 60° about its centre, in a canvas that holds all of it.
+    let (w, h) = (scene.width() as f64, scene.height() as f64);
+    let (c, s) = (60f64.to_radians().cos(), 60f64.to_radians().sin());
+    let side = (w * w + h * h).sqrt().ceil();
+    let rotate = |p: [f64; 2]| {
+        let (x, y) = (p[0] - w / 2.0, p[1] - h / 2.0);
+        [c * x - s * y + side / 2.0, s * x + c * y + side / 2.0]
+    };
+    let turned = scene.warp(side as usize, side as usize, scene.mean(), |x, y| {
+        let (u, v) = (x - side / 2.0, y - side / 2.0);
+        (c * u + s * v + w / 2.0, -s * u + c * v + h / 2.0)
+    });
+    let model = ObjectModel::train(&load_gray(&p[0]).unwrap(), &TrainParams::default()).unwrap();
+    let detection = model.detect(&turned, &DetectParams::default()).unwrap();
+    eprintln!(
+        "rotated box: {} matches, {} inliers",
+        detection.matches.len(),
+        detection.inlier_count()
+    );
+    assert!(
+        detection.inlier_count() >= 40,
+        "{} inliers",
+        detection.inlier_count()
+    );
+    let tl = detection
+        .location
+        .as_ref()
+        .expect("the box is found")
+        .corners[0];
+    // The top-left corner read off the unrotated scene (see box_is_found_in_box_in_scene), turned with it.
+    let want = rotate([118.5, 161.5]);
+    assert!(
+        distance(tl, want) < 5.0,
+        "top-left {tl:?}, expected {want:?}"
+    );
+}
