@@ -1,6 +1,7 @@
 //! `objsearch`: the command-line program. Each subcommand lives in its own module.
 
 mod bench;
+mod detect2d;
 mod experiment;
 mod font;
 mod map;
@@ -43,6 +44,8 @@ enum Command {
     /// time of every stage.
     #[cfg(feature = "pcl")]
     Perceive3d(perceive3d::Perceive3d),
+    /// Find an object image in a scene image (BRIEF keypoints, RANSAC homography); optionally draw it.
+    Detect2d(detect2d::Args),
 }
 
 fn main() -> ExitCode {
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Command::Pomdp(cmd) => pomdp::run(cmd),
         #[cfg(feature = "pcl")]
         Command::Perceive3d(args) => perceive3d::run(&args),
+        Command::Detect2d(args) => detect2d::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
