@@ -138,20 +138,6 @@ fn ours(
     })
 }
 
-/// What `orb-peer` prints (see ffi/opencv-peer).
-#[derive(serde::Deserialize)]
-struct PeerReport {
-    model_keypoints: usize,
-    scene_keypoints: usize,
-    matches: Vec<[f64; 4]>,
-    inliers: Vec<bool>,
-    homography: Option<[f64; 9]>,
-    model_ms: f64,
-    scene_ms: f64,
-    match_ms: f64,
-    ransac_ms: f64,
-}
-
 fn orb(
     pair: &'static str,
     peer: &Path,
@@ -175,7 +161,7 @@ fn orb(
                 String::from_utf8_lossy(&out.stderr).trim()
             ));
         }
-        let report: PeerReport = serde_json::from_slice(&out.stdout)
+        let report: vision2d::PeerReport = serde_json::from_slice(&out.stdout)
             .map_err(|e| format!("{}: unexpected output: {e}", peer.display()))?;
         model_ms.push(report.model_ms);
         scene_ms.push(report.scene_ms + report.match_ms + report.ransac_ms);

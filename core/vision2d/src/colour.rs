@@ -143,7 +143,7 @@ pub fn detect_colour_blob(
     params: &BlobParams,
 ) -> Option<ColourBlob> {
     let projection = back_project(scene, model).gaussian_blur(params.smoothing_sigma);
-    let max = projection.data().iter().copied().fold(0.0f32, f32::max);
+    let max = projection.pixels().iter().copied().fold(0.0f32, f32::max);
     if max <= 0.0 {
         return None;
     }
@@ -153,7 +153,7 @@ pub fn detect_colour_blob(
     let mut best: Option<ColourBlob> = None;
     let mut stack = Vec::new();
     for start in 0..w * h {
-        if seen[start] || projection.data()[start] < cut {
+        if seen[start] || projection.pixels()[start] < cut {
             continue;
         }
         seen[start] = true;
@@ -171,7 +171,7 @@ pub fn detect_colour_blob(
             sum_x += x as f64;
             sum_y += y as f64;
             area += 1;
-            mass += projection.data()[i] as f64;
+            mass += projection.pixels()[i] as f64;
             for dy in -1i64..=1 {
                 for dx in -1i64..=1 {
                     let (nx, ny) = (x as i64 + dx, y as i64 + dy);
@@ -179,7 +179,7 @@ pub fn detect_colour_blob(
                         continue;
                     }
                     let j = ny as usize * w + nx as usize;
-                    if !seen[j] && projection.data()[j] >= cut {
+                    if !seen[j] && projection.pixels()[j] >= cut {
                         seen[j] = true;
                         stack.push(j);
                     }

@@ -37,7 +37,7 @@ const CIRCLE: [(isize, isize); 16] = [
 /// than `centre + t` or all darker than `centre − t` (0 when the compass test already fails at `threshold`).
 fn score_at(image: &GrayImage, x: usize, y: usize, threshold: f32) -> f32 {
     let w = image.width() as isize;
-    let data = image.data();
+    let data = image.pixels();
     let centre_index = y as isize * w + x as isize;
     let centre = data[centre_index as usize];
     let ring: [f32; 16] =

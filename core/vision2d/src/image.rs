@@ -3,21 +3,19 @@
 use crate::error::Vision2dError;
 use std::path::Path;
 
-/// A gray image with intensities in 0..=255 stored as `f32`, row-major.
+/// A row-major image of pixels `P`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct GrayImage {
+pub struct Image<P> {
     width: usize,
     height: usize,
-    data: Vec<f32>,
+    data: Vec<P>,
 }
 
-/// An 8-bit RGB image, row-major.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RgbImage {
-    width: usize,
-    height: usize,
-    data: Vec<[u8; 3]>,
-}
+/// A gray image with intensities in 0..=255 stored as `f32`.
+pub type GrayImage = Image<f32>;
+
+/// An 8-bit RGB image.
+pub type RgbImage = Image<[u8; 3]>;
 
 fn decode(path: &Path) -> Result<image::DynamicImage, Vision2dError> {
     let read_error = |message: String| Vision2dError::ReadImage {
@@ -49,9 +47,9 @@ pub fn load_rgb(path: impl AsRef<Path>) -> Result<RgbImage, Vision2dError> {
     })
 }
 
-impl GrayImage {
-    /// An image from row-major intensities; fails when `data.len() != width * height`.
-    pub fn from_vec(width: usize, height: usize, data: Vec<f32>) -> Result<Self, Vision2dError> {
+impl<P: Copy> Image<P> {
+    /// An image from row-major pixels; fails when `data.len() != width * height`.
+    pub fn from_vec(width: usize, height: usize, data: Vec<P>) -> Result<Self, Vision2dError> {
         if data.len() != width * height {
             return Err(Vision2dError::BufferSize {
                 len: data.len(),
@@ -77,17 +75,19 @@ impl GrayImage {
         self.height
     }
 
-    /// The row-major intensities.
-    pub fn data(&self) -> &[f32] {
+    /// The row-major pixels.
+    pub fn pixels(&self) -> &[P] {
         &self.data
     }
 
-    /// The intensity at column `x`, row `y` (panics outside the image, like slice indexing).
+    /// The pixel at column `x`, row `y` (panics outside the image, like slice indexing).
     #[inline]
-    pub fn get(&self, x: usize, y: usize) -> f32 {
+    pub fn get(&self, x: usize, y: usize) -> P {
         self.data[y * self.width + x]
     }
+}
 
+impl GrayImage {
     /// Bilinear interpolation at a real position; `None` outside the image.
     pub fn sample(&self, x: f64, y: f64) -> Option<f32> {
         if self.width == 0 || self.height == 0 || !(x.is_finite() && y.is_finite()) {
@@ -194,47 +194,6 @@ impl GrayImage {
 }
 
 impl RgbImage {
-    /// An image from row-major pixels; fails when `data.len() != width * height`.
-    pub fn from_vec(
-        width: usize,
-        height: usize,
-        data: Vec<[u8; 3]>,
-    ) -> Result<Self, Vision2dError> {
-        if data.len() != width * height {
-            return Err(Vision2dError::BufferSize {
-                len: data.len(),
-                width,
-                height,
-                expected: width * height,
-            });
-        }
-        Ok(Self {
-            width,
-            height,
-            data,
-        })
-    }
-
-    /// Width in pixels.
-    pub fn width(&self) -> usize {
-        self.width
-    }
-
-    /// Height in pixels.
-    pub fn height(&self) -> usize {
-        self.height
-    }
-
-    /// The row-major pixels.
-    pub fn pixels(&self) -> &[[u8; 3]] {
-        &self.data
-    }
-
-    /// The pixel at column `x`, row `y` (panics outside the image, like slice indexing).
-    pub fn get(&self, x: usize, y: usize) -> [u8; 3] {
-        self.data[y * self.width + x]
-    }
-
     /// The gray version (OpenCV's weights 0.299 R + 0.587 G + 0.114 B).
     pub fn to_gray(&self) -> GrayImage {
         let data = self

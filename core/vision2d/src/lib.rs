@@ -17,6 +17,7 @@ mod homography;
 mod image;
 mod matching;
 mod model;
+mod peer;
 
 pub use brief::{describe, BriefPattern, Descriptor, BRIEF_PAIRS, PATCH_SIZE};
 pub use colour::{
@@ -29,6 +30,7 @@ pub use homography::{
     fraction_within, is_convex_quad, ransac_homography, read_opencv_homography,
     refine_reprojection, Homography, RansacParams, RansacResult,
 };
-pub use image::{load_gray, load_rgb, GrayImage, RgbImage};
+pub use image::{load_gray, load_rgb, GrayImage, Image, RgbImage};
 pub use matching::{match_descriptors, Feature, Match, MatchParams};
 pub use model::{DetectParams, Detection, Location, ObjectModel, StageTimes, TrainParams};
+pub use peer::PeerReport;

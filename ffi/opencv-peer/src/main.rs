@@ -7,28 +7,9 @@
 use opencv::core::{no_array, DMatch, KeyPoint, Mat, Point2f, Vector, NORM_HAMMING};
 use opencv::prelude::*;
 use opencv::{calib3d, features2d, imgcodecs};
-use serde::Serialize;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// What one run prints.
-#[derive(Serialize)]
-struct Report {
-    model_keypoints: usize,
-    scene_keypoints: usize,
-    /// Cross-checked matches as `[model x, model y, scene x, scene y]`.
-    matches: Vec<[f64; 4]>,
-    /// One flag per match: a RANSAC inlier.
-    inliers: Vec<bool>,
-    /// Row-major model-to-scene homography, absent when RANSAC found none.
-    homography: Option<[f64; 9]>,
-    /// ORB on the model image.
-    model_ms: f64,
-    /// ORB on the scene image.
-    scene_ms: f64,
-    match_ms: f64,
-    ransac_ms: f64,
-}
+use vision2d::PeerReport;
 
 fn read_gray(path: &str) -> Result<Mat, String> {
     let image =
@@ -43,7 +24,7 @@ fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
 
-fn run(model_path: &str, scene_path: &str, features: i32) -> Result<Report, String> {
+fn run(model_path: &str, scene_path: &str, features: i32) -> Result<PeerReport, String> {
     let cv = |e: opencv::Error| e.to_string();
     let model = read_gray(model_path)?;
     let scene = read_gray(scene_path)?;
@@ -110,7 +91,7 @@ fn run(model_path: &str, scene_path: &str, features: i32) -> Result<Report, Stri
     }
     let ransac_ms = ms(start);
 
-    Ok(Report {
+    Ok(PeerReport {
         model_keypoints: model_kp.len(),
         scene_keypoints: scene_kp.len(),
         matches,
