@@ -4,6 +4,7 @@ mod cc_vs_baseline;
 pub(crate) mod cc_vs_heuristic;
 mod house;
 mod kitchen;
+mod office;
 mod plot;
 pub(crate) mod team_common;
 mod team_fig5;
@@ -30,6 +31,8 @@ pub enum Experiment {
     TeamFig5(Box<team_fig5::Args>),
     /// Paper B Fig. 6: visit heat maps of two robots on a 20x20 map with obstacles.
     TeamFig6(Box<team_fig6::Args>),
+    /// Paper B Fig. 8: one robot searches a department floor (maps/office_floor) while doors close.
+    Office(Box<office::Args>),
 }
 
 /// Runs an experiment.
@@ -42,5 +45,6 @@ pub fn run(experiment: Experiment) -> Result<(), String> {
         Experiment::TeamTable1(args) => team_table1::run(*args),
         Experiment::TeamFig5(args) => team_fig5::run(*args),
         Experiment::TeamFig6(args) => team_fig6::run(*args),
+        Experiment::Office(args) => office::run(*args),
     }
 }

@@ -6,7 +6,8 @@
 //!   of a teammate's [`TeamPacket`] (Eq. 13 with visit-count trust weights, Eq. 14), stale and invalid packets
 //!   refused ([`Receipt`], [`PacketError`]), target choice (Eq. 15) traded off against A* distance.
 //! - [`TeamPacket`]: field for field `objsearch_msgs/TeamBelief`, with a compact binary encoding.
-//! - [`run_trial`], [`run_trials`]: the team simulator (R robots, K targets, CSR, travel budget, seeded).
+//! - [`run_trial`], [`run_trials`]: the team simulator (R robots, K targets, CSR, travel budget, seeded);
+//!   [`run_trial_with_changes`] with doors that close during a trial ([`MapChange`]).
 //!
 //! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
 //! - Sensing: Eq. 3 with the team world's calibrated constants [`TEAM_SENSOR`] (η = 0.9, σ = 3 cells,
@@ -55,7 +56,7 @@ pub use error::{PacketError, TeamError};
 pub use packet::{GridInfo, TeamPacket};
 pub use path::{first_step, neighbours};
 pub use sim::{
-    derive_seed, run_trial, run_trials, Method, PriorSpec, Scenario, Summary, TeamConfig,
-    TrialOutcome, World, FOUND_THRESHOLD, TEAM_SENSOR,
+    derive_seed, run_trial, run_trial_with_changes, run_trials, MapChange, Method, PriorSpec,
+    Scenario, Summary, TeamConfig, TrialOutcome, World, FOUND_THRESHOLD, TEAM_SENSOR,
 };
 pub use state::{Receipt, Sharing, TargetChoice, TeamState, Teammate};

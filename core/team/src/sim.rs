@@ -450,7 +450,40 @@ pub fn run_trial(
     scenario: &Scenario,
     seed: u64,
 ) -> Result<TrialOutcome, TeamError> {
+    run_trial_with_changes(world, config, scenario, seed, &[])
+}
+
+/// A change of the map during a trial (doors closing or opening): from tick `tick` on (1-based), robots
+/// move, sense and plan on `world` instead.
+#[derive(Clone, Debug)]
+pub struct MapChange {
+    /// The first tick run on the new world. The change waits while a robot stands on a cell that is an
+    /// obstacle in the new world (a door closes once nobody is in the doorway).
+    pub tick: usize,
+    /// The world after the change: same grid size, sensor and policy kind as the trial's.
+    pub world: World,
+}
+
+/// [`run_trial`] on a map that changes: `changes`, in increasing `tick`, replace the world the robots move,
+/// sense and plan on (the simulated detections, each robot's line of sight and A* paths) and make every
+/// robot choose a new goal. Beliefs are kept. With no changes it is [`run_trial`], draw for draw.
+pub fn run_trial_with_changes(
+    world: &World,
+    config: &TeamConfig,
+    scenario: &Scenario,
+    seed: u64,
+    changes: &[MapChange],
+) -> Result<TrialOutcome, TeamError> {
     config.validate()?;
+    check(
+        changes.windows(2).all(|w| w[0].tick <= w[1].tick)
+            && changes.iter().all(|c| {
+                c.world.grid.width() == world.grid.width()
+                    && c.world.grid.height() == world.grid.height()
+            }),
+        "map changes",
+        || "must be in increasing tick order, on grids of the trial's size".into(),
+    )?;
     check(
         scenario.robots.len() == config.robots && scenario.targets.len() == config.targets,
         "scenario",
@@ -502,6 +535,8 @@ pub fn run_trial(
     let mut all_chased_first_found = false;
     let mut weights = vec![0.0; grid.len()];
     let mut ticks = 0;
+    let mut world = world;
+    let mut pending = changes;
     let mean_distance =
         |robots: &[Robot]| robots.iter().map(|r| r.distance).sum::<f64>() / robots.len() as f64;
     while ticks < config.max_ticks
@@ -509,6 +544,18 @@ pub fn run_trial(
         && mean_distance(&robots) < budget
     {
         ticks += 1;
+        while let Some(change) = pending.first() {
+            let doorway_clear = robots.iter().all(|r| !change.world.grid.is_blocked(r.cell));
+            if change.tick > ticks || !doorway_clear {
+                break;
+            }
+            world = &change.world;
+            for robot in &mut robots {
+                robot.state.set_grid(&world.grid)?;
+                robot.goal = None;
+            }
+            pending = &pending[1..];
+        }
         for r in 0..robots.len() {
             let mut events = Vec::new();
             let robot = &mut robots[r];

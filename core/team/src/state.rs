@@ -228,6 +228,26 @@ impl TeamState {
         self
     }
 
+    /// Replaces the map the robot senses on (line of sight, views) by `grid`, the same size: a door that
+    /// closed or opened. Beliefs and the action map are kept. Fails for a grid of another size.
+    pub fn set_grid(&mut self, grid: &SearchGrid) -> Result<(), TeamError> {
+        check(
+            grid.width() == self.grid.width() && grid.height() == self.grid.height(),
+            "grid",
+            || {
+                format!(
+                    "{}x{} replaces a {}x{} grid",
+                    grid.width(),
+                    grid.height(),
+                    self.grid.width(),
+                    self.grid.height()
+                )
+            },
+        )?;
+        self.grid = grid.clone();
+        Ok(())
+    }
+
     /// This robot's id.
     pub fn robot_id(&self) -> &str {
         &self.robot_id

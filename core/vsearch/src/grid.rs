@@ -107,6 +107,24 @@ impl SearchGrid {
         Self::build(width, height, blocked, 1, 1.0, Pose2::default())
     }
 
+    /// This grid with the cells `cells` made obstacles too (closed doors), same geometry. Fails for a cell
+    /// outside the grid or when no free cell would be left.
+    pub fn with_cells_blocked(&self, cells: &[usize]) -> Result<Self, Error> {
+        let mut blocked = self.blocked.clone();
+        for &c in cells {
+            self.check_cell(c)?;
+            blocked[c] = true;
+        }
+        Self::build(
+            self.width,
+            self.height,
+            blocked,
+            self.factor,
+            self.resolution,
+            self.origin,
+        )
+    }
+
     /// An obstacle-free grid of unit cells.
     pub fn open(width: usize, height: usize) -> Result<Self, Error> {
         Self::from_blocked(width, height, vec![false; width * height])
@@ -354,5 +372,30 @@ mod tests {
                 assert_eq!(g.line_of_sight(a, b), g.line_of_sight(b, a));
             }
         }
+    }
+
+    #[test]
+    fn blocking_cells_keeps_the_geometry_and_the_other_cells() {
+        let map = OccupancyGrid {
+            origin: Pose2 {
+                x: -2.0,
+                y: 1.0,
+                yaw: 0.0,
+            },
+            ..OccupancyGrid::filled(8, 6, 0.5, 0)
+        };
+        let params = SearchGridParams {
+            cell_size: 1.0,
+            ..SearchGridParams::default()
+        };
+        let g = SearchGrid::from_occupancy(&map, &params).unwrap();
+        let closed = g.with_cells_blocked(&[1, 5]).unwrap();
+        assert_eq!(closed.free_count(), g.free_count() - 2);
+        assert!(closed.is_blocked(1) && closed.is_blocked(5) && !closed.is_blocked(0));
+        assert_eq!(closed.cell_centre_world(7), g.cell_centre_world(7));
+        assert_eq!(closed.cell_size(), g.cell_size());
+        assert!(g.with_cells_blocked(&[g.len()]).is_err());
+        let all: Vec<usize> = (0..g.len()).collect();
+        assert!(g.with_cells_blocked(&all).is_err());
     }
 }
