@@ -6,7 +6,16 @@
 //! sensing and convolutional policy (the single-robot case of the team simulator, no prior knowledge). Each
 //! trial runs twice on the same target and seed: with every door open, and with K random room doors closing
 //! at a random tick in the first half of the travel budget (`team::run_trial_with_changes`): the robot then
-//! senses and replans on the new map, a closed door an obstacle for motion and sight.
+//! senses and replans on the new map, a closed door an obstacle for motion and sight. Both runs are the same,
+//! draw for draw, until the doors close, so the two columns differ only by the doors.
+//!
+//! Measured (`objsearch experiment office`, seed 1, 1000 trials, 48×15 cells of 1 m, 352 free, 3 of 18
+//! room doors closing; about 6 s on 2 cores): accuracy at distance 1 / 2 / 4 / 8, doors open 0.095 / 0.119
+//! / 0.151 / 0.186, doors closing 0.092 / 0.114 / 0.144 / 0.176; 12 % of targets are shut in. The team
+//! world's calibrated sensor (false positives 0.3, found at belief 0.25, calibrated on 15×15 maps with an
+//! informed prior) ends 79 % of these trials with a discovery at a wrong cell (17 % next to the target) on
+//! this larger floor with a uniform prior; `--threshold 0.5` halves that (0.43) and gives 0.063 / 0.133 /
+//! 0.228 / 0.410 open, 0.062 / 0.129 / 0.226 / 0.392 closing.
 
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common;
@@ -351,18 +360,24 @@ pub fn run(args: Args) -> Result<(), String> {
         ]);
     }
     let n = trials.max(1) as f64;
-    let wrong = |pick: fn(&TrialPair) -> &TrialOutcome| {
+    let wrong = |pick: fn(&TrialPair) -> &TrialOutcome, near: bool| {
         pairs
             .iter()
             .map(pick)
-            .filter(|o| o.discovered_at[0].is_some_and(|c| c != o.targets[0]))
+            .filter(|o| {
+                o.discovered_at[0].is_some_and(|c| {
+                    c != o.targets[0] && (!near || g.cell_distance(c, o.targets[0]) < 1.5)
+                })
+            })
             .count() as f64
             / n
     };
     println!(
-        "  trials ended by a discovery at a wrong cell: open {:.3}, closing {:.3}",
-        wrong(|p| &p.open),
-        wrong(|p| &p.closing)
+        "  trials ended by a discovery at a wrong cell: open {:.3}, closing {:.3} (next to the target: {:.3}, {:.3})",
+        wrong(|p| &p.open, false),
+        wrong(|p| &p.closing, false),
+        wrong(|p| &p.open, true),
+        wrong(|p| &p.closing, true)
     );
     println!(
         "  targets shut behind a closed door: {:.3} of trials",
@@ -399,7 +414,7 @@ pub fn run(args: Args) -> Result<(), String> {
 }
 
 /// Draws the floor with one trial's path (doors closing): obstacles grey, open doors green, closed doors
-/// red, the path blue, the start a green dot, the target a red one.
+/// red, the path blue (a dot per cell reached), the start a green dot, the target a red one.
 fn draw_trial(path: &Path, floor: &OfficeFloor, pair: &TrialPair) -> Result<(), String> {
     crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
@@ -416,9 +431,13 @@ fn draw_trial(path: &Path, floor: &OfficeFloor, pair: &TrialPair) -> Result<(), 
         .iter()
         .map(|&d| floor.doors[d].0.as_str())
         .collect();
+    let which = if names.len() <= 4 {
+        names.join(", ")
+    } else {
+        format!("{} doors", names.len())
+    };
     let title = format!(
-        "trial 1: doors {} close at tick {}; target {}",
-        names.join(", "),
+        "trial 1: {which} (red) close at tick {}; target {}",
         pair.plan.close_tick,
         if found { "localised" } else { "not localised" }
     );
@@ -459,7 +478,11 @@ fn draw_trial(path: &Path, floor: &OfficeFloor, pair: &TrialPair) -> Result<(), 
     }
     let mut points = vec![centre(floor.start)];
     points.extend(pair.closing.paths[0].iter().map(|&c| centre(c)));
-    root.draw(&PathElement::new(points, BLUE.stroke_width(2)))
+    for &p in &points {
+        root.draw(&Circle::new(p, 3, BLUE.filled()))
+            .map_err(|e| err(e.to_string()))?;
+    }
+    root.draw(&PathElement::new(points, BLUE))
         .map_err(|e| err(e.to_string()))?;
     root.draw(&Circle::new(
         centre(floor.start),
