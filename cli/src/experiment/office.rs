@@ -385,6 +385,30 @@ pub fn run(args: Args) -> Result<(), String> {
     );
     let csv = args.out.join("office.csv");
     vs_common::write_csv(&csv, &["distance", "open", "closing"], &rows)?;
+    let series = |label: &str, acc: &[f64]| vs_common::Series {
+        label: label.to_string(),
+        points: config
+            .checkpoints
+            .iter()
+            .copied()
+            .zip(acc.iter().copied())
+            .collect(),
+    };
+    let chart = args.out.join("office_accuracy.png");
+    vs_common::line_chart(
+        &chart,
+        &format!(
+            "Office floor: 1 robot, {trials} trials, {} doors closing",
+            args.close_doors
+        ),
+        "normalised covered distance",
+        "fraction of targets localised",
+        &[
+            series("doors open", &open),
+            series("doors closing", &closing),
+        ],
+        false,
+    )?;
     let mut visits = vec![0u64; g.len()];
     for p in &pairs {
         for &c in &p.closing.paths[0] {
@@ -405,8 +429,9 @@ pub fn run(args: Args) -> Result<(), String> {
         draw_trial(&path_png, &floor, first)?;
     }
     println!(
-        "wrote {}, {} and {}",
+        "wrote {}, {}, {} and {}",
         csv.display(),
+        chart.display(),
         heat.display(),
         path_png.display()
     );
