@@ -1,7 +1,7 @@
 //! `objsearch experiment office`: paper B Fig. 8, the search on a department floor (three labs, 13 offices,
 //! a conference room: `maps/office_floor.*`), with doors that close during a run.
 //!
-//! The floor's occupancy grid is downsampled to search cells; one robot starts in the lobby and searches
+//! The floor's occupancy grid is downsampled to search cells; one robot (`--robots`) starts in the lobby and searches
 //! for one target placed uniformly at random on a free cell (not a doorway) with the team experiments'
 //! sensing and convolutional policy (the single-robot case of the team simulator, no prior knowledge). Each
 //! trial runs twice on the same target and seed: with every door open, and with K random room doors closing
@@ -15,7 +15,8 @@
 //! world's calibrated sensor (false positives 0.3, found at belief 0.25, calibrated on 15×15 maps with an
 //! informed prior) ends 79 % of these trials with a discovery at a wrong cell (17 % next to the target) on
 //! this larger floor with a uniform prior; `--threshold 0.5` halves that (0.43) and gives 0.063 / 0.133 /
-//! 0.228 / 0.410 open, 0.062 / 0.129 / 0.226 / 0.392 closing.
+//! 0.228 / 0.410 open, 0.062 / 0.129 / 0.226 / 0.392 closing. `--robots 2` (the second starts next to the
+//! first, CSR 0.5): 0.144 / 0.176 / 0.204 / 0.215 open, 0.142 / 0.171 / 0.198 / 0.209 closing.
 
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common;
@@ -46,6 +47,9 @@ pub struct Args {
     /// the floor's walls are 0.15 m thick, so at 1 m cells a majority rule would erase every wall.
     #[arg(long, default_value_t = 0.1)]
     obstacle_fraction: f64,
+    /// Robots, starting at the start waypoint and the free cells nearest to it.
+    #[arg(long, default_value_t = 1)]
+    robots: usize,
     /// Room doors that close during a run (0: doors stay open).
     #[arg(long, default_value_t = 3)]
     close_doors: usize,
@@ -172,11 +176,28 @@ impl OfficeFloor {
             .map_err(|e| e.to_string())
     }
 
-    /// The cells a target may be on: free, not a doorway, not the start.
-    pub fn target_cells(&self) -> Vec<usize> {
+    /// The start cells of `robots` robots: the start and the free cells nearest to it (not doorways).
+    pub fn starts(&self, robots: usize) -> Result<Vec<usize>, String> {
+        let field = DistanceField::new(&Traversability::from_search_grid(&self.grid), self.start)
+            .map_err(|e| e.to_string())?;
+        let mut cells: Vec<usize> = self
+            .grid
+            .free_cells()
+            .filter(|&c| !self.is_door(c))
+            .collect();
+        cells.sort_by(|&a, &b| field.get(a).total_cmp(&field.get(b)).then(a.cmp(&b)));
+        if robots > cells.len() {
+            return Err(format!("{robots} robots do not fit on the floor"));
+        }
+        cells.truncate(robots);
+        Ok(cells)
+    }
+
+    /// The cells a target may be on: free, not a doorway, not one of `starts`.
+    pub fn target_cells(&self, starts: &[usize]) -> Vec<usize> {
         self.grid
             .free_cells()
-            .filter(|&c| c != self.start && !self.is_door(c))
+            .filter(|&c| !starts.contains(&c) && !self.is_door(c))
             .collect()
     }
 }
@@ -236,7 +257,8 @@ pub fn run_pairs(
     progress: impl Fn() + Sync,
 ) -> Result<Vec<TrialPair>, String> {
     let open = world_on(floor.grid.clone())?;
-    let targets = floor.target_cells();
+    let starts = floor.starts(config.robots)?;
+    let targets = floor.target_cells(&starts);
     let closable = floor.closable();
     if close_doors > closable.len() {
         return Err(format!(
@@ -252,14 +274,9 @@ pub fn run_pairs(
             let trial_seed = team::derive_seed(seed, t);
             let mut rng = ChaCha8Rng::seed_from_u64(trial_seed);
             let plan = plan_trial(&targets, &closable, close_doors, budget_ticks / 2, &mut rng);
-            let scenario = Scenario::fixed(
-                &open,
-                config,
-                vec![floor.start],
-                vec![plan.target],
-                &mut rng,
-            )
-            .map_err(|e| e.to_string())?;
+            let scenario =
+                Scenario::fixed(&open, config, starts.clone(), vec![plan.target], &mut rng)
+                    .map_err(|e| e.to_string())?;
             let run = |changes: &[MapChange]| {
                 team::run_trial_with_changes(&open, config, &scenario, trial_seed, changes)
                     .map_err(|e| e.to_string())
@@ -323,7 +340,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let baseline = Baseline::train(&args.team, &args.out)?;
     let mut team_args = args.team.clone();
     team_args.bias = 0.0;
-    let config = team_args.config(Method::Proposed, 1, 1, args.distances.clone())?;
+    let config = team_args.config(Method::Proposed, args.robots, 1, args.distances.clone())?;
     let trials = args.team.trials_or(1000);
     let bar = vs_common::progress(trials as u64, "office floor");
     let start = Instant::now();
@@ -344,8 +361,9 @@ pub fn run(args: Args) -> Result<(), String> {
     let closing = accuracy(&pairs.iter().map(|p| &p.closing).collect::<Vec<_>>(), k);
     let shut_in = pairs.iter().filter(|p| p.shut_in).count();
     println!(
-        "1 robot, 1 target (uniform, no prior), {trials} trials, {} of {} room doors close at a random tick \
-         in the first half of the budget ({secs:.1} s)",
+        "{} robot(s), 1 target (uniform, no prior), {trials} trials, {} of {} room doors close at a random \
+         tick in the first half of the budget ({secs:.1} s)",
+        args.robots,
         args.close_doors,
         floor.closable().len()
     );
@@ -398,8 +416,8 @@ pub fn run(args: Args) -> Result<(), String> {
     vs_common::line_chart(
         &chart,
         &format!(
-            "Office floor: 1 robot, {trials} trials, {} doors closing",
-            args.close_doors
+            "Office floor: {} robot(s), {trials} trials, {} doors closing",
+            args.robots, args.close_doors
         ),
         "normalised covered distance",
         "fraction of targets localised",
@@ -409,10 +427,12 @@ pub fn run(args: Args) -> Result<(), String> {
         ],
         false,
     )?;
-    let mut visits = vec![0u64; g.len()];
+    let mut visits = vec![vec![0u64; g.len()]; config.robots];
     for p in &pairs {
-        for &c in &p.closing.paths[0] {
-            visits[c] += 1;
+        for (v, path) in visits.iter_mut().zip(&p.closing.paths) {
+            for &c in path {
+                v[c] += 1;
+            }
         }
     }
     let heat = args.out.join("office_visits.png");
@@ -420,13 +440,13 @@ pub fn run(args: Args) -> Result<(), String> {
         &heat,
         &format!("Office floor: visits over {trials} trials, doors closing (start red)"),
         g,
-        &[visits],
-        &[floor.start],
+        &visits,
+        &floor.starts(config.robots)?,
         &[],
     )?;
     let path_png = args.out.join("office_path.png");
     if let Some(first) = pairs.first() {
-        draw_trial(&path_png, &floor, first)?;
+        draw_trial(&path_png, &floor, &floor.starts(config.robots)?, first)?;
     }
     println!(
         "wrote {}, {}, {} and {}",
@@ -439,8 +459,14 @@ pub fn run(args: Args) -> Result<(), String> {
 }
 
 /// Draws the floor with one trial's path (doors closing): obstacles grey, open doors green, closed doors
-/// red, the path blue (a dot per cell reached), the start a green dot, the target a red one.
-fn draw_trial(path: &Path, floor: &OfficeFloor, pair: &TrialPair) -> Result<(), String> {
+/// red, the robots' paths from `starts` blue, magenta, … (a dot per cell reached), the starts green dots,
+/// the target a red one.
+fn draw_trial(
+    path: &Path,
+    floor: &OfficeFloor,
+    starts: &[usize],
+    pair: &TrialPair,
+) -> Result<(), String> {
     crate::font::register();
     let err = |e: String| format!("{}: {e}", path.display());
     let g = &floor.grid;
@@ -501,20 +527,20 @@ fn draw_trial(path: &Path, floor: &OfficeFloor, pair: &TrialPair) -> Result<(), 
         ))
         .map_err(|e| err(e.to_string()))?;
     }
-    let mut points = vec![centre(floor.start)];
-    points.extend(pair.closing.paths[0].iter().map(|&c| centre(c)));
-    for &p in &points {
-        root.draw(&Circle::new(p, 3, BLUE.filled()))
+    let colours = [BLUE, MAGENTA, CYAN, BLACK];
+    for (r, (&from, cells)) in starts.iter().zip(&pair.closing.paths).enumerate() {
+        let colour = colours[r % colours.len()];
+        let mut points = vec![centre(from)];
+        points.extend(cells.iter().map(|&c| centre(c)));
+        for &p in &points {
+            root.draw(&Circle::new(p, 3, colour.filled()))
+                .map_err(|e| err(e.to_string()))?;
+        }
+        root.draw(&PathElement::new(points, colour))
+            .map_err(|e| err(e.to_string()))?;
+        root.draw(&Circle::new(centre(from), 6, RGBColor(0, 160, 0).filled()))
             .map_err(|e| err(e.to_string()))?;
     }
-    root.draw(&PathElement::new(points, BLUE))
-        .map_err(|e| err(e.to_string()))?;
-    root.draw(&Circle::new(
-        centre(floor.start),
-        6,
-        RGBColor(0, 160, 0).filled(),
-    ))
-    .map_err(|e| err(e.to_string()))?;
     root.draw(&Circle::new(
         centre(pair.plan.target),
         6,
@@ -586,7 +612,7 @@ mod tests {
         let closed = f.closed(&[d]).unwrap();
         assert!(!reach(&closed, 5, 11));
         assert!(reach(&closed, 9, 11), "office_2 stays open");
-        assert!(!f.target_cells().iter().any(|&c| f.is_door(c)));
+        assert!(!f.target_cells(&[f.start]).iter().any(|&c| f.is_door(c)));
     }
 
     #[test]
@@ -627,5 +653,21 @@ mod tests {
             );
         }
         assert!(a.iter().any(|p| p.shut_in), "some target is shut in");
+        let starts = f.starts(2).unwrap();
+        assert_eq!(starts[0], f.start);
+        assert_eq!(f.grid.cell_distance(starts[0], starts[1]), 1.0);
+        let two = TeamConfig {
+            robots: 2,
+            ..config()
+        };
+        for p in run_pairs(&f, &world_on, &two, 4, 4, 3, || ()).unwrap() {
+            assert_eq!(p.closing.paths.len(), 2);
+            assert!(p
+                .closing
+                .paths
+                .iter()
+                .flatten()
+                .all(|&c| !f.grid.is_blocked(c)));
+        }
     }
 }
