@@ -1,9 +1,9 @@
 //! `objsearch experiment office`: paper B Fig. 8, the search on a department floor (three labs, 13 offices,
 //! a conference room: `maps/office_floor.*`), with doors that close during a run.
 //!
-//! The floor's occupancy grid is downsampled to search cells; one robot (`--robots`) starts in the lobby and searches
-//! for one target placed uniformly at random on a free cell (not a doorway) with the team experiments'
-//! sensing and convolutional policy (the single-robot case of the team simulator, no prior knowledge). Each
+//! The floor's occupancy grid is downsampled to search cells; one robot (`--robots`) starts in the lobby
+//! and searches for one target placed uniformly at random on a free cell (not a doorway) with the team
+//! experiments' sensing and convolutional policy (the team simulator, no prior knowledge). Each
 //! trial runs twice on the same target and seed: with every door open, and with K random room doors closing
 //! at a random tick in the first half of the travel budget (`team::run_trial_with_changes`): the robot then
 //! senses and replans on the new map, a closed door an obstacle for motion and sight. Both runs are the same,
