@@ -4,22 +4,11 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use team::{
-    run_trial, run_trial_with_changes, MapChange, Method, Scenario, TeamConfig, World, TEAM_SENSOR,
-};
-use vsearch::{ConvPolicy, Kernel, SearchGrid, TabularPolicy};
+use team::{run_trial, run_trial_with_changes, MapChange, Method, Scenario, TeamConfig, World};
+mod common;
 
-/// A world on `grid` with a hand-made 3×3 kernel (looks where the belief is), no training.
-fn world(grid: SearchGrid) -> World {
-    let base = SearchGrid::open(5, 5).unwrap();
-    let n = base.len();
-    let w: Vec<f64> = (0..n * n)
-        .map(|k| (-(base.cell_distance(k / n, k % n).powi(2)) / 0.5).exp())
-        .collect();
-    let kernel = Kernel::extract(&TabularPolicy::new(&base, w).unwrap(), 3, true).unwrap();
-    let policy = ConvPolicy::new(&kernel, &grid).unwrap();
-    World::new(grid, TEAM_SENSOR, policy).unwrap()
-}
+use common::world;
+use vsearch::SearchGrid;
 
 const SIDE: usize = 12;
 const DOOR: (usize, usize) = (6, 6);

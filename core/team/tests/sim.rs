@@ -4,28 +4,13 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use team::{
-    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TargetChoice, TeamConfig, World,
+    run_trial, run_trials, Method, PriorSpec, Scenario, Sharing, TargetChoice, TeamConfig,
     TEAM_SENSOR,
 };
-use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
+mod common;
 
-/// The team experiments' calibrated world ([`TEAM_SENSOR`]) with a convolutional policy from a hand-made 5×5 baseline that looks where the belief is (W[s][a] falls off
-/// with the distance from s to a), so the tests need no policy training.
-fn world(grid: SearchGrid) -> World {
-    world_with(grid, TEAM_SENSOR)
-}
-
-/// `world` with the observation model `model`.
-fn world_with(grid: SearchGrid, model: ObservationModel) -> World {
-    let base = SearchGrid::open(5, 5).unwrap();
-    let n = base.len();
-    let w: Vec<f64> = (0..n * n)
-        .map(|k| (-(base.cell_distance(k / n, k % n).powi(2)) / 0.5).exp())
-        .collect();
-    let kernel = Kernel::extract(&TabularPolicy::new(&base, w).unwrap(), 3, true).unwrap();
-    let policy = ConvPolicy::new(&kernel, &grid).unwrap();
-    World::new(grid, model, policy).unwrap()
-}
+use common::{world, world_with};
+use vsearch::{ObservationModel, SearchGrid};
 
 /// A 20×20 map with walls and blocks, as in the Fig. 6 experiment.
 fn walled() -> SearchGrid {
