@@ -121,13 +121,23 @@ impl AlphaPolicy {
             .attribute("vectorLength")
             .and_then(|x| x.trim().parse().ok())
             .ok_or_else(|| err(av, "expected attribute vectorLength=\"N\"".into()))?;
-        let mut vectors = Vec::new();
+        let mut vectors: Vec<AlphaVector> = Vec::new();
         for n in av.children().filter(|n| n.is_element()) {
             let action: usize = n
                 .attribute("action")
                 .and_then(|x| x.trim().parse().ok())
                 .ok_or_else(|| err(n, "expected attribute action=\"INDEX\"".into()))?;
-            let mut values = vec![0.0; len];
+            if (vectors.len() + 1).saturating_mul(len) > MAX_POLICY_VALUES {
+                return Err(err(
+                    n,
+                    format!(
+                        "{} vectors of vectorLength {len} exceed the {MAX_POLICY_VALUES} values a \
+                         policy may hold",
+                        vectors.len() + 1
+                    ),
+                ));
+            }
+            let mut values = Vec::new();
             match n.tag_name().name() {
                 "Vector" => {
                     let text = n.text().unwrap_or("");
@@ -143,6 +153,7 @@ impl AlphaPolicy {
                     values = nums;
                 }
                 "SparseVector" => {
+                    values = vec![0.0; len];
                     for e in n.children().filter(|c| c.has_tag_name("Entry")) {
                         let t: Vec<&str> = e.text().unwrap_or("").split_whitespace().collect();
                         let parsed = (t.len() == 2)
@@ -176,6 +187,11 @@ impl AlphaPolicy {
         })
     }
 }
+
+/// The most values (vectors × vectorLength) a policy file may declare: 2^27 (1 GiB of f64), far above any
+/// policy objsearch solves, so that a corrupt length is an error instead of an allocation the machine cannot
+/// make.
+const MAX_POLICY_VALUES: usize = 1 << 27;
 
 fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;")

@@ -62,3 +62,22 @@ fn errors_have_file_and_line() {
     .to_string();
     assert!(e.contains("action"), "{e}");
 }
+
+#[test]
+fn a_corrupt_vector_length_is_an_error_not_an_allocation() {
+    // Found by the fuzz test: a mutated vectorLength asked for 80 GB and aborted the process.
+    let huge = "<Policy>\n<AlphaVector vectorLength=\"9999999999\">\n<SparseVector action=\"0\"><Entry>0 1</Entry></SparseVector>\n</AlphaVector>\n</Policy>";
+    let e = AlphaPolicy::from_sarsop_xml(huge, "h.policy")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("h.policy:3:") && e.contains("exceed"), "{e}");
+    // Many vectors of a moderate length add up too.
+    let row = "<SparseVector action=\"0\"><Entry>0 1</Entry></SparseVector>\n".repeat(20);
+    let many = format!(
+        "<Policy>\n<AlphaVector vectorLength=\"10000000\">\n{row}</AlphaVector>\n</Policy>"
+    );
+    let e = AlphaPolicy::from_sarsop_xml(&many, "m.policy")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("14 vectors") && e.contains("exceed"), "{e}");
+}
