@@ -137,8 +137,7 @@ impl AlphaPolicy {
                     ),
                 ));
             }
-            let mut values = Vec::new();
-            match n.tag_name().name() {
+            let values = match n.tag_name().name() {
                 "Vector" => {
                     let text = n.text().unwrap_or("");
                     let nums: Result<Vec<f64>, _> =
@@ -150,10 +149,10 @@ impl AlphaPolicy {
                             format!("expected {len} numbers in <Vector>, found {}", nums.len()),
                         ));
                     }
-                    values = nums;
+                    nums
                 }
                 "SparseVector" => {
-                    values = vec![0.0; len];
+                    let mut values = vec![0.0; len];
                     for e in n.children().filter(|c| c.has_tag_name("Entry")) {
                         let t: Vec<&str> = e.text().unwrap_or("").split_whitespace().collect();
                         let parsed = (t.len() == 2)
@@ -171,6 +170,7 @@ impl AlphaPolicy {
                             }
                         }
                     }
+                    values
                 }
                 other => {
                     return Err(err(
@@ -178,7 +178,7 @@ impl AlphaPolicy {
                         format!("expected <Vector> or <SparseVector>, found <{other}>"),
                     ))
                 }
-            }
+            };
             vectors.push(AlphaVector { action, values });
         }
         Ok(AlphaPolicy {
