@@ -79,6 +79,23 @@ struct Setting<'w> {
     config: TeamConfig,
 }
 
+impl<'w> Setting<'w> {
+    /// The Proposed method with `team`'s settings, `robots` robots and `targets` targets on `world`.
+    fn proposed(
+        label: String,
+        world: &'w World,
+        team: &TeamArgs,
+        (robots, targets): (usize, usize),
+        distances: &[f64],
+    ) -> Result<Self, String> {
+        Ok(Setting {
+            label,
+            world,
+            config: team.config(Method::Proposed, robots, targets, distances.to_vec())?,
+        })
+    }
+}
+
 /// What every panel shares: the distances, trials and seed, and the CSV rows of all panels.
 struct Panels<'a> {
     distances: &'a [f64],
@@ -213,13 +230,7 @@ pub fn run(args: Args) -> Result<(), String> {
         );
         let settings = teams
             .iter()
-            .map(|&(r, k)| {
-                Ok(Setting {
-                    label: format!("{r}x{k}"),
-                    world: &world,
-                    config: args.team.config(Method::Proposed, r, k, d.clone())?,
-                })
-            })
+            .map(|&(r, k)| Setting::proposed(format!("{r}x{k}"), &world, &args.team, (r, k), d))
             .collect::<Result<Vec<_>, String>>()?;
         let png_a = args.out.join("fig5a.png");
         panels.run_and_chart(
@@ -241,16 +252,13 @@ pub fn run(args: Args) -> Result<(), String> {
             .biases
             .iter()
             .map(|&b| {
-                Ok(Setting {
-                    label: format!("bias {b}"),
-                    world: &world,
-                    config: with(args.team.csr, b).config(
-                        Method::Proposed,
-                        args.robots,
-                        args.targets,
-                        d.clone(),
-                    )?,
-                })
+                Setting::proposed(
+                    format!("bias {b}"),
+                    &world,
+                    &with(args.team.csr, b),
+                    (args.robots, args.targets),
+                    d,
+                )
             })
             .collect::<Result<Vec<_>, String>>()?;
         let png_b = args.out.join("fig5b.png");
@@ -272,19 +280,15 @@ pub fn run(args: Args) -> Result<(), String> {
             .iter()
             .flat_map(|&(sharing, name)| args.csrs.iter().map(move |&c| (sharing, name, c)))
             .map(|(sharing, name, c)| {
-                Ok(Setting {
-                    label: format!("csr {c}{name}"),
-                    world: &world,
-                    config: TeamConfig {
-                        sharing,
-                        ..with(c, args.csr_bias).config(
-                            Method::Proposed,
-                            args.csr_robots,
-                            args.targets,
-                            d.clone(),
-                        )?
-                    },
-                })
+                let mut setting = Setting::proposed(
+                    format!("csr {c}{name}"),
+                    &world,
+                    &with(c, args.csr_bias),
+                    (args.csr_robots, args.targets),
+                    d,
+                )?;
+                setting.config.sharing = sharing;
+                Ok(setting)
             })
             .collect::<Result<Vec<_>, String>>()?;
         let by_csr = panels.run("c", "CSR (packets carry)", &settings)?;
@@ -334,16 +338,13 @@ pub fn run(args: Args) -> Result<(), String> {
             .iter()
             .zip(&worlds)
             .map(|(&side, world)| {
-                Ok(Setting {
-                    label: format!("{side}x{side}"),
+                Setting::proposed(
+                    format!("{side}x{side}"),
                     world,
-                    config: args.team.config(
-                        Method::Proposed,
-                        args.robots,
-                        args.targets,
-                        d.clone(),
-                    )?,
-                })
+                    &args.team,
+                    (args.robots, args.targets),
+                    d,
+                )
             })
             .collect::<Result<Vec<_>, String>>()?;
         let png_d = args.out.join("fig5d.png");
