@@ -23,7 +23,7 @@ pub struct Args {
 /// Runs the benchmark.
 pub fn run(mut args: Args) -> Result<(), String> {
     crate::experiment::vs_common::create_out_dir(&args.out)?;
-    args.team.decoys.get_or_insert(team_table1::DECOYS);
+    args.team.decoys.get_or_insert(team::TABLE1_DECOYS);
     let trials = args.team.trials_or(1000);
     let baseline = Baseline::train(&args.team, &args.out)?;
     let world = baseline.world(SearchGrid::open(15, 15).map_err(|e| e.to_string())?)?;

@@ -27,16 +27,21 @@ pub struct TeamArgs {
     /// Distance charged for looking again from the same cell.
     #[arg(long, default_value_t = 1.0)]
     pub look_cost: f64,
+    /// A moving robot also analyses the scene every this many cells on the way to its goal (0: only at the
+    /// goal; calibrated, see `team::TEAM_SENSOR`).
+    #[arg(long, default_value_t = TeamConfig::default().look_interval)]
+    pub look_interval: usize,
     /// Mass of each prior bump (a 3x3 Gaussian on a target's true cell and on each decoy), relative to the
     /// uniform part's 1.
     #[arg(long, default_value_t = 0.2)]
     pub bias: f64,
     /// Prior bumps on random cells besides the one on the target's true cell [default: team-table1 and
-    /// bench team 2 ("prior belief assigned to multiple areas"), team-fig5 and team-fig6 0].
+    /// bench team the calibrated `team::TABLE1_DECOYS` ("prior belief assigned to multiple areas"),
+    /// team-fig5 and team-fig6 0].
     #[arg(long)]
     pub decoys: Option<usize>,
     /// Exponent of the travel discount in target choice (Eq. 15 traded off against distance).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = TargetChoice::default().gamma)]
     pub target_gamma: f64,
     /// Factor on a target a teammate pursues from closer by.
     #[arg(long, default_value_t = TargetChoice::default().teammate_factor)]
@@ -90,6 +95,7 @@ impl TeamArgs {
             checkpoints,
             threshold: self.threshold,
             look_cost: self.look_cost,
+            look_interval: self.look_interval,
             prior: PriorSpec {
                 bias: self.bias,
                 decoys: self.decoys.unwrap_or(0),
@@ -132,6 +138,9 @@ pub struct TeamSensorArgs {
     /// False-positive rate outside the view.
     #[arg(long, default_value_t = team::TEAM_SENSOR.false_positive)]
     pub false_positive: f64,
+    /// Spread of a detection's reported location around the target (σ_loc, cells; 0: exact).
+    #[arg(long, default_value_t = team::TEAM_SENSOR.locate_sigma)]
+    pub locate_sigma: f64,
 }
 
 impl TeamSensorArgs {
@@ -144,7 +153,10 @@ impl TeamSensorArgs {
             beta_block: self.beta_block,
             false_positive: self.false_positive,
         };
-        flags.model_over(team::TEAM_SENSOR)
+        flags.model_over(ObservationModel {
+            locate_sigma: self.locate_sigma,
+            ..team::TEAM_SENSOR
+        })
     }
 }
 

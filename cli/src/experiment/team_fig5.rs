@@ -1,6 +1,6 @@
 //! `objsearch experiment team-fig5`: paper B Fig. 5 on open maps with random robot and target cells:
 //! (a) robots × targets combinations on 15×15, (b) prior bias levels, (c) communication success rate from
-//! 0 to 1, and (d) the same team on 4×4 … 25×25 maps. Accuracy = fraction of targets localised at each
+//! 0 to 1 (on 25×25, `--csr-side`), and (d) the same team on 4×4 … 25×25 maps. Accuracy = fraction of targets localised at each
 //! normalised covered distance.
 
 use super::team_common::{self, Baseline, TeamArgs};
@@ -15,7 +15,7 @@ pub struct Args {
     /// Output folder for the CSVs, PNGs and the trained baseline.
     #[arg(long, default_value = "results/team-fig5")]
     out: PathBuf,
-    /// Side of the open square map of (a), (b) and (c).
+    /// Side of the open square map of (a) and (b).
     #[arg(long, default_value_t = 15)]
     side: usize,
     /// Robots x targets combinations of (a), e.g. 1x1,2x2.
@@ -34,6 +34,11 @@ pub struct Args {
     /// Robots of (c): communication matters most when several robots split an unknown map.
     #[arg(long, default_value_t = 3)]
     csr_robots: usize,
+    /// Side of the open square map of (c). The calibrated sensor (`team::TEAM_SENSOR`, range 8) sees most of
+    /// a 15×15 map from anywhere, so there each of 3 robots localises both targets alone and the CSR shows
+    /// only early on; on 25×25 the robots need each other's beliefs.
+    #[arg(long, default_value_t = 25)]
+    csr_side: usize,
     /// Prior bias of (c) (0: no prior knowledge).
     #[arg(long, default_value_t = 0.0)]
     csr_bias: f64,
@@ -268,10 +273,12 @@ pub fn run(args: Args) -> Result<(), String> {
 
     if runs("c") {
         println!(
-            "Fig. 5(c): {} robots, {} targets, bias {}, CSR (rows) x distance (columns); CSR 0 = independent robots; \
-             packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
-            args.csr_robots, args.targets, args.csr_bias
+            "Fig. 5(c): {} robots, {} targets, {}x{}, bias {}, CSR (rows) x distance (columns); CSR 0 = independent \
+             robots; packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
+            args.csr_robots, args.targets, args.csr_side, args.csr_side, args.csr_bias
         );
+        let world_c = baseline
+            .world(SearchGrid::open(args.csr_side, args.csr_side).map_err(|e| e.to_string())?)?;
         let sharings = [
             (Sharing::Current, ""),
             (Sharing::OwnEvidence, " own evidence"),
@@ -282,7 +289,7 @@ pub fn run(args: Args) -> Result<(), String> {
             .map(|(sharing, name, c)| {
                 let mut setting = Setting::proposed(
                     format!("csr {c}{name}"),
-                    &world,
+                    &world_c,
                     &with(c, args.csr_bias),
                     (args.csr_robots, args.targets),
                     d,
@@ -311,6 +318,7 @@ pub fn run(args: Args) -> Result<(), String> {
                     })
             })
             .collect();
+        fig5c_check(csrs, &by_csr[..csrs.len()], d);
         let png_c = args.out.join("fig5c.png");
         vs_common::line_chart(
             &png_c,
@@ -370,4 +378,24 @@ pub fn run(args: Args) -> Result<(), String> {
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     println!("wrote {}", names.join(", "));
     Ok(())
+}
+
+/// Prints the Fig. 5(c) acceptance check on the rows with the paper's packets (`by_csr[c][k]`: accuracy at
+/// CSR `csrs[c]`, distance `d[k]`), at distances 2 and 3 (the localisation capability once the search has
+/// run its course): accuracy falls at low CSR (CSR 0.3 gains on CSR 0) and flattens above (the gain from
+/// CSR 0.3 to 1 is under half the gain from 0 to 0.3).
+fn fig5c_check(csrs: &[f64], by_csr: &[Vec<f64>], d: &[f64]) {
+    let at = |csr: f64, k: usize| csrs.iter().position(|&c| c == csr).map(|c| by_csr[c][k]);
+    for (k, &x) in d.iter().enumerate().filter(|(_, &x)| x == 2.0 || x == 3.0) {
+        let (Some(none), Some(low), Some(high)) = (at(0.0, k), at(0.3, k), at(1.0, k)) else {
+            println!("check at distance {x}: needs CSR 0, 0.3 and 1 among --csrs");
+            continue;
+        };
+        let (rise, rest) = (low - none, high - low);
+        let pass = rise > 0.0 && rest < rise / 2.0;
+        println!(
+            "check at distance {x}: CSR 0 -> 0.3 gains {rise:+.3}, 0.3 -> 1 gains {rest:+.3}: falls at low CSR and flattens above: {}",
+            if pass { "pass" } else { "FAIL" }
+        );
+    }
 }

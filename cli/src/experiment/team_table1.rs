@@ -15,10 +15,6 @@ pub const PAPER: [[f64; 4]; 3] = [
     [0.153, 0.544, 0.825, 0.957],
 ];
 
-/// Prior bumps besides the true cell's in Table 1: "prior belief was assigned to multiple areas in the map
-/// (including the target location)", read as three areas, one of them the true one.
-pub const DECOYS: usize = 2;
-
 /// The normalised covered distances of Table 1.
 pub const DISTANCES: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
 
@@ -32,7 +28,7 @@ pub struct Args {
     #[arg(long, default_value_t = 15)]
     side: usize,
     /// Rows to run, comma-separated (random, heuristic, proposed); the acceptance checks need all three.
-    /// Calibrating the simulated world runs `--methods random` only (see `team::TEAM_SENSOR`).
+    /// Calibrating the simulated world runs `--methods random,heuristic` only (see `team::TEAM_SENSOR`).
     #[arg(long, value_delimiter = ',', default_value = "random,heuristic,proposed", value_parser = parse_method)]
     methods: Vec<Method>,
     #[command(flatten)]
@@ -42,7 +38,7 @@ pub struct Args {
 /// Runs the experiment.
 pub fn run(mut args: Args) -> Result<(), String> {
     vs_common::create_out_dir(&args.out)?;
-    args.team.decoys.get_or_insert(DECOYS);
+    args.team.decoys.get_or_insert(team::TABLE1_DECOYS);
     let baseline = Baseline::train(&args.team, &args.out)?;
     let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
     let world = baseline.world(grid)?;

@@ -1,16 +1,17 @@
 //! The team simulator: R robots search a grid with obstacles for K static targets, sharing beliefs over a
 //! link that drops packets, until every target is found or the travel budget is spent.
 //!
-//! Time runs in ticks. In each tick every robot in turn merges the packets that reached it, picks a target
-//! and a goal cell, moves one cell towards the goal (or stays and looks when it is there), analyses the scene
-//! from its new cell for every target (Eq. 3 sampled from the true target cells; an absence updates the belief
-//! by Eq. 4, a detection by Eq. 16 at the cell where range and bearing place the target: its true cell
-//! when it is in range and line of sight, else, a false positive, a random cell in view, as
-//! `ObservationModel::sample_located` draws it), and
-//! broadcasts its packet; each teammate receives it with probability CSR. A target is discovered when a
-//! robot's belief in some cell exceeds the threshold; it counts as localised when a robot discovered it at
-//! its true cell. Accuracy at a normalised covered distance d is the fraction of targets localised by the
-//! last tick at which the robots' mean travelled distance was at most d × map side.
+//! Time runs in ticks. In each tick every robot in turn merges the packets that reached it; when it has no
+//! action it chooses one (a target and a goal cell: the VS-POMDP's "move to and analyse cell i"); it moves
+//! one cell towards the goal (or stays and looks when it is there); on reaching the goal (and, with a
+//! [`TeamConfig::look_interval`], every so many cells on the way) it analyses the scene from its cell for
+//! every target, which ends the action: Eq. 3 sampled from the true target cells, with a detection located
+//! near the target (`ObservationModel::sample_located`), an absence updating the belief by Eq. 4 and a
+//! detection by Eq. 16 made exact (`Belief::update_located`). Then it broadcasts its packet; each teammate
+//! receives it with probability CSR. A target is discovered when a robot's belief in some cell exceeds the
+//! threshold; it counts as localised when a robot discovered it at its true cell. Accuracy at a normalised
+//! covered distance d is the fraction of targets localised by the last tick at which the robots' mean
+//! travelled distance was at most d × map side.
 
 use crate::error::{check, TeamError};
 use crate::packet::GridInfo;
@@ -27,65 +28,65 @@ use vsearch::{
 };
 
 /// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
-/// both to simulate detections and for the robots' belief updates: η = 0.9, σ = 3 cells, range 6 cells,
-/// 360° field of view, β_block = 0.05, false positives 0.3; with [`FOUND_THRESHOLD`] (0.25) they are the
-/// sensing constants the paper leaves open. (The single-robot experiments keep vsearch's defaults.) A noisy
-/// sensor: a look reports a target out of view 30 % of the time (at a random cell in view), so one detection
-/// moves a cell's belief by a factor of at most η / 0.3 = 3 and a target is declared only after many
-/// detections; the detection rate falls below the false-positive rate beyond 4.4 cells.
+/// both to simulate detections and for the robots' belief updates: η = 0.96, σ = 6.8 cells, range 8 cells,
+/// 360° field of view, β_block = 0.05, false positives 0.002, located detections spread by σ_loc = 0.5
+/// cells; with [`FOUND_THRESHOLD`] (0.9), [`LOOK_INTERVAL`] (0) and [`TABLE1_DECOYS`] (4) they are the
+/// settings the paper leaves open. (The single-robot experiments keep vsearch's defaults.) A wide but
+/// imprecise sensor: a look sees a target almost anywhere on a 15×15 map, yet it reports the target's own
+/// cell only 65 % of the time (a neighbour otherwise), so a target is declared after several detections.
 ///
-/// **Calibrated on the paper's Random row of Table 1.** That row depends on none of our design choices,
-/// only on the simulated world (sensor, found-threshold, map, prior, distance), so it is the row to fit the
-/// world on. For each candidate only the Random row was run (`objsearch experiment team-table1 --methods
-/// random --seed S --sigma … --range … --eta … --false-positive … --threshold …`, 1000 trials), and the
-/// candidate with the least sum of squared gaps to the paper's row over the four distances (mean over seeds
-/// 1–3) was taken; Heuristic and Proposed were not run while choosing. Field of view 360° throughout
-/// (simulated robots have no heading). Rounds (every candidate's numbers, with its round, are in
-/// `core/team/data/calibration_random_row.csv`; rounds 4–11 are rerun by `scripts/calibrate-team-sensor.sh`):
-/// (1) σ ∈ {0.5, 0.75, 1, 1.5} cells × range ∈ {1, 2, 3} × η ∈ {0.8, 0.9} × false positives ∈ {0.01,
-/// 0.002} × threshold ∈ {0.5, 0.8}; (2) σ ∈ {0.75, 1, 1.25} × range ∈ {2, 3} × η ∈ {0.9, 0.99} × false
-/// positives 0.002 × threshold ∈ {0.3, 0.4}; (3) σ ∈ {1.5, 2} × range ∈ {3, 4} × η ∈ {0.9, 0.99} × false
-/// positives 0.002 × threshold ∈ {0.3, 0.4, 0.5} (rounds 1–3 on seeds 1–3; their best, σ 1.5, range 4,
-/// false positives 0.002, threshold 0.3, mean squared-gap sum 0.0257, were the constants before);
-/// (4) noisy sensors: false positives ∈ {0.002, 0.01, 0.03, 0.1} × threshold ∈ {0.3, 0.5, 0.7, 0.8, 0.9} ×
-/// η ∈ {0.6, 0.8, 0.9} × σ ∈ {1, 1.5, 2, 3} × range ∈ {2, 3, 4, 6} on seed 1 (960), (5) its best 20 on
-/// seeds 2–3; the best sat on the grid's edges (false positives 0.1, range 6, threshold 0.3), so three small
-/// rounds went past them, each screened on seed 1 and its best confirmed on seeds 2–3: (6, 7) false
-/// positives ∈ {0.1, 0.2} × threshold ∈ {0.2, 0.25, 0.3} × η ∈ {0.9, 1} × σ ∈ {2, 2.5} × range ∈ {6, 8};
-/// (8, 9) false positives ∈ {0.2, 0.3} × threshold ∈ {0.2, 0.25} × η ∈ {0.9, 1} × σ ∈ {2.5, 3} × range 6;
-/// (10, 11) false positives ∈ {0.3, 0.4} × threshold ∈ {0.25, 0.3} × σ ∈ {3, 4} × range ∈ {6, 8}, η 0.9,
-/// where the best stopped improving. The best (mean squared-gap sum 0.0062) gives Random 0.040 / 0.219 /
-/// 0.378 / 0.476 at distance 0.5 / 1.0 / 1.5 / 2.0 (mean of seeds 1–3; the paper 0.033 / 0.171 / 0.382 /
-/// 0.537): the paper's slow start, still short at 2.0. The next were range 8 (0.0063) and false positives
-/// 0.4 (0.0079). **What it costs:** located detections spread over σ = 3 cells (Eq. 16), so the belief
-/// localises a target only to about a cell: 10–20 % of targets (every method) are declared at a cell next
-/// to their true one (`Summary::wrong`), which caps every row of Table 1.
+/// **Calibrated on the paper's two baseline rows of Table 1, Random and Heuristic.** Neither depends on
+/// the trained policy or on any choice made for the Proposed method, only on the simulated world, so they
+/// are the rows to fit the world on; Proposed was never run while choosing. Each candidate ran both rows
+/// (`objsearch experiment team-table1 --methods random,heuristic --iterations 1 --seed S --decoys …
+/// --look-interval … --sigma … --range … --eta … --false-positive … --locate-sigma … --threshold …`, 1000
+/// trials each) and was scored by the sum of squared gaps to the paper's eight numbers; the pick has the
+/// least mean over seeds 1–3. Searched: decoys ∈ {2, 3, 4, 5, 6, 8}, look interval ∈ {0, 1, 2, 3}, σ ∈
+/// [1, 7], range ∈ {2, 3, 4, 6, 8, 10, 12}, η ∈ [0.3, 1], σ_loc ∈ {0, 0.25, 0.5, 0.75, 1}, threshold ∈
+/// {0.8, 0.9, 0.95}; fixed beforehand: false positives 0.002 (models.md: "rare"), the prior bumps' mass 0.2
+/// (the paper's 20 %), 360°, β_block 0.05. Rounds (`scripts/calibrate-team-world.sh`, every candidate's
+/// numbers in `core/team/data/calibration_baseline_rows.csv`): (1) 300 random candidates on seed 1, (2) 34
+/// perturbations of each of its best 3 on seed 1, (3) the best 10 of both on seeds 2 and 3. The pick's mean
+/// squared-gap sum is 0.0055 (the next 0.0080, 0.0086); with it, the mean of seeds 1–3 at distance 0.5 /
+/// 1.0 / 1.5 / 2.0 is Random 0.033 / 0.197 / 0.375 / 0.541 (the paper 0.033 / 0.171 / 0.382 / 0.537) and
+/// Heuristic 0.088 / 0.346 / 0.571 / 0.763 (0.079 / 0.334 / 0.549 / 0.817). **What it costs:** 2–3 % of the
+/// targets (every method) are declared at a neighbouring cell (`Summary::wrong`), which caps every row.
 pub const TEAM_SENSOR: ObservationModel = ObservationModel {
-    eta: 0.9,
-    sigma: 3.0,
-    range: 6.0,
+    eta: 0.96,
+    sigma: 6.8,
+    range: 8.0,
     fov: std::f64::consts::TAU,
     beta_block: 0.05,
-    false_positive: 0.3,
+    false_positive: 0.002,
+    locate_sigma: 0.5,
 };
 
 /// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
 /// interpretation): calibrated with [`TEAM_SENSOR`], see there.
-pub const FOUND_THRESHOLD: f64 = 0.25;
+pub const FOUND_THRESHOLD: f64 = 0.9;
+
+/// Cells between analyses on the way to a goal, calibrated with [`TEAM_SENSOR`]: 0, a robot analyses the
+/// scene only at the end of each action ([`TeamConfig::look_interval`]), as the VS-POMDP's "move to and
+/// analyse cell i" reads.
+pub const LOOK_INTERVAL: usize = 0;
+
+/// Prior bumps besides the true cell's in Table 1 ([`PriorSpec::decoys`]), calibrated with [`TEAM_SENSOR`]:
+/// the paper's "prior belief was assigned to multiple areas in the map (including the target location)"
+/// says neither how many areas nor how strong; the bumps have Fig. 5's mass 0.2.
+pub const TABLE1_DECOYS: usize = 4;
 
 /// How robots choose targets and cells (the rows of the paper's Table 1).
 ///
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
 /// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
 /// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All three methods share the
-/// same sensing, belief updates, packets and merging; they differ only in how a robot picks its target and its
-/// goal cell (it then walks the A* path one cell per tick, analysing the scene from every cell it reaches as
-/// all robots do, §4.1: "a robot moving between grid cells ... periodically processes input images").
+/// same sensing, belief updates, packets and merging, and the same rule for when the scene is analysed (at
+/// the end of every action, [`TeamConfig::look_interval`]); they differ only in how a robot picks its target
+/// and its goal cell, the cell it walks to along the A* path, one cell per tick, and analyses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// A target assigned at random among the undiscovered ones (when the robot has none or its target was
-    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own),
-    /// kept until reached, then another.
+    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own).
     Random,
     /// The target whose belief peak is highest (Eq. 15 without distance; the lowest index among ties, so
     /// robots with equal beliefs pick the same target) and the most probable reachable cell of its belief as
@@ -93,9 +94,10 @@ pub enum Method {
     /// motion costs, no regard for teammates beyond the shared beliefs.
     Heuristic,
     /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
-    /// the convolutional policy's action weights (less near teammates), discounted by travel distance
-    /// (Eq. 9b), through the hot-spot planner (Eq. 10), until the target's belief peaks above
-    /// [`TargetChoice::verify_level`]; then the peak itself ([`TeamState::verify_cell`]), to verify it.
+    /// the convolutional policy's action weights (less near teammates, none on the robot's own cell),
+    /// discounted by travel distance (Eq. 9b), through the hot-spot planner (Eq. 10), until the target's
+    /// belief peaks above [`TargetChoice::verify_level`]; then the best peak cell by the same discount
+    /// ([`TeamState::verify_cell`]), to verify it.
     Proposed,
 }
 
@@ -201,6 +203,9 @@ pub struct TeamConfig {
     pub threshold: f64,
     /// Distance charged for a tick spent looking again from the same cell (cells).
     pub look_cost: f64,
+    /// A moving robot also analyses the scene after every `look_interval` cells on the way to its goal; 0
+    /// (the calibrated [`LOOK_INTERVAL`]): only at the goal, each action being "move to and analyse cell i".
+    pub look_interval: usize,
     /// The targets' prior.
     pub prior: PriorSpec,
     /// Target choice of [`Method::Proposed`].
@@ -215,7 +220,8 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
-    /// 2.0, the calibrated [`FOUND_THRESHOLD`], prior bumps of 0.2 on the true cell and 2 decoys
+    /// 2.0, the calibrated [`FOUND_THRESHOLD`] and [`LOOK_INTERVAL`], prior bumps of 0.2 on the true cell and
+    /// [`TABLE1_DECOYS`] decoys
     /// ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: with
     /// the pre-calibration sensing (σ = 1, range 2, threshold 0.8) the Eq. 10 path through 4 hot spots
     /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot
@@ -230,9 +236,10 @@ impl Default for TeamConfig {
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
             threshold: FOUND_THRESHOLD,
             look_cost: 1.0,
+            look_interval: LOOK_INTERVAL,
             prior: PriorSpec {
                 bias: 0.2,
-                decoys: 2,
+                decoys: TABLE1_DECOYS,
             },
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
@@ -409,6 +416,8 @@ pub struct TrialOutcome {
     pub paths: Vec<Vec<usize>>,
     /// Distance each robot travelled (cells; looks in place count `look_cost`).
     pub distance: Vec<f64>,
+    /// Scene analyses each robot ran.
+    pub analyses: Vec<usize>,
     /// Per target: the cell where it was first discovered, if it was.
     pub discovered_at: Vec<Option<usize>>,
     /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
@@ -425,6 +434,8 @@ struct Robot {
     cell: usize,
     distance: f64,
     goal: Option<usize>,
+    since_look: usize,
+    analyses: usize,
     rng: ChaCha8Rng,
     inbox: Vec<crate::TeamPacket>,
     path: Vec<usize>,
@@ -519,6 +530,8 @@ pub fn run_trial_with_changes(
                 cell,
                 distance: 0.0,
                 goal: None,
+                since_look: 0,
+                analyses: 0,
                 rng: ChaCha8Rng::seed_from_u64(derive_seed(seed, 1 + cell as u64)),
                 inbox: Vec::new(),
                 path: Vec::new(),
@@ -607,6 +620,7 @@ pub fn run_trial_with_changes(
             .map(|r| std::mem::take(&mut r.path))
             .collect(),
         distance: robots.iter().map(|r| r.distance).collect(),
+        analyses: robots.iter().map(|r| r.analyses).collect(),
         discovered_at,
         all_chased_first_found,
         targets: scenario.targets.clone(),
@@ -614,8 +628,11 @@ pub fn run_trial_with_changes(
     })
 }
 
-/// One robot's turn: choose target and goal, move one cell (or look again), observe every target, update
-/// the action map.
+/// One robot's turn: choose an action (target and goal cell) when it has none, move one cell towards the
+/// goal (or stay and look again when it is there), and on reaching the goal (or every
+/// [`TeamConfig::look_interval`] cells) analyse the scene for every target and update the action map. Every
+/// analysis ends the action: the robot chooses anew on its next turn (§3.3: "replan after every
+/// observation"), as it does when its target was discovered or the map changed.
 fn step_robot(
     world: &World,
     config: &TeamConfig,
@@ -626,6 +643,66 @@ fn step_robot(
 ) -> Result<(), TeamError> {
     let (grid, trav) = (&world.grid, &world.trav);
     let field = DistanceField::new(trav, robot.cell)?;
+    let pursued = robot
+        .state
+        .current_target()
+        .filter(|&t| !robot.state.discovered()[t]);
+    let goal = match (robot.goal, pursued) {
+        (Some(goal), Some(_)) => goal,
+        _ => {
+            let Some(goal) = choose_action(world, config, planner, robot, &field, weights)? else {
+                return Ok(());
+            };
+            robot.goal = Some(goal);
+            goal
+        }
+    };
+    let next = first_step(grid, trav, &field, goal).unwrap_or(robot.cell);
+    robot.distance += if next == robot.cell {
+        config.look_cost
+    } else {
+        neighbours(grid, trav, robot.cell)
+            .into_iter()
+            .find(|&(n, _)| n == next)
+            .map_or(1.0, |(_, step)| step)
+    };
+    robot.cell = next;
+    robot.path.push(next);
+    robot.since_look += 1;
+    if next != goal && robot.since_look != config.look_interval {
+        return Ok(());
+    }
+    robot.since_look = 0;
+    robot.analyses += 1;
+    robot.goal = None;
+    let state = &mut robot.state;
+    let view = View::at(next);
+    for (i, &t) in truth.iter().enumerate() {
+        match world.model.sample_located(grid, view, t, &mut robot.rng) {
+            Sensed::DetectedAt(at) => {
+                state.observe_located(&world.model, view, i, at)?;
+            }
+            Sensed::Absent => {
+                state.observe(&world.model, view, i, Observation::Absent);
+            }
+        }
+    }
+    state.record_view(&world.model, view);
+    state.decay_action_map();
+    Ok(())
+}
+
+/// The robot's next action by its method: sets its target and returns the goal cell (`None` when no target
+/// is left). `field` holds the distances from the robot's cell.
+fn choose_action(
+    world: &World,
+    config: &TeamConfig,
+    planner: &HotSpotPlanner,
+    robot: &mut Robot,
+    field: &DistanceField,
+    weights: &mut [f64],
+) -> Result<Option<usize>, TeamError> {
+    let (grid, trav) = (&world.grid, &world.trav);
     let state = &mut robot.state;
     let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
     let mut territory = Vec::new();
@@ -646,32 +723,25 @@ fn step_robot(
                 })
         }
         Method::Proposed => {
-            territory = state.territory(trav, &field, &config.choice)?;
-            state.choose_target(trav, &field, &territory, &config.choice)
+            territory = state.territory(trav, field, &config.choice)?;
+            state.choose_target(trav, field, &territory, &config.choice)
         }
     };
     state.set_current_target(target);
     let Some(target) = target else {
-        return Ok(());
-    };
-    let verify = match config.method {
-        Method::Proposed => state.verify_cell(target, &field, &territory, &config.choice),
-        _ => None,
+        return Ok(None);
     };
     let goal = match config.method {
-        Method::Random => match robot.goal {
-            Some(g) if g != robot.cell => g,
-            _ => {
-                let reachable: Vec<usize> = grid
-                    .free_cells()
-                    .filter(|&c| c != robot.cell && field.get(c).is_finite())
-                    .collect();
-                reachable
-                    .choose(&mut robot.rng)
-                    .copied()
-                    .unwrap_or(robot.cell)
-            }
-        },
+        Method::Random => {
+            let reachable: Vec<usize> = grid
+                .free_cells()
+                .filter(|&c| c != robot.cell && field.get(c).is_finite())
+                .collect();
+            reachable
+                .choose(&mut robot.rng)
+                .copied()
+                .unwrap_or(robot.cell)
+        }
         Method::Heuristic => {
             let b = state.belief(target).probs();
             let (mut best, mut top) = (Vec::new(), 0.0);
@@ -684,46 +754,22 @@ fn step_robot(
             }
             best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
         }
-        Method::Proposed if verify.is_some() => verify.unwrap_or(robot.cell),
-        Method::Proposed => {
-            world.policy.action_weights(state.belief(target), weights);
-            weights
-                .iter_mut()
-                .zip(&territory)
-                .for_each(|(w, t)| *w *= t);
-            let path = planner.plan_with_field(grid, trav, weights, &field, &mut robot.rng)?;
-            match path.next() {
-                Some(g) => g,
-                None => robot.cell,
+        Method::Proposed => match state.verify_cell(target, field, &territory, &config.choice) {
+            Some(cell) => cell,
+            None => {
+                world.policy.action_weights(state.belief(target), weights);
+                weights
+                    .iter_mut()
+                    .zip(&territory)
+                    .for_each(|(w, t)| *w *= t);
+                // Exploring, a second look from where the robot stands is worth little.
+                weights[robot.cell] = 0.0;
+                let path = planner.plan_with_field(grid, trav, weights, field, &mut robot.rng)?;
+                path.next().unwrap_or(robot.cell)
             }
-        }
+        },
     };
-    robot.goal = Some(goal);
-    let next = first_step(grid, trav, &field, goal).unwrap_or(robot.cell);
-    robot.distance += if next == robot.cell {
-        config.look_cost
-    } else {
-        neighbours(grid, trav, robot.cell)
-            .into_iter()
-            .find(|&(n, _)| n == next)
-            .map_or(1.0, |(_, step)| step)
-    };
-    robot.cell = next;
-    robot.path.push(next);
-    let view = View::at(next);
-    for (i, &t) in truth.iter().enumerate() {
-        match world.model.sample_located(grid, view, t, &mut robot.rng) {
-            Sensed::DetectedAt(at) => {
-                state.observe_detected_at(&world.model, i, at)?;
-            }
-            Sensed::Absent => {
-                state.observe(&world.model, view, i, Observation::Absent);
-            }
-        }
-    }
-    state.record_view(&world.model, view);
-    state.decay_action_map();
-    Ok(())
+    Ok(Some(goal))
 }
 
 /// Totals over many trials.

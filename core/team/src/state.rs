@@ -40,37 +40,44 @@ pub struct Teammate {
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TargetChoice {
     /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, j))^γ_t (the
-    /// Eq. 9b discount applied to Eq. 15). 0 gives the paper's plain Eq. 15.
+    /// Eq. 9b discount applied to Eq. 15), and the same for the cell it verifies ([`TeamState::verify_cell`]).
+    /// 0 gives the paper's plain Eq. 15. The default, 5, values a near look highly: with a wide sensor every
+    /// analysis informs on most of the map, so analyses per distance travelled count more than standing on
+    /// the very peak. Chosen among γ_t ∈ {1, 2, 3, 4, 5, 6, 8} by Proposed's mean accuracy over Table 1's
+    /// four distances on seeds 11–13 (0.762, 0.797, 0.804, 0.805, 0.805, 0.804, 0.792; 4 and 5 apart by
+    /// 0.0005), not on the seeds the experiments report (1–3).
     pub gamma: f64,
     /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues and has
-    /// precedence on: it is no farther from the target's best cell than this robot, or its robot id sorts
-    /// first. 1 ignores teammates. **Interpretation:** the paper allows overlap on purpose yet has robots
-    /// "rarely go to the same target"; the packet's `current_target` and pose make that possible without
-    /// negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
+    /// precedence on: it is nearer to the target's best cell than this robot, or as near and its robot id
+    /// sorts first. 1 ignores teammates; the default 0 ranks such a target below every other open one, so a robot
+    /// takes it only when nothing else is left. **Interpretation:** the paper allows overlap on purpose yet
+    /// has robots "rarely go to the same target"; the packet's `current_target` and pose make that possible
+    /// without negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
     pub teammate_factor: f64,
     /// Factor (in \[0, 1\]) on the belief of cells nearer (by travel) to a teammate's last known cell than to
     /// this robot, in target choice and in the action weights: robots leave each other's surroundings to each
     /// other and spread over the map. 1 ignores teammates. **Interpretation** of "an additional cost is
     /// included to trade-off distance of travel against expected likelihood of locating the target".
     pub territory_factor: f64,
-    /// Belief (in \[0, 1\]) above which a robot goes to verify its target's most probable cell
-    /// ([`TeamState::verify_cell`]) instead of following the action weights: standing on a cell is the
-    /// sensor's most telling look. 1 never does. The default, 0.01, lies above the uniform beliefs of Figs.
-    /// 5–6 (1/225 … 1/400), so an uninformed robot first explores by the action weights, and below Table 1's
-    /// prior peaks. In the calibrated world ([`crate::TEAM_SENSOR`]) a robot that looks at a peak from a
-    /// distance sees misses that push the belief outwards, and the target is declared a cell off: Table 1
-    /// (seed 1) Proposed localised 0.484 of the targets at distance 2.0 with level 1, 0.714 with 0.1, 0.793
-    /// with 0.01.
+    /// Belief (in \[0, 1\]) above which a robot goes to verify its target's best peak
+    /// ([`TeamState::verify_cell`]) instead of following the action weights. 1 never does. The default,
+    /// 0.003, lies just above the uniform belief of Fig. 6's map (1/359), so an uninformed robot explores by
+    /// the action weights only until its first looks have lowered the cells it saw, and below Table 1's
+    /// prior peaks, so a robot with prior knowledge checks the likely places first. In the calibrated world
+    /// ([`crate::TEAM_SENSOR`]) a look sees most of the 7×7 map the baseline policy is trained on, so the
+    /// trained kernel carries little, and robots that explored by it for long wandered near their start:
+    /// Fig. 6 (seed 1) put 0.45 as many visits per cell near the targets as elsewhere with level 0.01, 2.31
+    /// with 0.003; Table 1 is the same with both (its peaks lie above 0.01).
     pub verify_level: f64,
 }
 
 impl Default for TargetChoice {
     fn default() -> Self {
         TargetChoice {
-            gamma: 1.0,
-            teammate_factor: 0.005,
+            gamma: 5.0,
+            teammate_factor: 0.0,
             territory_factor: 0.02,
-            verify_level: 0.01,
+            verify_level: 0.003,
         }
     }
 }
@@ -321,18 +328,21 @@ impl TeamState {
         }
     }
 
-    /// Eq. 16: a detection of `target` whose global position falls in cell `at` updates B_`target` as if
-    /// that cell had been analysed and the target seen. Fails for a cell outside the grid or an obstacle.
-    pub fn observe_detected_at(
+    /// Eq. 16: a detection of `target` reported in cell `at` while analysing `view` updates B_`target` by
+    /// [`Belief::update_located`]. Fails for a cell outside the grid or an obstacle.
+    pub fn observe_located(
         &mut self,
         model: &ObservationModel,
+        view: View,
         target: usize,
         at: usize,
     ) -> Result<f64, TeamError> {
         match self.sharing {
-            Sharing::Current => Ok(self.beliefs[target].update_detected_at(&self.grid, model, at)?),
+            Sharing::Current => {
+                Ok(self.beliefs[target].update_located(&self.grid, model, view, at)?)
+            }
             Sharing::OwnEvidence => {
-                let p = self.evidence[target].update_detected_at(&self.grid, model, at)?;
+                let p = self.evidence[target].update_located(&self.grid, model, view, at)?;
                 self.remerge(target);
                 Ok(p)
             }
@@ -683,9 +693,8 @@ impl TeamState {
     }
 
     /// The cell where the robot verifies target `i` when its belief peak reaches
-    /// [`TargetChoice::verify_level`]: the reachable cell of the highest belief × [`TeamState::territory`]
-    /// factor, not discounted by travel (a discount would pick the near side of a peak, where the misses
-    /// seen on the way in have pushed belief outwards; standing on the peak corrects that). `None` below the
+    /// [`TargetChoice::verify_level`]: the reachable cell of the best belief × [`TeamState::territory`]
+    /// factor / (1 + d_A*)^γ_t, the cell [`TeamState::target_score`] scores the target by. `None` below the
     /// level or when no cell with belief is reachable.
     pub fn verify_cell(
         &self,
@@ -698,18 +707,18 @@ impl TeamState {
         if b.get(b.argmax()) < choice.verify_level {
             return None;
         }
-        best_discounted(b.probs(), territory, field, 0.0).map(|(_, cell)| cell)
+        best_discounted(b.probs(), territory, field, choice.gamma).map(|(_, cell)| cell)
     }
 
-    /// True when some teammate pursues target `i` and has precedence: its id sorts before this robot's, or
-    /// it is no farther than `d` from the target's `peak` cell.
+    /// True when some teammate pursues target `i` and has precedence: it is nearer than this robot's `d` to
+    /// the target's `peak` cell, or as near and its id sorts first. The order is total, so of two robots
+    /// that agree on the distances exactly one yields.
     fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
         self.teammates.iter().any(|(id, m)| {
             m.current_target == Some(i)
-                && (id.as_str() < self.robot_id.as_str()
-                    || m.cell
-                        .and_then(|c| trav.astar(c, peak))
-                        .is_some_and(|dm| dm <= d))
+                && m.cell.and_then(|c| trav.astar(c, peak)).is_some_and(|dm| {
+                    dm < d - 1e-9 || (dm <= d + 1e-9 && id.as_str() < self.robot_id.as_str())
+                })
         })
     }
 }
@@ -1092,8 +1101,8 @@ mod tests {
             Some(1)
         );
         // Cereal seen at cell 1 (near), coke at cell 8 (far): cereal wins.
-        a.observe_detected_at(&model, 1, 1).unwrap();
-        a.observe_detected_at(&model, 0, 8).unwrap();
+        a.observe_located(&model, View::at(1), 1, 1).unwrap();
+        a.observe_located(&model, View::at(8), 0, 8).unwrap();
         assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(1));
         // Once cereal is discovered, coke is the only choice; with both discovered, none.
         a.discovered[1] = true;
@@ -1106,6 +1115,11 @@ mod tests {
         c.set_current_target(Some(0));
         b.receive(&c.packet(0.0, Pose2::default())).unwrap();
         assert_eq!(b.choose_target(&trav, &field, &ones, &choice), Some(1));
+        // The order is total: robot_0, as near as robot_1 pursuing target 0, keeps target 0 (exactly one
+        // of the two yields).
+        b.set_current_target(Some(0));
+        c.receive(&b.packet(0.0, Pose2::default())).unwrap();
+        assert_eq!(c.choose_target(&trav, &field, &ones, &choice), Some(0));
         // Verifying: nothing below the level; above it the peak.
         let strict = TargetChoice {
             verify_level: 0.5,
@@ -1114,7 +1128,7 @@ mod tests {
         let mut d = make("robot_2", 0);
         assert_eq!(d.verify_cell(0, &field, &ones, &strict), None);
         for _ in 0..8 {
-            d.observe_detected_at(&model, 0, 6).unwrap();
+            d.observe_located(&model, View::at(6), 0, 6).unwrap();
         }
         assert!(d.belief(0).get(6) > 0.5);
         assert_eq!(d.verify_cell(0, &field, &ones, &strict), Some(6));

@@ -145,23 +145,76 @@ impl Belief {
         evidence / total
     }
 
-    /// Eq. 16: a detection whose global position falls in cell `detected_at` updates the belief as if that
-    /// cell had been analysed and the target seen, whatever the robot was looking at.
-    pub fn update_detected_at(
+    /// Eq. 16 made exact for [`ObservationModel::sample_located`]: a detection reported in cell `at` while
+    /// analysing `view`. A target in cell s produces that report with likelihood
+    /// - p(s) · q(at | s) when s is in view with a clear line of sight (p the Eq. 3 detection rate,
+    ///   q [`ObservationModel::location_probability`]);
+    /// - β_block / |V| when s is in view behind an obstacle, and the false-positive rate / |V| out of view,
+    ///   when `at` is one of the |V| cells in view (such detections land anywhere in view), else 0.
+    ///
+    /// The paper's Eq. 16 updates "as if cell `at` had been analysed and the target seen", which leaves out
+    /// p(s): looks from a distance then push a target's belief outwards, away from the robot, because misses
+    /// (Eq. 4) lower the near cells more than detections raise them. Returns P(report | view, B), and leaves
+    /// the belief as it is when that is zero. Fails for a cell outside the grid or an obstacle.
+    pub fn update_located(
         &mut self,
         grid: &SearchGrid,
         model: &ObservationModel,
-        detected_at: usize,
+        view: View,
+        at: usize,
     ) -> Result<f64, Error> {
-        grid.check_cell(detected_at)?;
-        if grid.is_blocked(detected_at) {
-            return Err(Error::CellBlocked(detected_at));
+        grid.check_cell(at)?;
+        if grid.is_blocked(at) {
+            return Err(Error::CellBlocked(at));
         }
-        Ok(self.update(grid, model, View::at(detected_at), Observation::Present))
+        let mut window: Vec<(usize, f64)> = Vec::with_capacity(64);
+        model.for_each_in_view(grid, view, |j, p| window.push((j, p)));
+        let in_view = if window.is_empty() {
+            at == view.cell
+        } else {
+            window.iter().any(|&(j, _)| j == at)
+        };
+        let spread = if in_view {
+            1.0 / window.len().max(1) as f64
+        } else {
+            0.0
+        };
+        let outside = model.false_positive * spread;
+        let mut likes: Vec<(usize, f64)> = Vec::with_capacity(window.len());
+        let (mut mass_in, mut like_in) = (0.0, 0.0);
+        for &(j, p) in &window {
+            let l = if grid.line_of_sight(view.cell, j) {
+                p * model.location_probability(grid, j, at)
+            } else {
+                model.beta_block * spread
+            };
+            mass_in += self.probs[j];
+            like_in += l * self.probs[j];
+            likes.push((j, l));
+        }
+        let total: f64 = self.probs.iter().sum();
+        let evidence = outside * (total - mass_in) + like_in;
+        if !(evidence > 0.0 && evidence.is_finite()) {
+            return Ok(0.0);
+        }
+        if outside > 0.0 {
+            let scale_out = outside / evidence;
+            for (j, l) in &likes {
+                self.probs[*j] *= l / evidence / scale_out;
+            }
+            self.probs.iter_mut().for_each(|p| *p *= scale_out);
+        } else {
+            let mut probs = vec![0.0; self.probs.len()];
+            for (j, l) in &likes {
+                probs[*j] = self.probs[*j] * l / evidence;
+            }
+            self.probs = probs;
+        }
+        Ok(evidence / total)
     }
 
     /// The update for a located report ([`ObservationModel::sample_located`]): a miss by Eq. 4 at `view`, a
-    /// detection by Eq. 16 at its cell. Returns the probability of the update's observation as
+    /// detection by [`Belief::update_located`]. Returns the probability of the update's observation as
     /// [`Belief::update`] does.
     pub fn update_sensed(
         &mut self,
@@ -172,7 +225,7 @@ impl Belief {
     ) -> Result<f64, Error> {
         match sensed {
             Sensed::Absent => Ok(self.update(grid, model, view, Observation::Absent)),
-            Sensed::DetectedAt(cell) => self.update_detected_at(grid, model, cell),
+            Sensed::DetectedAt(cell) => self.update_located(grid, model, view, cell),
         }
     }
 
@@ -262,10 +315,60 @@ mod tests {
         let mut b = Belief::uniform(&g);
         let h0 = b.entropy();
         assert!((h0 - 49f64.ln()).abs() < 1e-12);
-        b.update_detected_at(&g, &m, 30).unwrap();
+        b.update_located(&g, &m, View::at(30), 30).unwrap();
         assert_eq!(b.argmax(), 30);
         assert!(b.entropy() < h0);
-        assert!(b.update_detected_at(&g, &m, 49).is_err());
+        assert!(b.update_located(&g, &m, View::at(30), 49).is_err());
+    }
+
+    /// The located update is Bayes' rule for the reports `sample_located` draws: from a uniform prior, the
+    /// posterior after "detected at c" matches the frequency with which targets in each cell produce that
+    /// report, with noisy locations, an obstacle blocking the view and false positives.
+    #[test]
+    fn located_update_is_bayes_for_the_sampled_reports() {
+        use rand::SeedableRng;
+        let mut blocked = vec![false; 49];
+        blocked[3 * 7 + 4] = true;
+        let g = SearchGrid::from_blocked(7, 7, blocked).unwrap();
+        let m = ObservationModel {
+            eta: 0.8,
+            sigma: 2.0,
+            range: 2.5,
+            false_positive: 0.2,
+            beta_block: 0.1,
+            locate_sigma: 0.8,
+            ..Default::default()
+        };
+        let view = View::at(g.index(2, 3));
+        let at = g.index(3, 3);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n = 40_000;
+        let freq: Vec<f64> = (0..g.len())
+            .map(|s| {
+                if g.is_blocked(s) {
+                    return 0.0;
+                }
+                let hits = (0..n)
+                    .filter(|_| m.sample_located(&g, view, s, &mut rng) == Sensed::DetectedAt(at))
+                    .count();
+                hits as f64 / n as f64
+            })
+            .collect();
+        let total: f64 = freq.iter().sum();
+        let mut b = Belief::uniform(&g);
+        let evidence = b.update_located(&g, &m, view, at).unwrap();
+        assert!((evidence - total / g.free_count() as f64).abs() < 0.002);
+        for s in g.free_cells() {
+            let expect = freq[s] / total;
+            assert!(
+                (b.get(s) - expect).abs() < 0.01,
+                "cell {:?}: posterior {} vs sampled {expect}",
+                g.coords(s),
+                b.get(s)
+            );
+        }
+        // Behind the obstacle, (6, 3) is in range only of false positives: its posterior is the out-of-view one.
+        assert!(b.get(g.index(5, 3)) > 0.0 && b.get(g.index(5, 3)) < b.get(at) / 10.0);
     }
 
     #[test]

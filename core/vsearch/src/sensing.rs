@@ -62,6 +62,10 @@ pub struct ObservationModel {
     pub beta_block: f64,
     /// P(present) for a target out of view: the false-positive rate.
     pub false_positive: f64,
+    /// Spread of a true detection's reported location around the target's cell (σ_loc, cells; 0: the
+    /// target's own cell). Range and bearing are noisy, so a located detection lands in a cell near the
+    /// target with weight exp(−d² / 2σ_loc²) over the free cells within 3σ_loc.
+    pub locate_sigma: f64,
 }
 
 impl Default for ObservationModel {
@@ -73,6 +77,7 @@ impl Default for ObservationModel {
             fov: std::f64::consts::TAU,
             beta_block: 0.05,
             false_positive: 0.01,
+            locate_sigma: 0.0,
         }
     }
 }
@@ -102,7 +107,64 @@ impl ObservationModel {
             self.false_positive > 0.0 && self.false_positive < 1.0,
             "false_positive",
             || format!("must be in (0, 1), got {}", self.false_positive),
+        )?;
+        check(
+            self.locate_sigma.is_finite() && self.locate_sigma >= 0.0,
+            "locate_sigma",
+            || {
+                format!(
+                    "must be a non-negative number of cells, got {}",
+                    self.locate_sigma
+                )
+            },
         )
+    }
+
+    /// Calls `f(cell, weight)` for every free cell where a true detection of a target in `target` may be
+    /// located, with its unnormalised weight exp(−d² / 2σ_loc²) (only `target` itself, weight 1, when σ_loc
+    /// is 0).
+    pub fn for_each_location(
+        &self,
+        grid: &SearchGrid,
+        target: usize,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        if self.locate_sigma == 0.0 {
+            f(target, 1.0);
+            return;
+        }
+        let r = (3.0 * self.locate_sigma).floor() as i64;
+        let (cx, cy) = grid.coords(target);
+        let (cx, cy) = (cx as i64, cy as i64);
+        for y in (cy - r).max(0)..=(cy + r).min(grid.height() as i64 - 1) {
+            for x in (cx - r).max(0)..=(cx + r).min(grid.width() as i64 - 1) {
+                let j = grid.index(x as usize, y as usize);
+                let d2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) as f64;
+                if !grid.is_blocked(j) && d2 <= (r * r) as f64 {
+                    f(
+                        j,
+                        (-d2 / (2.0 * self.locate_sigma * self.locate_sigma)).exp(),
+                    );
+                }
+            }
+        }
+    }
+
+    /// P(a true detection of a target in `target` is located in `at`): [`ObservationModel::for_each_location`]'s
+    /// weights normalised.
+    pub fn location_probability(&self, grid: &SearchGrid, target: usize, at: usize) -> f64 {
+        let (mut total, mut hit) = (0.0, 0.0);
+        self.for_each_location(grid, target, |j, w| {
+            total += w;
+            if j == at {
+                hit = w;
+            }
+        });
+        if total > 0.0 {
+            hit / total
+        } else {
+            0.0
+        }
     }
 
     /// Half the side of the square window around the analysed cell holding every cell in range.
@@ -180,8 +242,9 @@ impl ObservationModel {
 
     /// Draws what `view` reports when the target is in cell `target`, with the detection's global location
     /// as a camera with range and bearing gives it (paper B Eq. 16): a true detection (the target in range,
-    /// field of view and line of sight; P(present) as in Eq. 3) is located at the target's cell; any other
-    /// detection (a false positive, P = `false_positive` out of view or `beta_block` behind an obstacle) at
+    /// field of view and line of sight; P(present) as in Eq. 3) is located at a cell drawn from
+    /// [`ObservationModel::for_each_location`]'s weights around the target's (its own when σ_loc = 0); any
+    /// other detection (a false positive, P = `false_positive` out of view or `beta_block` behind an obstacle) at
     /// a free cell in view drawn uniformly (the view cell if none).
     pub fn sample_located(
         &self,
@@ -198,6 +261,16 @@ impl ObservationModel {
             && self.in_fov(grid, view, target)
             && grid.line_of_sight(view.cell, target)
         {
+            let mut cells = Vec::new();
+            self.for_each_location(grid, target, |j, w| cells.push((j, w)));
+            let total: f64 = cells.iter().map(|c| c.1).sum();
+            let mut u = rng.gen::<f64>() * total;
+            for &(j, w) in &cells {
+                if u < w {
+                    return Sensed::DetectedAt(j);
+                }
+                u -= w;
+            }
             return Sensed::DetectedAt(target);
         }
         let mut in_view = Vec::new();

@@ -1,17 +1,12 @@
 //! What the team crate's integration tests share.
 
 use team::{World, TEAM_SENSOR};
-use vsearch::{ConvPolicy, Kernel, ObservationModel, SearchGrid, TabularPolicy};
+use vsearch::{ConvPolicy, Kernel, SearchGrid, TabularPolicy};
 
 /// The team experiments' calibrated world ([`TEAM_SENSOR`]) with a convolutional policy from a hand-made 5×5
 /// baseline that looks where the belief is (W[s][a] falls off with the distance from s to a), so the tests
 /// need no policy training.
 pub fn world(grid: SearchGrid) -> World {
-    world_with(grid, TEAM_SENSOR)
-}
-
-/// `world` with the observation model `model`.
-pub fn world_with(grid: SearchGrid, model: ObservationModel) -> World {
     let base = SearchGrid::open(5, 5).unwrap();
     let n = base.len();
     let w: Vec<f64> = (0..n * n)
@@ -19,5 +14,5 @@ pub fn world_with(grid: SearchGrid, model: ObservationModel) -> World {
         .collect();
     let kernel = Kernel::extract(&TabularPolicy::new(&base, w).unwrap(), 3, true).unwrap();
     let policy = ConvPolicy::new(&kernel, &grid).unwrap();
-    World::new(grid, model, policy).unwrap()
+    World::new(grid, TEAM_SENSOR, policy).unwrap()
 }
