@@ -10,13 +10,11 @@
 //! draw for draw, until the doors close, so the two columns differ only by the doors.
 //!
 //! Measured (`objsearch experiment office`, seed 1, 1000 trials, 48×15 cells of 1 m, 352 free, 3 of 18
-//! room doors closing; about 6 s on 2 cores): accuracy at distance 1 / 2 / 4 / 8, doors open 0.095 / 0.119
-//! / 0.151 / 0.186, doors closing 0.092 / 0.114 / 0.144 / 0.176; 12 % of targets are shut in. The team
-//! world's calibrated sensor (false positives 0.3, found at belief 0.25, calibrated on 15×15 maps with an
-//! informed prior) ends 79 % of these trials with a discovery at a wrong cell (17 % next to the target) on
-//! this larger floor with a uniform prior; `--threshold 0.5` halves that (0.43) and gives 0.063 / 0.133 /
-//! 0.228 / 0.410 open, 0.062 / 0.129 / 0.226 / 0.392 closing. `--robots 2` (the second starts next to the
-//! first, CSR 0.5): 0.144 / 0.176 / 0.204 / 0.215 open, 0.142 / 0.171 / 0.198 / 0.209 closing.
+//! room doors closing; about 7 s on 2 cores): accuracy at distance 1 / 2 / 4 / 8, doors open 0.290 / 0.470
+//! / 0.895 / 0.963, doors closing 0.284 / 0.469 / 0.843 / 0.889; 12 % of targets are shut in, and 3–4 % of
+//! trials end with a discovery at a wrong cell (nearly all next to the target). `--robots 2` (the second
+//! starts next to the first, CSR 0.5): 0.259 / 0.479 / 0.889 / 0.966 open, 0.260 / 0.470 / 0.836 / 0.924
+//! closing: a second robot from the same start adds little before distance 8 on this floor.
 
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common;
