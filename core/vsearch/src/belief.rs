@@ -123,25 +123,37 @@ impl Belief {
             Observation::Present => p,
             Observation::Absent => 1.0 - p,
         };
-        let outside = like(model.false_positive);
         let mut window: Vec<(usize, f64)> = Vec::with_capacity(64);
-        let (mut mass_in, mut like_in) = (0.0, 0.0);
-        model.for_each_in_view(grid, view, |j, p| {
-            let l = like(p);
-            mass_in += self.probs[j];
-            like_in += l * self.probs[j];
-            window.push((j, l));
-        });
+        model.for_each_in_view(grid, view, |j, p| window.push((j, like(p))));
+        self.apply_likelihoods(like(model.false_positive), &window)
+    }
+
+    /// Bayes' rule with likelihood `l` for each `(cell, l)` of `window` and `outside` for every other cell.
+    /// Returns the observation's probability under the belief; when that is zero the belief is left as
+    /// it is.
+    fn apply_likelihoods(&mut self, outside: f64, window: &[(usize, f64)]) -> f64 {
+        let (mass_in, like_in) = window
+            .iter()
+            .fold((0.0, 0.0), |(m, l), &(j, x)| (m + self.probs[j], l + x * self.probs[j]));
         let total: f64 = self.probs.iter().sum();
         let evidence = outside * (total - mass_in) + like_in;
         if !(evidence > 0.0 && evidence.is_finite()) {
             return 0.0;
         }
-        let scale_out = outside / evidence;
-        for (j, l) in &window {
-            self.probs[*j] *= l / evidence / scale_out;
+        if outside > 0.0 {
+            // The window's own likelihood, then every cell scaled by the outside one: one pass over the grid.
+            let scale_out = outside / evidence;
+            for &(j, l) in window {
+                self.probs[j] *= l / evidence / scale_out;
+            }
+            self.probs.iter_mut().for_each(|p| *p *= scale_out);
+        } else {
+            let mut probs = vec![0.0; self.probs.len()];
+            for &(j, l) in window {
+                probs[j] = self.probs[j] * l / evidence;
+            }
+            self.probs = probs;
         }
-        self.probs.iter_mut().for_each(|p| *p *= scale_out);
         evidence / total
     }
 
@@ -180,37 +192,18 @@ impl Belief {
             0.0
         };
         let outside = model.false_positive * spread;
-        let mut likes: Vec<(usize, f64)> = Vec::with_capacity(window.len());
-        let (mut mass_in, mut like_in) = (0.0, 0.0);
-        for &(j, p) in &window {
-            let l = if grid.line_of_sight(view.cell, j) {
-                p * model.location_probability(grid, j, at)
-            } else {
-                model.beta_block * spread
-            };
-            mass_in += self.probs[j];
-            like_in += l * self.probs[j];
-            likes.push((j, l));
-        }
-        let total: f64 = self.probs.iter().sum();
-        let evidence = outside * (total - mass_in) + like_in;
-        if !(evidence > 0.0 && evidence.is_finite()) {
-            return Ok(0.0);
-        }
-        if outside > 0.0 {
-            let scale_out = outside / evidence;
-            for (j, l) in &likes {
-                self.probs[*j] *= l / evidence / scale_out;
-            }
-            self.probs.iter_mut().for_each(|p| *p *= scale_out);
-        } else {
-            let mut probs = vec![0.0; self.probs.len()];
-            for (j, l) in &likes {
-                probs[*j] = self.probs[*j] * l / evidence;
-            }
-            self.probs = probs;
-        }
-        Ok(evidence / total)
+        let likes: Vec<(usize, f64)> = window
+            .iter()
+            .map(|&(j, p)| {
+                let l = if grid.line_of_sight(view.cell, j) {
+                    p * model.location_probability(grid, j, at)
+                } else {
+                    model.beta_block * spread
+                };
+                (j, l)
+            })
+            .collect();
+        Ok(self.apply_likelihoods(outside, &likes))
     }
 
     /// The update for a located report ([`ObservationModel::sample_located`]): a miss by Eq. 4 at `view`, a
