@@ -322,7 +322,10 @@ pub fn run(args: Args) -> Result<(), String> {
         let png_c = args.out.join("fig5c.png");
         vs_common::line_chart(
             &png_c,
-            "Fig. 5(c): communication success rate (CSR 0 = independent robots)",
+            &format!(
+                "Fig. 5(c): communication success rate ({0}x{0}; CSR 0 = independent robots)",
+                args.csr_side
+            ),
             "CSR",
             "fraction of targets localised",
             &series,
