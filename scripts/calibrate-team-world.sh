@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Calibrates the team experiments' simulated world (team::TEAM_SENSOR, team::FOUND_THRESHOLD,
-# team::LOOK_INTERVAL, team_table1::DECOYS) on the paper's two baseline rows of Table 1, Random and
+# team::LOOK_INTERVAL, team::TABLE1_DECOYS) on the paper's two baseline rows of Table 1, Random and
 # Heuristic. Proposed is never run here. For each candidate world it runs
 #   objsearch experiment team-table1 --methods random,heuristic --seed S --decoys … --look-interval … \
 #     --sigma … --range … --eta … --false-positive … --locate-sigma … --threshold …
