@@ -132,9 +132,9 @@ impl Belief {
     /// Returns the observation's probability under the belief; when that is zero the belief is left as
     /// it is.
     fn apply_likelihoods(&mut self, outside: f64, window: &[(usize, f64)]) -> f64 {
-        let (mass_in, like_in) = window
-            .iter()
-            .fold((0.0, 0.0), |(m, l), &(j, x)| (m + self.probs[j], l + x * self.probs[j]));
+        let (mass_in, like_in) = window.iter().fold((0.0, 0.0), |(m, l), &(j, x)| {
+            (m + self.probs[j], l + x * self.probs[j])
+        });
         let total: f64 = self.probs.iter().sum();
         let evidence = outside * (total - mass_in) + like_in;
         if !(evidence > 0.0 && evidence.is_finite()) {
