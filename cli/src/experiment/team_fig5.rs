@@ -1,7 +1,7 @@
 //! `objsearch experiment team-fig5`: paper B Fig. 5 on open maps with random robot and target cells:
 //! (a) robots × targets combinations on 15×15, (b) prior bias levels, (c) communication success rate from
-//! 0 to 1 (on 25×25, `--csr-side`), and (d) the same team on 4×4 … 25×25 maps. Accuracy = fraction of targets localised at each
-//! normalised covered distance.
+//! 0 to 1 (on 25×25, `--csr-side`), and (d) the same team on 4×4 … 25×25 maps. Accuracy = fraction of
+//! targets localised at each normalised covered distance.
 
 use super::team_common::{self, Baseline, TeamArgs};
 use super::vs_common::{self, Series};

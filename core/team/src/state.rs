@@ -49,8 +49,8 @@ pub struct TargetChoice {
     pub gamma: f64,
     /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues and has
     /// precedence on: it is nearer to the target's best cell than this robot, or as near and its robot id
-    /// sorts first. 1 ignores teammates; the default 0 ranks such a target below every other open one, so a robot
-    /// takes it only when nothing else is left. **Interpretation:** the paper allows overlap on purpose yet
+    /// sorts first. 1 ignores teammates; the default 0 ranks such a target below every other open one, so a
+    /// robot takes it only when nothing else is left. **Interpretation:** the paper allows overlap on purpose yet
     /// has robots "rarely go to the same target"; the packet's `current_target` and pose make that possible
     /// without negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
     pub teammate_factor: f64,
@@ -66,7 +66,7 @@ pub struct TargetChoice {
     /// prior peaks, so a robot with prior knowledge checks the likely places first. In the calibrated world
     /// ([`crate::TEAM_SENSOR`]) a look sees most of the 7×7 map the baseline policy is trained on, so the
     /// trained kernel carries little, and robots that explored by it for long wandered near their start:
-    /// Fig. 6 (seed 1) put 0.45 as many visits per cell near the targets as elsewhere with level 0.01, 2.31
+    /// Fig. 6 (seed 1) put 0.50 as many visits per cell near the targets as elsewhere with level 0.01, 1.65
     /// with 0.003; Table 1 is the same with both (its peaks lie above 0.01).
     pub verify_level: f64,
 }
