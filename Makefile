@@ -35,7 +35,7 @@ $(VENV)/.stamp:
 
 ## test: everything `build` does, then every test (the problog crate's against ProbLog 2.3.0).
 test: build venv
-	$(CARGO) test --release --workspace $(FEATURES)
+	OBJSEARCH_REQUIRE_PREREQUISITES=1 $(CARGO) test --release --workspace $(FEATURES)
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and

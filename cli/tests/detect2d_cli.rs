@@ -1,5 +1,5 @@
 //! `objsearch detect2d`: the printed figures, the annotated PNG and errors naming the file. Uses Debian's
-//! opencv-doc samples from /usr/share (prints `SKIP: ...` and passes when they are absent).
+//! opencv-doc samples from /usr/share (without them: a failure under `make test` or CI, a counted SKIP elsewhere).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,10 +25,11 @@ fn finds_the_box_and_draws_it() {
         Path::new(DATA).join("box.png"),
         Path::new(DATA).join("box_in_scene.png"),
     );
-    if !model.exists() || !scene.exists() {
-        eprintln!(
-            "SKIP: {DATA}/box.png or box_in_scene.png is missing (Debian package opencv-doc)"
-        );
+    let how = "Debian package opencv-doc";
+    let test = "finds_the_box_and_draws_it";
+    if test_prerequisites::require_path(test, &model, how).is_none()
+        || test_prerequisites::require_path(test, &scene, how).is_none()
+    {
         return;
     }
     let out_png = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("detect2d_box.png");

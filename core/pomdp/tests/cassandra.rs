@@ -158,7 +158,9 @@ fn writer_round_trip() {
 
 #[test]
 fn benchmark_files_parse() {
-    let Some(d) = common::data_dir() else { return };
+    let Some(d) = common::data_dir("benchmark_files_parse") else {
+        return;
+    };
     for (f, ns, na, no) in [
         ("Hallway.pomdp", 60, 5, 21),
         ("Hallway2.pomdp", 92, 5, 17),

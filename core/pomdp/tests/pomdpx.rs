@@ -120,7 +120,9 @@ fn errors_name_line_and_expectation() {
 
 #[test]
 fn rocksample_7_8_file_matches_generator() {
-    let Some(d) = common::data_dir() else { return };
+    let Some(d) = common::data_dir("rocksample_7_8_file_matches_generator") else {
+        return;
+    };
     let m = pomdp::pomdpx::read(&d.join("RockSample_7_8.pomdpx")).unwrap();
     let g = pomdp::generators::rock_sample(7, (0, 3), &pomdp::generators::ROCKSAMPLE_7_8_ROCKS);
     assert_eq!(m.n_states(), g.n_states());
@@ -157,7 +159,9 @@ fn rocksample_7_8_file_matches_generator() {
 
 #[test]
 fn benchmark_pomdpx_files_load() {
-    let Some(d) = common::data_dir() else { return };
+    let Some(d) = common::data_dir("benchmark_pomdpx_files_load") else {
+        return;
+    };
     let m = pomdp::pomdpx::read(&d.join("TagAvoid.pomdpx")).unwrap();
     assert_eq!(m.n_states(), 870);
     let m = pomdp::pomdpx::read(&d.join("RockSample_11_11.pomdpx")).unwrap();

@@ -61,7 +61,9 @@ fn tiger_simulated_return_agrees_with_bounds() {
 
 #[test]
 fn tiger_file_from_data_dir() {
-    let Some(d) = common::data_dir() else { return };
+    let Some(d) = common::data_dir("tiger_file_from_data_dir") else {
+        return;
+    };
     let m = pomdp::cassandra::read(&d.join("Tiger.pomdp")).unwrap();
     let g = generators::tiger();
     for a in 0..3 {

@@ -1,6 +1,6 @@
 //! Differential tests against real ProbLog 2.3.0 (see `common::ORACLE_VAR`): the paper's
 //! program, one hand-written program per feature (tests/programs/*.pl), and seeded random
-//! programs. Without the oracle they print a SKIP line and pass.
+//! programs. Without the oracle they fail under `make test` or CI and elsewhere print a counted SKIP line.
 
 mod common;
 

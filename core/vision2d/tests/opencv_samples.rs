@@ -1,23 +1,24 @@
 //! The checked reference pairs from Debian's `opencv-doc` samples (BSD-licensed, read from
-//! /usr/share/doc/opencv-doc/examples/data, never copied into the repository). Each test prints `SKIP: ...` and
-//! passes when the samples are not installed (`apt-get install opencv-doc`).
+//! /usr/share/doc/opencv-doc/examples/data, never copied into the repository). Without them (`apt-get install
+//! opencv-doc`) a test fails under `make test` or CI and elsewhere prints a counted `SKIP` line.
 
 use std::path::PathBuf;
 use vision2d::*;
 
 const DATA: &str = "/usr/share/doc/opencv-doc/examples/data";
 
-/// The sample files, or `None` (after a SKIP line) when any is missing.
-fn samples(names: &[&str]) -> Option<Vec<PathBuf>> {
-    let paths: Vec<PathBuf> = names.iter().map(|n| PathBuf::from(DATA).join(n)).collect();
-    if let Some(missing) = paths.iter().find(|p| !p.exists()) {
-        eprintln!(
-            "SKIP: {} is missing (Debian package opencv-doc)",
-            missing.display()
-        );
-        return None;
-    }
-    Some(paths)
+/// The sample files, or `None` (after a counted SKIP line) when any is missing; a failure under `make test` or CI.
+fn samples(test: &str, names: &[&str]) -> Option<Vec<PathBuf>> {
+    names
+        .iter()
+        .map(|n| {
+            test_prerequisites::require_path(
+                test,
+                &PathBuf::from(DATA).join(n),
+                "Debian package opencv-doc",
+            )
+        })
+        .collect()
 }
 
 fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -31,7 +32,10 @@ fn to_line(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 
 #[test]
 fn graf1_to_graf3_recovers_the_ground_truth_homography() {
-    let Some(p) = samples(&["graf1.png", "graf3.png", "H1to3p.xml"]) else {
+    let Some(p) = samples(
+        "graf1_to_graf3_recovers_the_ground_truth_homography",
+        &["graf1.png", "graf3.png", "H1to3p.xml"],
+    ) else {
         return;
     };
     let truth = read_opencv_homography(&p[2]).unwrap();
@@ -77,7 +81,10 @@ fn graf1_to_graf3_recovers_the_ground_truth_homography() {
 
 #[test]
 fn box_is_found_in_box_in_scene() {
-    let Some(p) = samples(&["box.png", "box_in_scene.png"]) else {
+    let Some(p) = samples(
+        "box_is_found_in_box_in_scene",
+        &["box.png", "box_in_scene.png"],
+    ) else {
         return;
     };
     let model = ObjectModel::train(&load_gray(&p[0]).unwrap(), &TrainParams::default()).unwrap();
@@ -159,7 +166,10 @@ fn inside_quad(p: [f64; 2], q: &[[f64; 2]; 4]) -> bool {
 
 #[test]
 fn colour_graf1_is_closer_to_graf3_than_to_fruits() {
-    let Some(p) = samples(&["graf1.png", "graf3.png", "fruits.jpg"]) else {
+    let Some(p) = samples(
+        "colour_graf1_is_closer_to_graf3_than_to_fruits",
+        &["graf1.png", "graf3.png", "fruits.jpg"],
+    ) else {
         return;
     };
     let hist = |path: &PathBuf| HsHistogram::of_image(&load_rgb(path).unwrap());
@@ -175,7 +185,10 @@ fn colour_graf1_is_closer_to_graf3_than_to_fruits() {
 
 #[test]
 fn colour_blobs_find_the_fruit_a_patch_was_cut_from() {
-    let Some(p) = samples(&["fruits.jpg"]) else {
+    let Some(p) = samples(
+        "colour_blobs_find_the_fruit_a_patch_was_cut_from",
+        &["fruits.jpg"],
+    ) else {
         return;
     };
     let scene = load_rgb(&p[0]).unwrap();
@@ -219,7 +232,10 @@ fn colour_blobs_find_the_fruit_a_patch_was_cut_from() {
 
 #[test]
 fn box_is_found_in_a_rotated_box_in_scene() {
-    let Some(p) = samples(&["box.png", "box_in_scene.png"]) else {
+    let Some(p) = samples(
+        "box_is_found_in_a_rotated_box_in_scene",
+        &["box.png", "box_in_scene.png"],
+    ) else {
         return;
     };
     let scene = load_gray(&p[1]).unwrap();

@@ -50,7 +50,13 @@ fn bundled_milk_has_its_13704_points_and_bounding_box() {
 
 #[test]
 fn shared_milk_copies_agree_with_the_bundled_one() {
-    let (Some(plain), Some(colour)) = (shared_pcl("milk.pcd"), shared_pcl("milk_color.pcd")) else {
+    let (Some(plain), Some(colour)) = (
+        shared_pcl("shared_milk_copies_agree_with_the_bundled_one", "milk.pcd"),
+        shared_pcl(
+            "shared_milk_copies_agree_with_the_bundled_one",
+            "milk_color.pcd",
+        ),
+    ) else {
         return;
     };
     let bundled = bundled_milk();
@@ -67,7 +73,9 @@ fn shared_milk_copies_agree_with_the_bundled_one() {
 
 #[test]
 fn scene_is_organised_640_by_480_with_colour_and_nans() {
-    let Some(scene) = scene() else { return };
+    let Some(scene) = scene("scene_is_organised_640_by_480_with_colour_and_nans") else {
+        return;
+    };
     assert_eq!(
         (scene.width(), scene.height(), scene.len()),
         (640, 480, 307_200)
@@ -147,7 +155,9 @@ fn voxel_grid_leaves_one_point_per_occupied_voxel() {
 
 #[test]
 fn voxel_grid_on_the_scene_skips_nans_and_keeps_colour() {
-    let Some(scene) = scene() else { return };
+    let Some(scene) = scene("voxel_grid_on_the_scene_skips_nans_and_keeps_colour") else {
+        return;
+    };
     let filtered = scene.voxel_grid([0.01; 3]).unwrap();
     println!(
         "scene voxel 1 cm: {} -> {} points",
@@ -161,7 +171,9 @@ fn voxel_grid_on_the_scene_skips_nans_and_keeps_colour() {
 
 #[test]
 fn pass_through_keeps_exactly_the_points_in_range() {
-    let Some(scene) = scene() else { return };
+    let Some(scene) = scene("pass_through_keeps_exactly_the_points_in_range") else {
+        return;
+    };
     for (axis, k, min, max) in [
         (Axis::Z, 2, 0.0_f32, 1.0_f32),
         (Axis::X, 0, -0.2, 0.3),
@@ -192,7 +204,7 @@ fn pass_through_keeps_exactly_the_points_in_range() {
 fn every_pcd_encoding_reads_back_identical() {
     let dir = tempfile::tempdir().unwrap();
     let mut clouds = vec![("milk", bundled_milk())];
-    clouds.extend(scene().map(|s| ("scene", s)));
+    clouds.extend(scene("every_pcd_encoding_reads_back_identical").map(|s| ("scene", s)));
     for (name, cloud) in &clouds {
         for format in [
             PcdFormat::Ascii,

@@ -112,7 +112,9 @@ fn neighbourhood_without(
 
 #[test]
 fn milk_is_found_at_the_identity_in_its_scene() {
-    let Some(scene) = scene() else { return };
+    let Some(scene) = scene("milk_is_found_at_the_identity_in_its_scene") else {
+        return;
+    };
     let milk = bundled_milk();
     let mut events = Vec::new();
     let found = recognize_with_progress(&milk, &scene, &RecognitionParams::default(), &mut |e| {
@@ -184,7 +186,9 @@ fn a_moved_model_is_recovered() {
 
 #[test]
 fn no_instance_is_accepted_where_the_carton_is_cut_out() {
-    let Some(scene) = scene() else { return };
+    let Some(scene) = scene("no_instance_is_accepted_where_the_carton_is_cut_out") else {
+        return;
+    };
     let milk = bundled_milk();
     let params = RecognitionParams::default();
 

@@ -3,20 +3,15 @@
 
 use std::path::PathBuf;
 
-/// The folder of the GPL benchmark models (outside the repository), or None with a message if absent.
-pub fn data_dir() -> Option<PathBuf> {
+/// The folder of the GPL benchmark models (`../shared/data/pomdp`, outside the repository), or `None` with a
+/// counted SKIP line when it is absent; under `make test` or CI its absence fails the test.
+pub fn data_dir(test: &str) -> Option<PathBuf> {
     let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/pomdp");
-    let d = if d.is_dir() {
-        d
-    } else {
-        PathBuf::from("/work/shared/data/pomdp")
-    };
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!("skipped: benchmark models (../shared/data/pomdp) not found");
-        None
-    }
+    test_prerequisites::require_path(
+        test,
+        &d,
+        "the GPL benchmark models: put shared/ next to the repository",
+    )
 }
 
 /// A Tiger model in Cassandra format, written for these tests.

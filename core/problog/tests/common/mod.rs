@@ -14,17 +14,14 @@ use std::process::{Command, Stdio};
 pub const ORACLE_VAR: &str = "OBJSEARCH_PROBLOG";
 
 /// The venv's python next to the `problog` executable named by [`ORACLE_VAR`], or `None` (with a
-/// SKIP line) when the variable is unset.
+/// counted SKIP line) when the variable is unset; under `make test` or CI a missing ProbLog fails the test.
 pub fn oracle_python(test: &str) -> Option<PathBuf> {
-    match std::env::var_os(ORACLE_VAR) {
-        None => {
-            // Straight to the stream, so the line shows even though the harness captures output.
-            let _ = writeln!(
-                std::io::stderr(),
-                "SKIP {test}: {ORACLE_VAR} is not set (run `make test` to create the ProbLog 2.3.0 venv)"
-            );
-            None
-        }
+    match test_prerequisites::require_env(
+        test,
+        ORACLE_VAR,
+        "ProbLog 2.3.0: `make venv` creates .venv/bin/problog, `make test` sets it",
+    ) {
+        None => None,
         Some(p) => {
             let p = PathBuf::from(p);
             let dir = p.parent().expect("oracle path has a directory");

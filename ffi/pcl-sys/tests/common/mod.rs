@@ -13,25 +13,21 @@ pub fn bundled_milk() -> PointCloud {
     PointCloud::read_pcd(path).expect("bundled milk.pcd reads")
 }
 
-/// A file of `<shared>/data/pcl`, or `None` (with a printed reason) when the shared data is not there.
-pub fn shared_pcl(name: &str) -> Option<PathBuf> {
+/// A file of `<shared>/data/pcl`, or `None` (with a counted SKIP line) when the shared data is not there; under
+/// `make test` or CI its absence fails the test.
+pub fn shared_pcl(test: &str, name: &str) -> Option<PathBuf> {
     let shared = std::env::var_os("OBJSEARCH_SHARED_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"));
-    let path = shared.join("data/pcl").join(name);
-    if path.is_file() {
-        Some(path)
-    } else {
-        println!(
-            "SKIP: {} not found (set OBJSEARCH_SHARED_DIR or put shared/ next to the repo)",
-            path.display()
-        );
-        None
-    }
+    test_prerequisites::require_path(
+        test,
+        &shared.join("data/pcl").join(name),
+        "PCL's Kinect scans: set OBJSEARCH_SHARED_DIR or put shared/ next to the repository",
+    )
 }
 
-/// The milk carton's 640×480 scene, or `None` when the shared data is not there.
-pub fn scene() -> Option<PointCloud> {
-    shared_pcl("milk_cartoon_all_small_clorox.pcd")
+/// The milk carton's 640×480 scene, or `None` when the shared data is not there (see [`shared_pcl`]).
+pub fn scene(test: &str) -> Option<PointCloud> {
+    shared_pcl(test, "milk_cartoon_all_small_clorox.pcd")
         .map(|p| PointCloud::read_pcd(p).expect("scene reads"))
 }
