@@ -20,11 +20,11 @@ objects:
     shape: {type: box, size: [0.07, 0.19, 0.27]}
     colour: [230, 160, 30]
     texture: cereal_front
-    on: table_1
+    furniture: table_1
     yaw: -1.5708
   # A red soda can (33 cl), silver ends, its label around the side.
   - name: coke
     shape: {type: cylinder, radius: 0.033, height: 0.122}
     colour: [190, 190, 196]
     texture: soda_label
-    on: table_2
+    furniture: table_2

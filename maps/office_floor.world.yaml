@@ -32,10 +32,10 @@ objects:
     shape: {type: box, size: [0.07, 0.19, 0.27]}
     colour: [230, 160, 30]
     texture: cereal_front
-    on: table_lab_1
+    furniture: table_lab_1
     yaw: -1.5708
   - name: coke
     shape: {type: cylinder, radius: 0.033, height: 0.122}
     colour: [190, 190, 196]
     texture: soda_label
-    on: desk_office_3
+    furniture: desk_office_3

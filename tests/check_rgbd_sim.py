@@ -79,7 +79,7 @@ class Geometry:
         self.solids = [(name, ("box", [r[0], r[1], 0.0], [r[2], r[3], heights[name]], 0.0, (0, 0, 0)))
                        for name, r in rects.items()]
         for o in world["objects"]:
-            on, offset, yaw = o["on"], o.get("offset", [0, 0]), o.get("yaw", 0.0)
+            on, offset, yaw = o["furniture"], o.get("offset", [0, 0]), o.get("yaw", 0.0)
             if moved and o["name"] == moved[0]:
                 on, offset, yaw = moved[1], moved[2], moved[3]
             r = rects[on]
@@ -245,8 +245,8 @@ class CheckRgbdSim(unittest.TestCase):
         self.assertIn(("base_link", "camera_link"), pairs)
         self.assertIn(("base_link", "base_laser_link"), pairs)
         r = pairs[("camera_link", OPTICAL)].rotation
-        self.assertTrue(all(abs(a - b) < 1e-6 for a, b in zip((r.x, r.y, r.z, r.w), (-0.5, 0.5, -0.5, 0.5))),
-                        "REP 103 optical rotation: %s" % r)
+        self.assertAlmostEqual(abs(sum(a * b for a, b in zip((r.x, r.y, r.z, r.w), (-0.5, 0.5, -0.5, 0.5)))), 1.0,
+                               places=6, msg="REP 103 optical rotation: %s" % r)
         self.assertGreater(pairs[("base_link", "camera_link")].translation.z, 0.5)
 
     def test_5_rosbag_record_writes_every_sensor_topic(self):

@@ -110,8 +110,9 @@ pub struct ObjectSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Placement {
-    /// The furniture's name.
-    pub on: String,
+    /// The furniture's name (the key is not `on`, which YAML 1.1 readers such as PyYAML and rosparam take
+    /// for the boolean true).
+    pub furniture: String,
     /// Offset of the object's centre from the furniture's centre in the map's x and y (m).
     #[serde(default)]
     pub offset: [f64; 2],
@@ -288,10 +289,10 @@ impl World {
     fn check_placement(&self, object: &str, p: &Placement) -> Result<(), RgbdError> {
         let f = self
             .layout
-            .furniture_named(&p.on)
+            .furniture_named(&p.furniture)
             .ok_or_else(|| RgbdError::Unknown {
                 what: "furniture",
-                name: p.on.clone(),
+                name: p.furniture.clone(),
                 known: self
                     .layout
                     .furniture
@@ -304,7 +305,7 @@ impl World {
         if !(p.offset.iter().all(|v| v.is_finite()) && p.yaw.is_finite() && inside(&f.rect, x, y)) {
             return Err(RgbdError::Invalid(format!(
                 "object {object:?}: offset {:?} (yaw {}) puts its centre off the top of {:?} {:?}",
-                p.offset, p.yaw, p.on, f.rect
+                p.offset, p.yaw, p.furniture, f.rect
             )));
         }
         Ok(())
@@ -382,8 +383,11 @@ impl World {
 
     fn object_solid(&self, o: &ObjectSpec) -> Solid {
         let p = &o.placement;
-        let f = self.layout.furniture_named(&p.on).expect("validated");
-        let top = self.furniture_height(&p.on);
+        let f = self
+            .layout
+            .furniture_named(&p.furniture)
+            .expect("validated");
+        let top = self.furniture_height(&p.furniture);
         let (cx, cy) = f.centre();
         let centre = Translation3::new(
             cx + p.offset[0],

@@ -340,7 +340,7 @@ fn the_kitchen_shows_the_cereal_front_from_table_1_south_and_the_can_from_table_
 fn unknown_names_in_changes_are_errors_naming_them_and_change_nothing() {
     let mut world = kitchen();
     let to = |on: &str, dx: f64| Placement {
-        on: on.into(),
+        furniture: on.into(),
         offset: [dx, 0.0],
         yaw: 0.0,
     };
@@ -365,7 +365,11 @@ fn unknown_names_in_changes_are_errors_naming_them_and_change_nothing() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("off the top of \"table_2\""), "{err}");
-    assert_eq!(world.objects()[0].placement.on, "table_1", "unchanged");
+    assert_eq!(
+        world.objects()[0].placement.furniture,
+        "table_1",
+        "unchanged"
+    );
     let err = world.set_door("back_door", false).unwrap_err().to_string();
     assert!(
         err.contains("unknown door \"back_door\"") && err.contains("entrance_door"),
@@ -432,7 +436,7 @@ fn a_world_file_with_a_missing_field_or_a_negative_size_is_an_error_naming_it() 
     );
     check(
         "typo.yaml",
-        &|t| t.replace("on: table_2", "on: table_9"),
+        &|t| t.replace("furniture: table_2", "furniture: table_9"),
         &["unknown furniture \"table_9\""],
     );
     check(

@@ -97,9 +97,14 @@ pub fn scan(
     }
 }
 
-/// A transform `parent ← child`, stamped now.
+/// A transform `parent ← child`, stamped now (its quaternion with w ≥ 0).
 pub fn transform(parent: &str, child: &str, t: &Isometry3<f64>) -> geometry_msgs::TransformStamped {
-    let (v, q) = (t.translation.vector, t.rotation);
+    let v = t.translation.vector;
+    let q = if t.rotation.w < 0.0 {
+        -t.rotation.into_inner()
+    } else {
+        t.rotation.into_inner()
+    };
     geometry_msgs::TransformStamped {
         header: node_support::header(parent),
         child_frame_id: child.into(),

@@ -66,7 +66,7 @@ fn read_rig() -> Result<Rig, String> {
     let n = |name: &str, default: f64| node_support::number(name, default);
     let count = |name: &str, default: usize| -> Result<usize, String> {
         let v = n(name, default as f64)?;
-        if v.fract() == 0.0 && v >= 1.0 && v <= 1e6 {
+        if v.fract() == 0.0 && (1.0..=1e6).contains(&v) {
             Ok(v as usize)
         } else {
             Err(format!(
@@ -142,7 +142,7 @@ fn apply_placements(world: &mut World, spec: &str) -> Result<(), String> {
             .find(|o| o.name == object)
             .map_or(0.0, |o| o.placement.yaw);
         let placement = Placement {
-            on: on.into(),
+            furniture: on.into(),
             offset: [0.0, 0.0],
             yaw,
         };
@@ -245,7 +245,7 @@ fn run() -> Result<(), String> {
         rosrust::service::<objsearch_msgs::MoveObject, _>("move_object", move |req| {
             let mut s = sim.lock().expect("simulation lock");
             let placement = Placement {
-                on: req.furniture.clone(),
+                furniture: req.furniture.clone(),
                 offset: [req.dx, req.dy],
                 yaw: req.yaw,
             };
