@@ -1,11 +1,12 @@
 //! `objsearch detect2d`: find an object image in a scene image by BRIEF keypoint matching (the papers' 2D
 //! detector, `vision2d`), print every stage's figures and write the scene annotated with the detection.
 
+use experiments::bench::vision2d::ModelArgs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use vision2d::{
-    bhattacharyya, detect_colour_blob, load_gray, load_rgb, BlobParams, DetectParams, Detection,
-    HsHistogram, ObjectModel, TrainParams,
+    bhattacharyya, detect_colour_blob, load_gray, load_rgb, BlobParams, Detection, HsHistogram,
+    ObjectModel,
 };
 
 /// Arguments of `detect2d`.
@@ -22,53 +23,11 @@ pub struct Args {
     out: Option<PathBuf>,
     /// How the object model is trained.
     #[command(flatten)]
-    train: TrainArgs,
-}
-
-/// The object-model options shared with `bench vision2d`.
-#[derive(clap::Args, Clone)]
-pub struct TrainArgs {
-    /// In-plane rotations of the object image per scale (1 = upright only).
-    #[arg(long, default_value_t = 16)]
-    pub rotations: usize,
-    /// Scales of the object image's training copies, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "1,0.75,0.56,0.42")]
-    pub scales: Vec<f64>,
-    /// Strongest FAST corners kept per training view.
-    #[arg(long, default_value_t = 300)]
-    pub keypoints_per_view: usize,
-    /// Strongest FAST corners kept in the scene.
-    #[arg(long, default_value_t = 1500)]
-    pub scene_keypoints: usize,
-    /// Seed of the RANSAC sampler.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-}
-
-impl TrainArgs {
-    /// The training parameters these options select.
-    pub fn train_params(&self) -> TrainParams {
-        TrainParams {
-            rotations: self.rotations,
-            scales: self.scales.clone(),
-            keypoints_per_view: self.keypoints_per_view,
-            ..TrainParams::default()
-        }
-    }
-
-    /// The detection parameters these options select.
-    pub fn detect_params(&self) -> DetectParams {
-        let mut params = DetectParams {
-            scene_keypoints: self.scene_keypoints,
-            ..DetectParams::default()
-        };
-        params.ransac.seed = self.seed;
-        params
-    }
+    train: ModelArgs,
 }
 
 /// A trained model and how long training took (ms); a progress line on stderr after each scale.
-pub fn train_model(path: &Path, args: &TrainArgs) -> Result<(ObjectModel, f64), String> {
+pub fn train_model(path: &Path, args: &ModelArgs) -> Result<(ObjectModel, f64), String> {
     let object = load_gray(path).map_err(|e| e.to_string())?;
     let start = Instant::now();
     let model = ObjectModel::train_with_progress(&object, &args.train_params(), |done, all| {

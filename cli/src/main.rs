@@ -3,7 +3,6 @@
 mod bench;
 mod detect2d;
 mod experiment;
-mod font;
 mod map;
 #[cfg(feature = "pcl")]
 mod perceive3d;

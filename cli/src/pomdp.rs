@@ -1,7 +1,8 @@
 //! `objsearch pomdp …`: solve POMDPs offline and evaluate policies by simulation.
 
 use clap::Subcommand;
-use std::path::{Path, PathBuf};
+use experiments::bench::pomdp::load_model;
+use std::path::PathBuf;
 use std::time::Duration;
 
 /// POMDP tools.
@@ -43,15 +44,6 @@ pub enum PomdpCommand {
         #[arg(long)]
         greedy: bool,
     },
-}
-
-/// Loads a model, choosing the format by the file extension.
-pub fn load_model(path: &Path) -> Result<pomdp::Pomdp, String> {
-    if path.extension().is_some_and(|e| e == "pomdpx") {
-        pomdp::pomdpx::read(path).map_err(|e| e.to_string())
-    } else {
-        pomdp::cassandra::read(path).map_err(|e| e.to_string())
-    }
 }
 
 /// Runs a pomdp subcommand.

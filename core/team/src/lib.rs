@@ -49,6 +49,7 @@
 //! neighbouring cell, after which nobody looks for them again: that caps every row near 0.97.
 
 mod error;
+pub mod office;
 mod packet;
 mod path;
 mod sim;

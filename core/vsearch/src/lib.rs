@@ -25,6 +25,7 @@ mod hotspot;
 mod motion;
 mod policy;
 mod sensing;
+pub mod trial;
 
 pub use baseline::{train_baseline, TrainConfig, TrainReport};
 pub use belief::Belief;

@@ -2,8 +2,9 @@
 //! obstacles, no prior knowledge, the same layout in every trial, each trial until both targets are found:
 //! a heat map of cell visits per robot.
 
-use super::team_common::{self, Baseline, TeamArgs};
-use super::vs_common;
+use super::{run_point, Baseline, TeamArgs};
+use crate::chart;
+use crate::output::{create_out_dir, write_csv};
 use std::path::PathBuf;
 use team::{Method, Summary};
 use vsearch::SearchGrid;
@@ -96,15 +97,17 @@ pub fn stats(layout: &Fig6Layout, summary: &Summary) -> Fig6Stats {
 
 /// Runs the experiment.
 pub fn run(args: Args) -> Result<(), String> {
-    vs_common::create_out_dir(&args.out)?;
+    create_out_dir(&args.out)?;
     let layout = Fig6Layout::new()?;
     let baseline = Baseline::train(&args.team, &args.out)?;
-    let world = baseline.world(layout.grid.clone())?;
+    let world = baseline
+        .world(layout.grid.clone())
+        .map_err(|e| e.to_string())?;
     let mut team_args = args.team.clone();
     team_args.bias = 0.0;
     let config = team_args.config(Method::Proposed, 2, 2, vec![args.budget])?;
     let trials = args.team.trials_or(100);
-    let (summary, secs) = team_common::run_point(
+    let (summary, secs) = run_point(
         &world,
         &config,
         Some((&layout.robots, &layout.targets)),
@@ -147,13 +150,13 @@ pub fn run(args: Args) -> Result<(), String> {
         rows.push(row);
     }
     let csv = args.out.join("fig6.csv");
-    vs_common::write_csv(
+    write_csv(
         &csv,
         &["x", "y", "obstacle", "robot1_visits", "robot2_visits"],
         &rows,
     )?;
     let png = args.out.join("fig6.png");
-    team_common::visit_heat_map(
+    chart::visit_heat_map(
         &png,
         &format!("Fig. 6: visits over {trials} trials (obstacles dark blue, targets dark red, starts red)"),
         g,

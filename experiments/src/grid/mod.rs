@@ -1,11 +1,28 @@
-//! What the grid visual-search experiments and benchmark share: sensor and training flags, seeds, progress
-//! bars, CSV files and line charts.
+//! Paper B's single-robot grid search (Figs. 3–4): `cc-vs-baseline` and `cc-vs-heuristic`, and what they
+//! and `bench vsearch` share: the family's flags ([`GridArgs`]: trials, seed, sensor, training), training the
+//! baseline policy of an open map, and the trial seeds.
 
-use indicatif::{ProgressBar, ProgressStyle};
-use plotters::prelude::*;
+pub mod cc_vs_baseline;
+pub mod cc_vs_heuristic;
+
 use std::path::Path;
 use std::time::Instant;
 use vsearch::{ObservationModel, SearchGrid, TabularPolicy, TrainConfig};
+
+/// The flags every grid experiment has.
+#[derive(clap::Args, Clone, Debug)]
+pub struct GridArgs {
+    /// Trials per policy or method (each trial gives one point per budget).
+    #[arg(long, default_value_t = 1000)]
+    pub trials: usize,
+    /// Seed of training and trials.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub sensor: SensorArgs,
+    #[command(flatten)]
+    pub train: TrainArgs,
+}
 
 /// The Eq. 3 constants, as command-line flags.
 #[derive(clap::Args, Clone, Debug)]
@@ -118,108 +135,4 @@ pub fn trial_seed(seed: u64, stream: u64, trial: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
-}
-
-/// A progress bar on stderr.
-pub fn progress(len: u64, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len);
-    bar.set_style(
-        ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} ({elapsed}, eta {eta})")
-            .expect("a valid template")
-            .progress_chars("=> "),
-    );
-    bar.set_message(what.to_string());
-    bar
-}
-
-/// Creates the output folder.
-pub fn create_out_dir(out: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))
-}
-
-/// Writes a CSV file with a header row.
-pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), String> {
-    let mut text = header.join(",");
-    text.push('\n');
-    for row in rows {
-        text.push_str(&row.join(","));
-        text.push('\n');
-    }
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-/// One curve of a line chart.
-pub struct Series {
-    /// Legend label.
-    pub label: String,
-    /// (x, y) points, in x order.
-    pub points: Vec<(f64, f64)>,
-}
-
-/// Draws `series` as lines with markers into a PNG at `path`, the legend in the upper or lower right corner.
-pub fn line_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    legend_at_top: bool,
-) -> Result<(), String> {
-    crate::font::register();
-    let err = |e: String| format!("{}: {e}", path.display());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for (x, y) in series.iter().flat_map(|s| s.points.iter()) {
-        x0 = x0.min(*x);
-        x1 = x1.max(*x);
-        y0 = y0.min(*y);
-        y1 = y1.max(*y);
-    }
-    let pad = ((y1 - y0) * 0.08).max(1e-3);
-    let (y0, y1) = ((y0 - pad).max(0.0), y1 + pad);
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| err(e.to_string()))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 16))
-        .draw()
-        .map_err(|e| err(e.to_string()))?;
-    let colours = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
-    for (i, s) in series.iter().enumerate() {
-        let colour = colours[i % colours.len()];
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                colour.stroke_width(2),
-            ))
-            .map_err(|e| err(e.to_string()))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        chart
-            .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
-            .map_err(|e| err(e.to_string()))?;
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .position(if legend_at_top {
-            SeriesLabelPosition::UpperRight
-        } else {
-            SeriesLabelPosition::LowerRight
-        })
-        .draw()
-        .map_err(|e| err(e.to_string()))?;
-    root.present().map_err(|e| err(e.to_string()))
 }

@@ -2,7 +2,9 @@
 //! kernel; the convolutional (CC) policy it extends to a 7×7 map is compared with the 7×7 map's own baseline
 //! policy: fraction of trials localising the target against policy invocations as a fraction of the states.
 
-use super::vs_common::{self, SensorArgs, TrainArgs};
+use super::{train_open_baseline, trial_seed, GridArgs};
+use crate::chart::{self, Legend, LineChart, Scale, Series};
+use crate::output::{create_out_dir, progress, write_csv};
 use indicatif::ParallelProgressIterator;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -16,12 +18,8 @@ use vsearch::{
 /// Flags of `experiment cc-vs-baseline`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Trials per policy (each trial gives one point per invocation budget).
-    #[arg(long, default_value_t = 1000)]
-    trials: usize,
-    /// Seed of training and trials.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[command(flatten)]
+    grid: GridArgs,
     /// Output folder for the CSV, PNG and the trained policies.
     #[arg(long, default_value = "results/cc-vs-baseline")]
     out: PathBuf,
@@ -43,10 +41,6 @@ pub struct Args {
     /// Significance level of the per-point tests (after Holm's correction).
     #[arg(long, default_value_t = 0.05)]
     alpha: f64,
-    #[command(flatten)]
-    sensor: SensorArgs,
-    #[command(flatten)]
-    train: TrainArgs,
 }
 
 /// The fractions of the number of states at which accuracy is measured.
@@ -54,20 +48,25 @@ const FRACTIONS: [f64; 10] = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
 
 /// Runs the experiment.
 pub fn run(args: Args) -> Result<(), String> {
-    if args.trials < 2 {
+    let GridArgs {
+        trials,
+        seed,
+        sensor,
+        train,
+    } = &args.grid;
+    let (trials, seed) = (*trials, *seed);
+    if trials < 2 {
         return Err("--trials must be at least 2".into());
     }
-    let model = args.sensor.model()?;
-    vs_common::create_out_dir(&args.out)?;
-    let config = args.train.config(args.seed);
-    let (small, small_secs) =
-        vs_common::train_open_baseline(args.small_side, &model, &config, &args.out)?;
+    let model = sensor.model()?;
+    create_out_dir(&args.out)?;
+    let config = train.config(seed);
+    let (small, small_secs) = train_open_baseline(args.small_side, &model, &config, &args.out)?;
     let kernel =
         Kernel::extract(&small, args.kernel, !args.no_rotations).map_err(|e| e.to_string())?;
     let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
     let cc = ConvPolicy::new(&kernel, &grid).map_err(|e| e.to_string())?;
-    let (baseline, big_secs) =
-        vs_common::train_open_baseline(args.side, &model, &config, &args.out)?;
+    let (baseline, big_secs) = train_open_baseline(args.side, &model, &config, &args.out)?;
     let n = grid.free_count();
     let checkpoints: Vec<usize> = FRACTIONS
         .iter()
@@ -81,12 +80,12 @@ pub fn run(args: Args) -> Result<(), String> {
     let policies: [(&str, &dyn Policy); 2] = [("baseline", &baseline), ("CC", &cc)];
     let mut hits = Vec::new();
     for (stream, (name, policy)) in policies.iter().enumerate() {
-        let bar = vs_common::progress(args.trials as u64, &format!("{name} trials"));
-        let per_trial: Vec<Vec<bool>> = (0..args.trials)
+        let bar = progress(trials as u64, &format!("{name} trials"));
+        let per_trial: Vec<Vec<bool>> = (0..trials)
             .into_par_iter()
             .progress_with(bar)
             .map(|t| {
-                let seed = vs_common::trial_seed(args.seed, stream as u64, t as u64);
+                let seed = trial_seed(seed, stream as u64, t as u64);
                 run_trial(&grid, &model, *policy, selection, &checkpoints, seed)
             })
             .collect();
@@ -95,7 +94,6 @@ pub fn run(args: Args) -> Result<(), String> {
             .collect();
         hits.push(counts);
     }
-    let trials = args.trials;
     let tests: Vec<(f64, f64)> = (0..checkpoints.len())
         .map(|k| two_proportion_z_test(hits[0][k], hits[1][k], trials))
         .collect();
@@ -149,7 +147,7 @@ pub fn run(args: Args) -> Result<(), String> {
             "the curves differ"
         }
     );
-    vs_common::write_csv(
+    write_csv(
         &args.out.join("fig3.csv"),
         &[
             "fraction",
@@ -162,7 +160,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ],
         &rows,
     )?;
-    let series = |i: usize, label: &str| vs_common::Series {
+    let series = |i: usize, label: &str| Series {
         label: label.to_string(),
         points: FRACTIONS
             .iter()
@@ -171,20 +169,24 @@ pub fn run(args: Args) -> Result<(), String> {
             .collect(),
     };
     let png = args.out.join("fig3.png");
-    vs_common::line_chart(
+    let title = format!(
+        "Fig. 3: CC ({k}x{k} kernel) vs baseline, {b}x{b} map, {trials} trials",
+        k = args.kernel,
+        b = args.side
+    );
+    chart::line_chart(
         &png,
-        &format!(
-            "Fig. 3: CC ({k}x{k} kernel) vs baseline, {b}x{b} map, {trials} trials",
-            k = args.kernel,
-            b = args.side
-        ),
-        "policy invocations / number of states",
-        "fraction of trials localising the target",
+        &LineChart {
+            title: &title,
+            x_label: "policy invocations / number of states",
+            y_label: "fraction of trials localising the target",
+            scale: Scale::Linear,
+            legend: Legend::LowerRight,
+        },
         &[
             series(0, &format!("baseline {b}x{b}", b = args.side)),
             series(1, &format!("CC from {s}x{s}", s = args.small_side)),
         ],
-        false,
     )?;
     println!(
         "wrote {} and {}",

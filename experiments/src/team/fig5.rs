@@ -3,11 +3,11 @@
 //! 0 to 1 (on 25×25, `--csr-side`), and (d) the same team on 4×4 … 25×25 maps. Accuracy = fraction of
 //! targets localised at each normalised covered distance.
 
-use super::team_common::{self, Baseline, TeamArgs};
-use super::vs_common::{self, Series};
+use super::{run_point, Baseline, TeamArgs};
+use crate::chart::{self, Legend, LineChart, Scale, Series};
+use crate::output::{create_out_dir, write_csv};
 use std::path::{Path, PathBuf};
 use team::{Method, Sharing, TeamConfig, World};
-use vsearch::SearchGrid;
 
 /// Flags of `experiment team-fig5`.
 #[derive(clap::Args, Debug)]
@@ -133,8 +133,7 @@ impl Panels<'_> {
         let mut accuracy = Vec::with_capacity(settings.len());
         for s in settings {
             let label = format!("({letter}) {}", s.label);
-            let (summary, _) =
-                team_common::run_point(s.world, &s.config, None, self.trials, self.seed, &label)?;
+            let (summary, _) = run_point(s.world, &s.config, None, self.trials, self.seed, &label)?;
             println!(
                 "{:<24} {} {:>6.3} {:>6.3} {:>6.3}",
                 s.label,
@@ -191,28 +190,30 @@ impl Panels<'_> {
                     .collect(),
             })
             .collect();
-        vs_common::line_chart(
+        chart::line_chart(
             png,
-            title,
-            "normalised covered distance",
-            "fraction of targets localised",
+            &LineChart {
+                title,
+                x_label: "normalised covered distance",
+                y_label: "fraction of targets localised",
+                scale: Scale::Linear,
+                legend: Legend::LowerRight,
+            },
             &series,
-            false,
         )
     }
 }
 
 /// Runs the experiment.
 pub fn run(args: Args) -> Result<(), String> {
-    vs_common::create_out_dir(&args.out)?;
+    create_out_dir(&args.out)?;
     let teams: Vec<(usize, usize)> = args
         .teams
         .iter()
         .map(|s| parse_team(s))
         .collect::<Result<_, _>>()?;
     let baseline = Baseline::train(&args.team, &args.out)?;
-    let world =
-        baseline.world(SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?)?;
+    let world = baseline.open_world(args.side)?;
     let d = &args.distances;
     let mut panels = Panels {
         distances: d,
@@ -277,8 +278,7 @@ pub fn run(args: Args) -> Result<(), String> {
              robots; packets carry the current beliefs (the paper) or, as an ablation, each robot's own evidence only",
             args.csr_robots, args.targets, args.csr_side, args.csr_side, args.csr_bias
         );
-        let world_c = baseline
-            .world(SearchGrid::open(args.csr_side, args.csr_side).map_err(|e| e.to_string())?)?;
+        let world_c = baseline.open_world(args.csr_side)?;
         let sharings = [
             (Sharing::Current, ""),
             (Sharing::OwnEvidence, " own evidence"),
@@ -320,16 +320,20 @@ pub fn run(args: Args) -> Result<(), String> {
             .collect();
         fig5c_check(csrs, &by_csr[..csrs.len()], d);
         let png_c = args.out.join("fig5c.png");
-        vs_common::line_chart(
+        let title = format!(
+            "Fig. 5(c): communication success rate ({0}x{0}; CSR 0 = independent robots)",
+            args.csr_side
+        );
+        chart::line_chart(
             &png_c,
-            &format!(
-                "Fig. 5(c): communication success rate ({0}x{0}; CSR 0 = independent robots)",
-                args.csr_side
-            ),
-            "CSR",
-            "fraction of targets localised",
+            &LineChart {
+                title: &title,
+                x_label: "CSR",
+                y_label: "fraction of targets localised",
+                scale: Scale::Linear,
+                legend: Legend::LowerRight,
+            },
             &series,
-            false,
         )?;
         written.push(png_c);
     }
@@ -342,7 +346,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let worlds = args
             .sides
             .iter()
-            .map(|&side| baseline.world(SearchGrid::open(side, side).map_err(|e| e.to_string())?))
+            .map(|&side| baseline.open_world(side))
             .collect::<Result<Vec<_>, String>>()?;
         let settings = args
             .sides
@@ -364,7 +368,7 @@ pub fn run(args: Args) -> Result<(), String> {
     }
 
     let csv_path = args.out.join("fig5.csv");
-    vs_common::write_csv(
+    write_csv(
         &csv_path,
         &[
             "panel",

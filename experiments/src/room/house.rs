@@ -7,7 +7,9 @@ use roomsearch::house::{search_flat, search_rooms, House, HouseSearch};
 use roomsearch::{KnowledgeBase, PlanCache, PlannerConfig, RoomPomdp, World};
 use serde::Serialize;
 
-use super::plot;
+use super::RoomArgs;
+use crate::chart::{self, Legend, LineChart, Scale, Series};
+use crate::output::{create_out_dir, write_json};
 
 /// Arguments of `objsearch experiment house`.
 #[derive(clap::Args)]
@@ -18,9 +20,6 @@ pub struct Args {
     /// Output directory (PNG, JSON).
     #[arg(long, default_value = "out/house")]
     out: PathBuf,
-    /// The world's seed (detector noise and occlusion).
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
     /// Where the cereal box is (a place of the map, or "none").
     #[arg(long, default_value = "desk")]
     cereal: String,
@@ -36,9 +35,8 @@ pub struct Args {
     /// Room ranking: score = P(room holds an object not found yet) / (1 + w · metres).
     #[arg(long, default_value_t = 0.1)]
     travel_weight: f64,
-    /// POMDP-IR reward r_c of a final answer committing to the right location (given once, at the end).
-    #[arg(long, default_value_t = PlannerConfig::default().commit_reward)]
-    commit_reward: f64,
+    #[command(flatten)]
+    room: RoomArgs,
 }
 
 #[derive(Serialize)]
@@ -61,7 +59,7 @@ fn answer_text(s: &HouseSearch, objects: &[String]) -> String {
 /// Runs the comparison for houses made of the first 1, 2, … rooms of the map.
 pub fn run(args: Args) -> Result<(), String> {
     let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    create_out_dir(&args.out)?;
     let kb0 = KnowledgeBase::from_program(&map).map_err(|e| e.to_string())?;
     let house = House::from_kb(&kb0).map_err(|e| e.to_string())?;
     let objects: Vec<String> = house.rooms[0]
@@ -124,11 +122,11 @@ pub fn run(args: Args) -> Result<(), String> {
         // A fresh cache per house size: each hierarchy's planning time is its own.
         let cache = PlanCache::new();
         let mut planner = PlannerConfig {
-            commit_reward: args.commit_reward,
+            commit_reward: args.room.commit_reward,
             ..Default::default()
         };
         let mut kb = kb0.clone();
-        let mut world = World::new(&truth_refs, args.seed);
+        let mut world = World::new(&truth_refs, args.room.seed);
         let hier = search_rooms(
             &mut kb,
             &house,
@@ -144,7 +142,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let flat_room = house.flat_room(k);
         let flat_states = RoomPomdp::state_count(&flat_room);
         eprintln!("{k} room(s): flat model with {flat_states:.3e} states…");
-        let mut world = World::new(&truth_refs, args.seed);
+        let mut world = World::new(&truth_refs, args.room.seed);
         let flat = search_flat(&kb0, &house, k, &mut world, &planner).map_err(|e| e.to_string());
         let flat_text = match &flat {
             Ok(f) => {
@@ -178,27 +176,27 @@ pub fn run(args: Args) -> Result<(), String> {
         });
     }
     let json = args.out.join("house.json");
-    std::fs::write(
-        &json,
-        serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?,
-    )
-    .map_err(|e| format!("{}: {e}", json.display()))?;
+    write_json(&json, &rows)?;
     let png = args.out.join("house_scaling.png");
-    let series = vec![
-        (
-            "flat POMDP: states".to_string(),
+    let series = |label: &str, points: Vec<(f64, f64)>| Series {
+        label: label.to_string(),
+        points,
+    };
+    let series = [
+        series(
+            "flat POMDP: states",
             rows.iter()
                 .map(|r| (r.rooms as f64, r.flat_states))
                 .collect(),
         ),
-        (
-            "per-room POMDP: largest states".to_string(),
+        series(
+            "per-room POMDP: largest states",
             rows.iter()
                 .map(|r| (r.rooms as f64, r.hierarchy.largest_model as f64))
                 .collect(),
         ),
-        (
-            "flat: planning s (solved only)".to_string(),
+        series(
+            "flat: planning s (solved only)",
             rows.iter()
                 .filter_map(|r| {
                     r.flat
@@ -208,18 +206,22 @@ pub fn run(args: Args) -> Result<(), String> {
                 })
                 .collect(),
         ),
-        (
-            "hierarchy: planning s".to_string(),
+        series(
+            "hierarchy: planning s",
             rows.iter()
                 .map(|r| (r.rooms as f64, r.hierarchy.planning_seconds))
                 .collect(),
         ),
     ];
-    plot::log_chart(
+    chart::line_chart(
         &png,
-        "House: one POMDP per room vs one flat POMDP",
-        "rooms",
-        "states / seconds (log)",
+        &LineChart {
+            title: "House: one POMDP per room vs one flat POMDP",
+            x_label: "rooms",
+            y_label: "states / seconds (log)",
+            scale: Scale::Log,
+            legend: Legend::UpperLeft,
+        },
         &series,
     )?;
     println!("wrote {}, {}", json.display(), png.display());

@@ -338,7 +338,7 @@ pub fn run(args: Args) -> Result<(), String> {
 /// Plots log10(milliseconds) of both engines: against log10(observations) for the semantic-map sizes,
 /// and against the number of objects for the coupled series. Returns the PNG paths.
 fn plot(rows: &[Row], out: &Path) -> Result<Vec<String>, String> {
-    use crate::experiment::vs_common::{line_chart, Series};
+    use crate::chart::{line_chart, Legend, LineChart, Scale, Series};
     let series = |pick: &dyn Fn(&str) -> Option<f64>| -> Vec<Series> {
         let mut theirs = Vec::new();
         let mut ours = Vec::new();
@@ -374,22 +374,29 @@ fn plot(rows: &[Row], out: &Path) -> Result<Vec<String>, String> {
             .ok()
     };
     let a = out.join("problog_bench_semantic_map.png");
+    let chart = |title, x_label| LineChart {
+        title,
+        x_label,
+        y_label: "log10(milliseconds)",
+        scale: Scale::Linear,
+        legend: Legend::LowerRight,
+    };
     line_chart(
         &a,
-        "Semantic-map programs (all is_in queries), end to end",
-        "log10(observations)  [objects x places x observations: 10x20x40 ... 400x50x4000]",
-        "log10(milliseconds)",
+        &chart(
+            "Semantic-map programs (all is_in queries), end to end",
+            "log10(observations)  [objects x places x observations: 10x20x40 ... 400x50x4000]",
+        ),
         &series(&observations),
-        false,
     )?;
     let b = out.join("problog_bench_coupled.png");
     line_chart(
         &b,
-        "Occlusion-coupled semantic map (3 places, 2 observations per object)",
-        "objects",
-        "log10(milliseconds)",
+        &chart(
+            "Occlusion-coupled semantic map (3 places, 2 observations per object)",
+            "objects",
+        ),
         &series(&objects),
-        false,
     )?;
     Ok(vec![a.display().to_string(), b.display().to_string()])
 }

@@ -1,12 +1,13 @@
 //! `objsearch bench vsearch`: the speed targets of the grid visual search, each beside its peer.
 
-use crate::experiment::cc_vs_heuristic::{Method, Setup};
-use crate::experiment::vs_common;
+use crate::grid::trial_seed;
+use crate::output::progress;
 use indicatif::ParallelProgressIterator;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::time::Instant;
+use vsearch::trial::{Method, TrialSetup};
 use vsearch::{
     select_action, train_baseline, Belief, ConvPolicy, DistanceField, Kernel, Observation,
     ObservationModel, Policy, SearchGrid, Selection, TabularPolicy, TrainConfig, Traversability,
@@ -182,19 +183,21 @@ pub fn run(args: Args) -> Result<(), String> {
     ));
 
     // 4. One Fig. 4 point: 1000 CC trials on 15x15.
-    let setup = Setup::open(15, &kernel, model)?;
-    let bar = vs_common::progress(args.trials as u64, "Fig. 4 CC trials");
+    let setup = TrialSetup::open(15, &kernel, model).map_err(|e| e.to_string())?;
+    let bar = progress(args.trials as u64, "Fig. 4 CC trials");
     let start = Instant::now();
     let results: Result<Vec<_>, String> = (0..args.trials)
         .into_par_iter()
         .progress_with(bar)
         .map(|t| {
-            setup.run_trial(
-                Method::Cc,
-                &[args.budget],
-                vs_common::trial_seed(args.seed, 1000, t as u64),
-                vs_common::trial_seed(args.seed, 0, t as u64),
-            )
+            setup
+                .run_trial(
+                    Method::Cc,
+                    &[args.budget],
+                    trial_seed(args.seed, 1000, t as u64),
+                    trial_seed(args.seed, 0, t as u64),
+                )
+                .map_err(|e| e.to_string())
         })
         .collect();
     let results = results?;

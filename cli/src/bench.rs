@@ -1,12 +1,7 @@
-//! `objsearch bench …`: speed benchmarks, one module each, every figure printed beside its peer.
-
-mod pomdp;
-pub mod problog;
-mod team;
-mod vision2d;
-mod vsearch;
+//! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
 
 use clap::Subcommand;
+use experiments::bench::{pomdp, problog, team, vision2d, vsearch};
 
 /// The benchmarks.
 #[derive(Subcommand)]

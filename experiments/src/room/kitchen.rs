@@ -9,7 +9,9 @@ use roomsearch::kitchen::{
 };
 use roomsearch::PlanCache;
 
-use super::plot;
+use super::RoomArgs;
+use crate::chart;
+use crate::output::{create_out_dir, write_json};
 
 /// Which experiment.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -32,14 +34,11 @@ pub struct Args {
     /// The experiment.
     #[arg(long, value_enum, ignore_case = true, default_value = "all")]
     exp: Which,
-    /// The world's seed (the first seed with --seeds).
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
     /// Run only this run (1 or 2) of one experiment: run 1 starts from the map, run 2 continues from the
     /// knowledge base run 1 saved in --out (e.g. in a second process).
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with = "seeds")]
     run: Option<u8>,
-    /// Run this many seeds and print the acceptance summary instead of the per-step trace.
+    /// Run this many seeds from --seed on and print the acceptance summary instead of the per-step trace.
     #[arg(long)]
     seeds: Option<u64>,
     /// Output directory (knowledge bases, PNG, JSON).
@@ -57,21 +56,20 @@ pub struct Args {
     /// POMDP discount factor γ.
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().discount)]
     discount: f64,
-    /// POMDP-IR reward r_c of a final answer committing to the right location (given once, at the end).
-    #[arg(long, default_value_t = roomsearch::PlannerConfig::default().commit_reward)]
-    commit_reward: f64,
     /// Safety cap on one room solve, CPU seconds (solves normally stop at the target gap).
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().solve_timeout)]
     solve_timeout: f64,
     /// A room solve stops after this many sampling trials.
     #[arg(long, default_value_t = roomsearch::PlannerConfig::default().max_trials)]
     max_trials: usize,
+    #[command(flatten)]
+    room: RoomArgs,
 }
 
 /// Runs the experiment(s).
 pub fn run(args: Args) -> Result<(), String> {
     let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    create_out_dir(&args.out)?;
     let mut cfg = ExperimentConfig {
         run_interval: args.interval,
         ..Default::default()
@@ -80,7 +78,7 @@ pub fn run(args: Args) -> Result<(), String> {
     cfg.planner.solve_timeout = args.solve_timeout;
     cfg.planner.max_trials = args.max_trials;
     cfg.planner.discount = args.discount;
-    cfg.planner.commit_reward = args.commit_reward;
+    cfg.planner.commit_reward = args.room.commit_reward;
     let exps: Vec<KitchenExperiment> = match args.exp {
         Which::A => vec![KitchenExperiment::A],
         Which::B => vec![KitchenExperiment::B],
@@ -96,9 +94,9 @@ pub fn run(args: Args) -> Result<(), String> {
         };
         let kb = args.out.join(format!("kb_{}.pl", exp.name()));
         let k = run as usize - 1;
-        let (rec, gap) =
-            run_once(*exp, &map, args.seed, k, &kb, &cfg, &cache).map_err(|e| e.to_string())?;
-        println!("=== Exp. {} (seed {}) ===", exp.name(), args.seed);
+        let (rec, gap) = run_once(*exp, &map, args.room.seed, k, &kb, &cfg, &cache)
+            .map_err(|e| e.to_string())?;
+        println!("=== Exp. {} (seed {}) ===", exp.name(), args.room.seed);
         print_run(*exp, k, &rec, gap);
         println!("saved {}", kb.display());
         return Ok(());
@@ -110,7 +108,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 .par_iter()
                 .map(|&exp| {
                     let kb = args.out.join(format!("kb_{}.pl", exp.name()));
-                    run_experiment(exp, &map, args.seed, &kb, &cfg, &cache)
+                    run_experiment(exp, &map, args.room.seed, &kb, &cfg, &cache)
                         .map_err(|e| e.to_string())
                 })
                 .collect::<Result<_, _>>()?;
@@ -119,9 +117,13 @@ pub fn run(args: Args) -> Result<(), String> {
                 let kb = args.out.join(format!("kb_{}.pl", exp.name()));
                 print_trace(rec);
                 let png = args.out.join(format!("belief_{}.png", exp.name()));
-                plot::belief_evolution(
+                chart::belief_evolution(
                     &png,
-                    &format!("Exp. {}: belief evolution (seed {})", exp.name(), args.seed),
+                    &format!(
+                        "Exp. {}: belief evolution (seed {})",
+                        exp.name(),
+                        args.room.seed
+                    ),
                     &rec.runs,
                 )?;
                 let json = args.out.join(format!("exp_{}.json", exp.name()));
@@ -139,7 +141,7 @@ pub fn run(args: Args) -> Result<(), String> {
             let mut summary = Vec::new();
             for &exp in &exps {
                 let done = std::sync::atomic::AtomicU64::new(0);
-                let recs: Vec<ExperimentRecord> = (args.seed..args.seed + n)
+                let recs: Vec<ExperimentRecord> = (args.room.seed..args.room.seed + n)
                     .into_par_iter()
                     .map(|seed| {
                         let kb = args.out.join(format!("kb_{}_{seed}.pl", exp.name()));
@@ -200,11 +202,6 @@ pub fn run(args: Args) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-fn write_json<T: serde::Serialize>(path: &std::path::Path, value: &T) -> Result<(), String> {
-    let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn beliefs_line(rec: &roomsearch::RunRecord, beliefs: &[Vec<f64>]) -> String {

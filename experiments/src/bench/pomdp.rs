@@ -1,7 +1,8 @@
 //! `objsearch bench pomdp`: per model, the time our solver needs to reach SARSOP's 60-second lower bound,
 //! next to SARSOP's 60 s (reference values measured with `pomdpsol --timeout 60`, from the data README).
 
-use std::path::PathBuf;
+use crate::chart::{self, BoundTrace};
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// Options of the POMDP benchmark.
@@ -22,14 +23,6 @@ pub struct Args {
     /// Also plot LB/UB against CPU time per model (with SARSOP's 60 s bounds) into this PNG.
     #[arg(long)]
     png: Option<PathBuf>,
-}
-
-/// One model's run: reference bounds and the (CPU seconds, LB, UB) trace.
-struct Trace {
-    name: String,
-    sarsop_lb: f64,
-    sarsop_ub: f64,
-    points: Vec<(f64, f64, f64)>,
 }
 
 /// (file, SARSOP's lower bound at 60 s, SARSOP's upper bound at 60 s).
@@ -69,7 +62,7 @@ pub fn run(args: Args) -> Result<(), String> {
             continue;
         }
         let t0 = Instant::now();
-        let model = crate::pomdp::load_model(&path)?;
+        let model = load_model(&path)?;
         let load = t0.elapsed().as_secs_f64();
         let opts = pomdp::SolverOptions {
             timeout: Duration::from_secs_f64(args.timeout),
@@ -82,7 +75,7 @@ pub fn run(args: Args) -> Result<(), String> {
             eprintln!("{file}: {p}");
             points.push((p.elapsed, p.lower, p.upper));
         });
-        traces.push(Trace {
+        traces.push(BoundTrace {
             name: file.to_string(),
             sarsop_lb: lb,
             sarsop_ub: ub,
@@ -111,96 +104,18 @@ pub fn run(args: Args) -> Result<(), String> {
         std::fs::write(&p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
     }
     if let Some(p) = args.png {
-        plot(&p, &traces, args.timeout)?;
+        chart::bounds_over_time(&p, &traces, args.timeout)?;
         eprintln!("plot written to {}", p.display());
     }
     Ok(())
 }
 
-/// One panel per model: our LB and UB against CPU seconds, SARSOP's 60-second bounds as dashed lines.
-fn plot(path: &std::path::Path, traces: &[Trace], timeout: f64) -> Result<(), String> {
-    use plotters::prelude::*;
-    crate::font::register();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1500, 900)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let panels = root.split_evenly((2, 3));
-    for (t, area) in traces.iter().zip(panels.iter()) {
-        let (mut lo, mut hi) = (t.sarsop_lb.min(t.sarsop_ub), t.sarsop_lb.max(t.sarsop_ub));
-        for &(_, l, u) in &t.points {
-            if l.is_finite() {
-                lo = lo.min(l);
-            }
-            if u.is_finite() {
-                hi = hi.max(u);
-            }
-        }
-        let pad = 0.05 * (hi - lo).max(1e-6);
-        let x_max = timeout.max(60.0);
-        let mut chart = ChartBuilder::on(area)
-            .caption(&t.name, ("sans-serif", 22))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..x_max, (lo - pad)..(hi + pad))
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc("CPU seconds")
-            .y_desc("value at b0")
-            .draw()
-            .map_err(|e| err(&e))?;
-        let ours = |sel: fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
-            t.points
-                .iter()
-                .map(|p| (p.0, sel(p)))
-                .filter(|p| p.1.is_finite())
-                .collect()
-        };
-        chart
-            .draw_series(LineSeries::new(ours(|p| p.1), BLUE.stroke_width(2)))
-            .map_err(|e| err(&e))?
-            .label("our lower bound")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        chart
-            .draw_series(LineSeries::new(ours(|p| p.2), RED.stroke_width(2)))
-            .map_err(|e| err(&e))?
-            .label("our upper bound")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-        for (sel, color) in [(1usize, BLUE), (2, RED)] {
-            let pts: Vec<(f64, f64)> = t
-                .points
-                .iter()
-                .map(|p| (p.0, if sel == 1 { p.1 } else { p.2 }))
-                .filter(|p| p.1.is_finite())
-                .collect();
-            chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
-                .map_err(|e| err(&e))?;
-        }
-        for (v, color, label) in [
-            (t.sarsop_lb, GREEN, "SARSOP LB at 60 s"),
-            (t.sarsop_ub, MAGENTA, "SARSOP UB at 60 s"),
-        ] {
-            let dashes: Vec<(f64, f64)> = (0..60).map(|k| (k as f64 * x_max / 60.0, v)).collect();
-            chart
-                .draw_series(
-                    dashes
-                        .chunks(2)
-                        .map(|c| PathElement::new(c.to_vec(), color)),
-                )
-                .map_err(|e| err(&e))?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(|e| err(&e))?;
+/// Loads a POMDP model, choosing the format by the file extension (.pomdpx: factored XML, else Cassandra's
+/// .pomdp format).
+pub fn load_model(path: &Path) -> Result<pomdp::Pomdp, String> {
+    if path.extension().is_some_and(|e| e == "pomdpx") {
+        pomdp::pomdpx::read(path).map_err(|e| e.to_string())
+    } else {
+        pomdp::cassandra::read(path).map_err(|e| e.to_string())
     }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
 }

@@ -2,11 +2,11 @@
 //! map, random robot and target cells per trial, each target's prior biased towards several areas, one of
 //! them the true one; Random, Heuristic and Proposed at normalised covered distance 0.5, 1.0, 1.5, 2.0.
 
-use super::team_common::{self, Baseline, TeamArgs};
-use super::vs_common::{self, Series};
+use super::{run_point, Baseline, TeamArgs};
+use crate::chart::{self, Legend, LineChart, Scale, Series};
+use crate::output::{create_out_dir, write_csv};
 use std::path::PathBuf;
 use team::Method;
-use vsearch::SearchGrid;
 
 /// The paper's Table 1, rows Random, Heuristic, Proposed.
 pub const PAPER: [[f64; 4]; 3] = [
@@ -37,11 +37,10 @@ pub struct Args {
 
 /// Runs the experiment.
 pub fn run(mut args: Args) -> Result<(), String> {
-    vs_common::create_out_dir(&args.out)?;
+    create_out_dir(&args.out)?;
     args.team.decoys.get_or_insert(team::TABLE1_DECOYS);
     let baseline = Baseline::train(&args.team, &args.out)?;
-    let grid = SearchGrid::open(args.side, args.side).map_err(|e| e.to_string())?;
-    let world = baseline.world(grid)?;
+    let world = baseline.open_world(args.side)?;
     let trials = args.team.trials_or(1000);
     let methods: Vec<Method> = Method::ALL
         .into_iter()
@@ -65,7 +64,7 @@ pub fn run(mut args: Args) -> Result<(), String> {
     );
     for (&method, config) in methods.iter().zip(&configs) {
         let (summary, secs) =
-            team_common::run_point(&world, config, None, trials, args.team.seed, method.name())?;
+            run_point(&world, config, None, trials, args.team.seed, method.name())?;
         let paper = paper_row(method);
         let cells: Vec<String> = summary
             .accuracy
@@ -119,15 +118,18 @@ pub fn run(mut args: Args) -> Result<(), String> {
         println!("sum of squared gaps to the paper over the rows run: {fit:.4}");
     }
     let csv = args.out.join("table1.csv");
-    vs_common::write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
+    write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
     let png = args.out.join("table1.png");
-    vs_common::line_chart(
+    chart::line_chart(
         &png,
-        "Table 1: 2 robots, 2 targets, 15x15",
-        "normalised covered distance",
-        "fraction of targets localised",
+        &LineChart {
+            title: "Table 1: 2 robots, 2 targets, 15x15",
+            x_label: "normalised covered distance",
+            y_label: "fraction of targets localised",
+            scale: Scale::Linear,
+            legend: Legend::LowerRight,
+        },
         &series,
-        false,
     )?;
     println!("wrote {} and {}", csv.display(), png.display());
     Ok(())

@@ -3,12 +3,13 @@
 //! of C++) on the opencv-doc image pairs: keypoints, matches, inliers, matches within 3 px of the ground-truth
 //! homography (graf1 → graf3, `H1to3p.xml`), corner errors and per-stage times (image decoding excluded).
 
-use crate::detect2d::TrainArgs;
+use crate::chart::{self, BarMetric};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 use vision2d::{
-    fraction_within, load_gray, read_opencv_homography, Homography, ObjectModel, TrainParams,
+    fraction_within, load_gray, read_opencv_homography, DetectParams, Homography, ObjectModel,
+    TrainParams,
 };
 
 /// Arguments of `bench vision2d`.
@@ -32,7 +33,50 @@ pub struct Args {
     png: Option<PathBuf>,
     /// Our model's options.
     #[command(flatten)]
-    train: TrainArgs,
+    train: ModelArgs,
+}
+
+/// The object-model and detection options of our BRIEF detector, shared by `bench vision2d` and
+/// `objsearch detect2d`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ModelArgs {
+    /// In-plane rotations of the object image per scale (1 = upright only).
+    #[arg(long, default_value_t = 16)]
+    pub rotations: usize,
+    /// Scales of the object image's training copies, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,0.75,0.56,0.42")]
+    pub scales: Vec<f64>,
+    /// Strongest FAST corners kept per training view.
+    #[arg(long, default_value_t = 300)]
+    pub keypoints_per_view: usize,
+    /// Strongest FAST corners kept in the scene.
+    #[arg(long, default_value_t = 1500)]
+    pub scene_keypoints: usize,
+    /// Seed of the RANSAC sampler.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl ModelArgs {
+    /// The training parameters these options select.
+    pub fn train_params(&self) -> TrainParams {
+        TrainParams {
+            rotations: self.rotations,
+            scales: self.scales.clone(),
+            keypoints_per_view: self.keypoints_per_view,
+            ..TrainParams::default()
+        }
+    }
+
+    /// The detection parameters these options select.
+    pub fn detect_params(&self) -> DetectParams {
+        let mut params = DetectParams {
+            scene_keypoints: self.scene_keypoints,
+            ..DetectParams::default()
+        };
+        params.ransac.seed = self.seed;
+        params
+    }
 }
 
 /// One method's figures on one pair.
@@ -329,100 +373,27 @@ pub fn run(args: Args) -> Result<(), String> {
 /// Three bar charts (RANSAC inliers, matches within 3 px of the truth, scene milliseconds), a group of bars per
 /// image pair and a colour per method.
 fn plot(path: &Path, rows: &[Row]) -> Result<(), String> {
-    use plotters::prelude::*;
-    crate::font::register();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let pairs: Vec<&str> = rows.iter().fold(Vec::new(), |mut v, r| {
-        if !v.contains(&r.pair) {
-            v.push(r.pair);
-        }
-        v
-    });
-    let methods: Vec<&str> = rows.iter().fold(Vec::new(), |mut v, r| {
-        if !v.contains(&r.method.as_str()) {
-            v.push(r.method.as_str());
-        }
-        v
-    });
-    let colours = [
-        RGBColor(40, 110, 200),
-        RGBColor(150, 170, 200),
-        RGBColor(220, 90, 40),
-    ];
-    let root = BitMapBackend::new(path, (1500, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let panels = root.split_evenly((1, 3));
-    type Metric = fn(&Row) -> Option<f64>;
-    let metrics: [(&str, &str, Metric); 3] = [
-        ("RANSAC inliers", "inliers", |r| Some(r.inliers as f64)),
-        ("matches within 3 px of H1to3p", "% of matches", |r| {
-            r.correct.map(|c| 100.0 * c.0)
-        }),
-        ("scene detection (median)", "ms", |r| Some(r.scene_ms)),
-    ];
-    let width = 0.8 / methods.len().max(1) as f64;
-    for ((title, unit, metric), area) in metrics.iter().zip(panels.iter()) {
-        let top = rows
-            .iter()
-            .filter_map(metric)
-            .fold(0.0f64, f64::max)
-            .max(1.0)
-            * 1.15;
-        let names = pairs.clone();
-        let mut chart = ChartBuilder::on(area)
-            .caption(*title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(30)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..pairs.len() as f64, 0.0..top)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels(2 * pairs.len() + 1)
-            .x_label_formatter(&move |x| {
-                let i = x.floor() as usize;
-                if (x.fract() - 0.5).abs() < 1e-6 && i < names.len() {
-                    names[i].to_string()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc(*unit)
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(|e| err(&e))?;
-        for (k, method) in methods.iter().enumerate() {
-            let colour = colours[k % colours.len()];
-            let bars: Vec<_> = rows
-                .iter()
-                .filter(|r| r.method == *method)
-                .filter_map(|r| {
-                    let g = pairs.iter().position(|p| *p == r.pair)? as f64;
-                    let x0 = g + 0.1 + k as f64 * width;
-                    Some(Rectangle::new(
-                        [(x0, 0.0), (x0 + 0.9 * width, metric(r)?)],
-                        colour.filled(),
-                    ))
-                })
-                .collect();
-            chart
-                .draw_series(bars)
-                .map_err(|e| err(&e))?
-                .label(*method)
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
-                });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| err(&e))?;
-    }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    chart::grouped_bars(
+        path,
+        rows,
+        |r| r.pair,
+        |r| r.method.as_str(),
+        &[
+            BarMetric {
+                title: "RANSAC inliers",
+                unit: "inliers",
+                value: |r| Some(r.inliers as f64),
+            },
+            BarMetric {
+                title: "matches within 3 px of H1to3p",
+                unit: "% of matches",
+                value: |r| r.correct.map(|c| 100.0 * c.0),
+            },
+            BarMetric {
+                title: "scene detection (median)",
+                unit: "ms",
+                value: |r| Some(r.scene_ms),
+            },
+        ],
+    )
 }

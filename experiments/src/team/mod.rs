@@ -1,12 +1,18 @@
-//! What the multirobot experiments (paper B Table 1, Figs. 5–6) and `bench team` share: the team flags,
-//! building the world (trained baseline → kernel → convolutional policy), running a point with a progress
-//! bar, and the visit heat map.
+//! Paper B's multirobot search (Table 1, Figs. 5, 6 and 8): `team-table1`, `team-fig5`, `team-fig6` and
+//! `office`, and what they and `bench team` share: the family's flags ([`TeamArgs`]), building the world
+//! (trained baseline → kernel → convolutional policy, [`Baseline`]) and running a data point with a progress
+//! bar ([`run_point`]).
 
-use super::vs_common::{self, TrainArgs};
-use plotters::prelude::*;
+pub mod fig5;
+pub mod fig6;
+pub mod office;
+pub mod table1;
+
+use crate::grid::{self, TrainArgs};
+use crate::output::progress;
 use std::path::Path;
 use std::time::Instant;
-use team::{Method, PriorSpec, Summary, TargetChoice, TeamConfig, World};
+use team::{Method, PriorSpec, Summary, TargetChoice, TeamConfig, TeamError, World};
 use vsearch::{ConvPolicy, HotSpotParams, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
 /// Flags common to the team experiments.
@@ -119,7 +125,7 @@ impl TeamArgs {
 }
 
 /// The team experiments' Eq. 3 constants, as flags. Their defaults are the team's calibrated simulated
-/// world ([`team::TEAM_SENSOR`]), not the single-robot experiments' (`vs_common::SensorArgs`), so that
+/// world ([`team::TEAM_SENSOR`]), not the single-robot experiments' ([`grid::SensorArgs`]), so that
 /// calibrating the team world leaves Figs. 3–4 as they are.
 #[derive(clap::Args, Clone, Debug)]
 pub struct TeamSensorArgs {
@@ -146,7 +152,7 @@ pub struct TeamSensorArgs {
 impl TeamSensorArgs {
     /// The observation model these flags describe (360° field of view), checked.
     pub fn model(&self) -> Result<ObservationModel, String> {
-        let flags = vs_common::SensorArgs {
+        let flags = grid::SensorArgs {
             eta: self.eta,
             sigma: self.sigma,
             range: self.range,
@@ -174,7 +180,7 @@ impl Baseline {
     pub fn train(args: &TeamArgs, out: &Path) -> Result<Self, String> {
         let model = args.sensor.model()?;
         let config = args.train.config(args.seed);
-        let (policy, _) = vs_common::train_open_baseline(args.baseline_side, &model, &config, out)?;
+        let (policy, _) = grid::train_open_baseline(args.baseline_side, &model, &config, out)?;
         Ok(Baseline {
             policy,
             model,
@@ -183,12 +189,18 @@ impl Baseline {
     }
 
     /// The world on `grid`: the kernel (at most the map's size) extended to it.
-    pub fn world(&self, grid: SearchGrid) -> Result<World, String> {
+    pub fn world(&self, grid: SearchGrid) -> Result<World, TeamError> {
         let fit = grid.width().min(grid.height()).min(self.kernel_side);
         let side = if fit.is_multiple_of(2) { fit - 1 } else { fit };
-        let kernel = Kernel::extract(&self.policy, side.max(1), true).map_err(|e| e.to_string())?;
-        let policy = ConvPolicy::new(&kernel, &grid).map_err(|e| e.to_string())?;
-        World::new(grid, self.model, policy).map_err(|e| e.to_string())
+        let kernel = Kernel::extract(&self.policy, side.max(1), true)?;
+        let policy = ConvPolicy::new(&kernel, &grid)?;
+        World::new(grid, self.model, policy)
+    }
+
+    /// [`Baseline::world`] on an open `side`×`side` map, the error as a message.
+    pub fn open_world(&self, side: usize) -> Result<World, String> {
+        let grid = SearchGrid::open(side, side).map_err(|e| e.to_string())?;
+        self.world(grid).map_err(|e| e.to_string())
     }
 }
 
@@ -201,78 +213,10 @@ pub fn run_point(
     seed: u64,
     label: &str,
 ) -> Result<(Summary, f64), String> {
-    let bar = vs_common::progress(trials as u64, label);
+    let bar = progress(trials as u64, label);
     let start = Instant::now();
     let summary = team::run_trials(world, config, fixed, trials, seed, || bar.inc(1))
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     Ok((summary, start.elapsed().as_secs_f64()))
-}
-
-/// Draws one visit heat map per robot side by side into a PNG: obstacles dark blue, targets dark red, robot
-/// starts red, every other cell coloured from blue (never visited) to red (most visited) along the spectrum,
-/// on a logarithmic scale (the target cells, where robots look again and again, would swamp a linear one).
-pub fn visit_heat_map(
-    path: &Path,
-    title: &str,
-    grid: &SearchGrid,
-    visits: &[Vec<u64>],
-    starts: &[usize],
-    targets: &[usize],
-) -> Result<(), String> {
-    crate::font::register();
-    let err = |e: String| format!("{}: {e}", path.display());
-    let cell = 24i32;
-    let (w, h) = (grid.width() as i32, grid.height() as i32);
-    let panel = (w * cell + 40, h * cell + 70);
-    let size = ((panel.0 * visits.len() as i32) as u32, panel.1 as u32 + 40);
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let root = root
-        .titled(title, ("sans-serif", 22))
-        .map_err(|e| err(e.to_string()))?;
-    let panels = root.split_evenly((1, visits.len()));
-    for (r, (area, counts)) in panels.iter().zip(visits).enumerate() {
-        let max = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-        area.draw(&Text::new(
-            format!("robot {} (max {} visits)", r + 1, max as u64),
-            (20, 5),
-            ("sans-serif", 18),
-        ))
-        .map_err(|e| err(e.to_string()))?;
-        for (j, &count) in counts.iter().enumerate() {
-            let (x, y) = grid.coords(j);
-            let (px, py) = (20 + x as i32 * cell, 35 + (h - 1 - y as i32) * cell);
-            let colour = if grid.is_blocked(j) {
-                RGBColor(0, 0, 110)
-            } else if targets.contains(&j) {
-                RGBColor(120, 0, 0)
-            } else if starts.get(r) == Some(&j) {
-                RGBColor(255, 40, 40)
-            } else {
-                spectrum((1.0 + count as f64).ln() / (1.0 + max).ln())
-            };
-            area.draw(&Rectangle::new(
-                [(px, py), (px + cell - 1, py + cell - 1)],
-                colour.filled(),
-            ))
-            .map_err(|e| err(e.to_string()))?;
-        }
-    }
-    root.present().map_err(|e| err(e.to_string()))
-}
-
-/// Blue (0) → cyan → green → yellow → red (1).
-fn spectrum(t: f64) -> RGBColor {
-    let t = t.clamp(0.0, 1.0);
-    let (r, g, b) = if t < 0.25 {
-        (0.0, 4.0 * t, 1.0)
-    } else if t < 0.5 {
-        (0.0, 1.0, 1.0 - 4.0 * (t - 0.25))
-    } else if t < 0.75 {
-        (4.0 * (t - 0.5), 1.0, 0.0)
-    } else {
-        (1.0, 1.0 - 4.0 * (t - 0.75), 0.0)
-    };
-    RGBColor((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8)
 }
