@@ -12,21 +12,10 @@
 //! R(s,a,s',o) is collapsed by expectation into R(s,a) = Σ_{s',o} T(s'|s,a) O(o|s',a) R(s,a,s',o), as SARSOP
 //! does.
 
-use crate::model::{Pomdp, PomdpSpec};
+use crate::error::ParseError;
+use crate::{Error, Pomdp, PomdpSpec};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-
-/// A parse error with its location.
-#[derive(Debug, thiserror::Error, PartialEq)]
-#[error("{file}:{line}: {message}")]
-pub struct ParseError {
-    /// File name as given to the parser.
-    pub file: String,
-    /// 1-based line number (0 when the problem is not tied to a line).
-    pub line: usize,
-    /// What was found and what was expected.
-    pub message: String,
-}
 
 #[derive(Clone, Debug)]
 struct Tok<'a> {
@@ -249,7 +238,11 @@ fn range(x: Option<usize>, n: usize) -> std::ops::Range<usize> {
 }
 
 /// Parses a `.pomdp` text. `file` names the source in error messages.
-pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
+pub fn parse(src: &str, file: &str) -> Result<Pomdp, Error> {
+    parse_located(src, file).map_err(Error::from)
+}
+
+fn parse_located(src: &str, file: &str) -> Result<Pomdp, ParseError> {
     let mut p = Parser {
         file,
         toks: tokenize(src),
@@ -602,7 +595,7 @@ pub fn parse(src: &str, file: &str) -> Result<Pomdp, ParseError> {
 }
 
 /// Reads and parses a `.pomdp` file.
-pub fn read(path: &std::path::Path) -> Result<Pomdp, ParseError> {
+pub fn read(path: &std::path::Path) -> Result<Pomdp, Error> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ParseError {
         file: name.clone(),

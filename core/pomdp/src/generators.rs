@@ -1,6 +1,6 @@
 //! Standard benchmark models built in code (no data files needed): Tiger and RockSample(n, k).
 
-use crate::model::{Pomdp, PomdpSpec};
+use crate::{Pomdp, PomdpSpec};
 use rand::Rng;
 use rand::SeedableRng;
 

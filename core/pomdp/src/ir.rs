@@ -4,13 +4,13 @@
 //! A_i ∈ {commit(l) for each value l, null}. commit(l) earns +r_c if the variable has value l and −r_i otherwise;
 //! null earns 0. These components change neither state nor observations, so the best choice at a belief is
 //! myopic: commit(l) iff b(l) > β = r_i / (r_c + r_i). The solver picks it greedily per belief point inside
-//! each backup ([`InfoVariable::best_choice`]), so the joint action space is never enumerated.
+//! each backup ([`crate::InfoVariable::best_choice`]), so the joint action space is never enumerated.
 //!
 //! Building and solving a model (a one-waypoint room where a cup is on the table or absent):
 //!
 //! ```
-//! use pomdp::ir::{best_joint_action, InfoVariable};
-//! use pomdp::{solve, Belief, Pomdp, PomdpSpec, SolverOptions};
+//! use pomdp::ir::best_joint_action;
+//! use pomdp::{solve, Belief, InfoVariable, Pomdp, PomdpSpec, SolverOptions};
 //! // States: cup on the table (0) or absent (1). Actions: perceive (−0.1), doNothing (0).
 //! let spec = PomdpSpec {
 //!     states: vec!["table".into(), "none".into()],
@@ -42,22 +42,8 @@
 //! assert_eq!(best_joint_action(&model, &policy, &sure).unwrap().commits, vec![Some(0)]);
 //! ```
 
-use crate::model::{Belief, ModelError, Pomdp, PomdpSpec};
-
-/// One tracked state variable with commit/null information-reward actions.
-#[derive(Clone, Debug)]
-pub struct InfoVariable {
-    /// Variable name (e.g. the object's name).
-    pub name: String,
-    /// Names of the variable's values (e.g. the object's possible locations, "none").
-    pub value_names: Vec<String>,
-    /// The variable's value in each state of the model (length |S|).
-    pub state_value: Vec<u32>,
-    /// r_c: reward for committing to the true value.
-    pub reward_correct: f64,
-    /// r_i: penalty (a positive number) for committing to a wrong value.
-    pub penalty_incorrect: f64,
-}
+use crate::policy::AlphaPolicy;
+use crate::{Belief, Error, Pomdp, PomdpSpec};
 
 /// A domain action together with the information-reward choice of every tracked variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,83 +52,6 @@ pub struct JointAction {
     pub action: usize,
     /// Per tracked variable: `Some(value)` = commit(value), `None` = null.
     pub commits: Vec<Option<usize>>,
-}
-
-impl InfoVariable {
-    /// β = r_i / (r_c + r_i): commit(l) is chosen iff b(l) > β.
-    pub fn threshold(&self) -> f64 {
-        self.penalty_incorrect / (self.reward_correct + self.penalty_incorrect)
-    }
-
-    pub(crate) fn validate(&self, n_states: usize) -> Result<(), ModelError> {
-        if self.state_value.len() != n_states {
-            return Err(ModelError::Size {
-                what: format!("info variable {} state_value", self.name),
-                expected: n_states,
-                found: self.state_value.len(),
-            });
-        }
-        if let Some(&v) = self
-            .state_value
-            .iter()
-            .find(|&&v| v as usize >= self.value_names.len())
-        {
-            return Err(ModelError::Index {
-                what: format!("info variable {} value", self.name),
-                index: v as usize,
-                bound: self.value_names.len(),
-            });
-        }
-        if !(self.reward_correct > 0.0 && self.penalty_incorrect >= 0.0) {
-            return Err(ModelError::Invalid(format!(
-                "info variable {}: need r_c > 0 and r_i ≥ 0",
-                self.name
-            )));
-        }
-        Ok(())
-    }
-
-    /// The marginal distribution of this variable under belief `b`.
-    pub fn marginal(&self, b: &Belief) -> Vec<f64> {
-        let mut m = vec![0.0; self.value_names.len()];
-        for (&s, &p) in b.idx.iter().zip(&b.p) {
-            m[self.state_value[s as usize] as usize] += p;
-        }
-        m
-    }
-
-    /// The best choice at `b` and its expected reward: `(Some(l), b(l) r_c − (1 − b(l)) r_i)` if that is
-    /// positive (i.e. b(l) > β), else `(None, 0)`.
-    pub fn best_choice(&self, b: &Belief) -> (Option<usize>, f64) {
-        let total: f64 = b.p.iter().sum();
-        let m = self.marginal(b);
-        let mut best = (None, 0.0);
-        for (l, &ml) in m.iter().enumerate() {
-            let v = ml * self.reward_correct - (total - ml) * self.penalty_incorrect;
-            if v > best.1 {
-                best = (Some(l), v);
-            }
-        }
-        best
-    }
-
-    /// Adds the reward vector of `choice` (over states) to `out`.
-    pub fn add_choice_rewards(&self, choice: Option<usize>, out: &mut [f64]) {
-        if let Some(l) = choice {
-            for (o, &v) in out.iter_mut().zip(&self.state_value) {
-                *o += if v as usize == l {
-                    self.reward_correct
-                } else {
-                    -self.penalty_incorrect
-                };
-            }
-        }
-    }
-
-    /// Largest reward any choice can earn in each state (r_c; used by the upper bound).
-    pub(crate) fn max_reward(&self) -> f64 {
-        self.reward_correct
-    }
 }
 
 /// The greedy joint action at `b` for a domain action: every variable's best commit/null choice.
@@ -161,7 +70,7 @@ pub fn joint_action(model: &Pomdp, action: usize, b: &Belief) -> JointAction {
 /// variable's choice), rewards summed. Exponential in the number of variables; the solver never needs it. It
 /// exists to check the greedy backup. Action `j` decodes as: domain action = j / Π(|values_i| + 1), then each
 /// variable's choice in mixed radix (last variable fastest), choice index |values_i| = null.
-pub fn flatten_joint_actions(model: &Pomdp) -> Result<Pomdp, ModelError> {
+pub fn flatten_joint_actions(model: &Pomdp) -> Result<Pomdp, Error> {
     let vars = model.info_variables();
     let radix: Vec<usize> = vars.iter().map(|v| v.value_names.len() + 1).collect();
     let n_choices: usize = radix.iter().product();
@@ -221,10 +130,6 @@ pub fn flatten_joint_actions(model: &Pomdp) -> Result<Pomdp, ModelError> {
 
 /// The policy's joint action at `b`: the domain action of the best α-vector plus the greedy commit/null
 /// choices; `None` for an empty policy.
-pub fn best_joint_action(
-    model: &Pomdp,
-    policy: &crate::policy::AlphaPolicy,
-    b: &Belief,
-) -> Option<JointAction> {
+pub fn best_joint_action(model: &Pomdp, policy: &AlphaPolicy, b: &Belief) -> Option<JointAction> {
     policy.action(b).map(|a| joint_action(model, a, b))
 }

@@ -1,17 +1,20 @@
 #![warn(missing_docs)]
 //! Discrete POMDPs for objsearch's planners.
 //!
-//! - [`model`]: the sparse model ([`Pomdp`]), beliefs and the belief update.
-//! - [`cassandra`]: the `.pomdp` text format; [`pomdpx`]: the factored POMDPX (XML) format, flattened.
-//! - [`solver`]: an offline point-based solver with lower and upper bounds (SARSOP/HSVI2 style).
-//! - [`policy`]: α-vector policies and SARSOP's XML policy format.
-//! - [`ir`]: POMDP-IR information-reward actions; [`rho`]: belief-dependent rewards (ρPOMDP).
-//! - [`pomcp`]: online Monte-Carlo tree search over a generative model.
-//! - [`simulate`]: seeded, parallel policy evaluation.
-//! - [`generators`]: Tiger and RockSample(n, k) built in code (for tests and examples).
+//! The pipeline, each module importing only those before it: [`belief`] (beliefs) and `error` ([`Error`])
+//! → [`info_variable`] (POMDP-IR variables) and [`rho`] (belief-dependent rewards) → [`model`] (the sparse
+//! model [`Pomdp`] and the belief update) → its readers ([`cassandra`]: the `.pomdp` text format;
+//! [`pomdpx`]: the factored POMDPX XML format, flattened; [`generators`]: Tiger and RockSample(n, k) built in
+//! code) and [`policy`] (α-vector policies and SARSOP's XML policy format) → [`ir`] (POMDP-IR joint actions
+//! over a model and a policy), [`solver`] (an offline point-based solver with lower and upper bounds,
+//! SARSOP/HSVI2 style), [`pomcp`] (online Monte-Carlo tree search over a generative model) and [`simulate`]
+//! (seeded, parallel policy evaluation).
 
+pub mod belief;
 pub mod cassandra;
+mod error;
 pub mod generators;
+pub mod info_variable;
 pub mod ir;
 pub mod model;
 pub mod policy;
@@ -21,6 +24,9 @@ pub mod rho;
 pub mod simulate;
 pub mod solver;
 
-pub use model::{Belief, ModelError, Pomdp, PomdpSpec};
+pub use belief::Belief;
+pub use error::{Error, ParseError};
+pub use info_variable::InfoVariable;
+pub use model::{Pomdp, PomdpSpec};
 pub use policy::{AlphaPolicy, AlphaVector};
 pub use solver::{backup, point_based_iteration, solve, Clock, Progress, Solution, SolverOptions};

@@ -1,7 +1,9 @@
-//! The sparse discrete POMDP model, beliefs and the belief update.
+//! The sparse discrete POMDP model and the belief update.
 
-use crate::ir::InfoVariable;
+use crate::belief::{sample_index, Belief};
+use crate::info_variable::InfoVariable;
 use crate::rho::BeliefReward;
+use crate::Error;
 use rand::Rng;
 
 /// Rows of a sparse row-major matrix (compressed sparse rows), `f64` values, `u32` column indices.
@@ -50,108 +52,6 @@ impl SparseRows {
     }
 }
 
-/// A probability distribution over states, stored sparsely (sorted state indices, positive masses).
-/// `Default` is the empty vector (not a distribution; a placeholder for buffers).
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct Belief {
-    /// State indices with positive probability, ascending.
-    pub idx: Vec<u32>,
-    /// Their probabilities (same length as `idx`).
-    pub p: Vec<f64>,
-}
-
-impl Belief {
-    /// The uniform belief over `n` states.
-    pub fn uniform(n: usize) -> Self {
-        Belief {
-            idx: (0..n as u32).collect(),
-            p: vec![1.0 / n as f64; n],
-        }
-    }
-
-    /// All mass on state `s`.
-    pub fn point(s: usize) -> Self {
-        Belief {
-            idx: vec![s as u32],
-            p: vec![1.0],
-        }
-    }
-
-    /// From a dense vector (negative or zero entries dropped), renormalised; `None` if nothing is positive.
-    pub fn from_dense(v: &[f64]) -> Option<Self> {
-        let total: f64 = v.iter().filter(|&&x| x > 0.0).sum();
-        if total <= 0.0 || !total.is_finite() {
-            return None;
-        }
-        let mut b = Belief {
-            idx: Vec::new(),
-            p: Vec::new(),
-        };
-        for (i, &x) in v.iter().enumerate() {
-            if x > 0.0 {
-                b.idx.push(i as u32);
-                b.p.push(x / total);
-            }
-        }
-        Some(b)
-    }
-
-    /// The dense vector of length `n`.
-    pub fn to_dense(&self, n: usize) -> Vec<f64> {
-        let mut v = vec![0.0; n];
-        for (&i, &p) in self.idx.iter().zip(&self.p) {
-            v[i as usize] = p;
-        }
-        v
-    }
-
-    /// Probability of state `s`.
-    pub fn get(&self, s: usize) -> f64 {
-        match self.idx.binary_search(&(s as u32)) {
-            Ok(k) => self.p[k],
-            Err(_) => 0.0,
-        }
-    }
-
-    /// Inner product with a dense vector.
-    #[inline]
-    pub fn dot(&self, v: &[f64]) -> f64 {
-        self.idx
-            .iter()
-            .zip(&self.p)
-            .map(|(&i, &p)| p * v[i as usize])
-            .sum()
-    }
-
-    /// Shannon entropy in nats.
-    pub fn entropy(&self) -> f64 {
-        -self
-            .p
-            .iter()
-            .filter(|&&p| p > 0.0)
-            .map(|&p| p * p.ln())
-            .sum::<f64>()
-    }
-
-    /// Samples a state.
-    pub fn sample<R: Rng>(&self, rng: &mut R) -> usize {
-        sample_index(&self.idx, &self.p, rng)
-    }
-}
-
-/// Samples from a sparse distribution given as parallel index/probability slices.
-pub(crate) fn sample_index<R: Rng>(idx: &[u32], p: &[f64], rng: &mut R) -> usize {
-    let total: f64 = p.iter().sum();
-    let mut u = rng.gen::<f64>() * total;
-    for (&i, &q) in idx.iter().zip(p) {
-        if u < q {
-            return i as usize;
-        }
-        u -= q;
-    }
-    *idx.last().expect("sampling from an empty distribution") as usize
-}
-
 /// Everything needed to build a [`Pomdp`]: names, discount, and sparse T, O, R as plain lists.
 #[derive(Clone, Debug, Default)]
 pub struct PomdpSpec {
@@ -171,42 +71,6 @@ pub struct PomdpSpec {
     pub rewards: Vec<Vec<f64>>,
     /// Initial belief as a dense vector (renormalised); `None` = uniform.
     pub initial: Option<Vec<f64>>,
-}
-
-/// Errors found while validating a model.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum ModelError {
-    /// A table has the wrong size.
-    #[error("{what}: expected {expected} entries, found {found}")]
-    Size {
-        /// Which table.
-        what: String,
-        /// Expected count.
-        expected: usize,
-        /// Found count.
-        found: usize,
-    },
-    /// An index is out of range.
-    #[error("{what}: index {index} out of range (< {bound})")]
-    Index {
-        /// Which table.
-        what: String,
-        /// The index.
-        index: usize,
-        /// Its bound.
-        bound: usize,
-    },
-    /// A probability row does not sum to 1 within 1e-5 or has a negative entry.
-    #[error("{what}: probabilities sum to {sum} (must be 1 within 1e-5, all entries ≥ 0)")]
-    NotStochastic {
-        /// Which row.
-        what: String,
-        /// Its sum.
-        sum: f64,
-    },
-    /// Anything else (discount range, empty sets, non-finite numbers).
-    #[error("{0}")]
-    Invalid(String),
 }
 
 /// Tolerance on probability row sums.
@@ -236,20 +100,20 @@ fn check_rows(
     what: &str,
     rows: &[Vec<(usize, f64)>],
     n_cols: usize,
-) -> Result<Vec<Vec<(usize, f64)>>, ModelError> {
+) -> Result<Vec<Vec<(usize, f64)>>, Error> {
     let mut out = Vec::with_capacity(rows.len());
     for (i, row) in rows.iter().enumerate() {
         let mut sum = 0.0;
         for &(c, v) in row {
             if c >= n_cols {
-                return Err(ModelError::Index {
+                return Err(Error::Index {
                     what: format!("{what} row {i}"),
                     index: c,
                     bound: n_cols,
                 });
             }
             if v < 0.0 || !v.is_finite() {
-                return Err(ModelError::NotStochastic {
+                return Err(Error::NotStochastic {
                     what: format!("{what} row {i}"),
                     sum: v,
                 });
@@ -257,7 +121,7 @@ fn check_rows(
             sum += v;
         }
         if (sum - 1.0).abs() > PROB_TOLERANCE {
-            return Err(ModelError::NotStochastic {
+            return Err(Error::NotStochastic {
                 what: format!("{what} row {i}"),
                 sum,
             });
@@ -269,26 +133,26 @@ fn check_rows(
 
 impl Pomdp {
     /// Validates a spec (sizes, indices, rows summing to 1 within 1e-5, then renormalised) and builds the model.
-    pub fn new(spec: PomdpSpec) -> Result<Pomdp, ModelError> {
+    pub fn new(spec: PomdpSpec) -> Result<Pomdp, Error> {
         let (ns, na, no) = (
             spec.states.len(),
             spec.actions.len(),
             spec.observations.len(),
         );
         if ns == 0 || na == 0 || no == 0 {
-            return Err(ModelError::Invalid(
+            return Err(Error::Invalid(
                 "a POMDP needs at least one state, action and observation".into(),
             ));
         }
         if !(spec.discount > 0.0 && spec.discount < 1.0) {
-            return Err(ModelError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "discount must be in (0, 1), found {}",
                 spec.discount
             )));
         }
         let size = |what: &str, expected: usize, found: usize| {
             if expected != found {
-                Err(ModelError::Size {
+                Err(Error::Size {
                     what: what.into(),
                     expected,
                     found,
@@ -308,9 +172,7 @@ impl Pomdp {
             size(&format!("O({an})"), ns, spec.observation_probs[a].len())?;
             size(&format!("R({an})"), ns, spec.rewards[a].len())?;
             if let Some(s) = spec.rewards[a].iter().position(|r| !r.is_finite()) {
-                return Err(ModelError::Invalid(format!(
-                    "R({an}) state {s} is not finite"
-                )));
+                return Err(Error::Invalid(format!("R({an}) state {s} is not finite")));
             }
             trans.push(SparseRows::from_rows(&check_rows(
                 &format!("T({an})"),
@@ -328,12 +190,10 @@ impl Pomdp {
             Some(v) => {
                 size("start", ns, v.len())?;
                 if v.iter().any(|x| *x < 0.0 || !x.is_finite()) {
-                    return Err(ModelError::Invalid(
-                        "start: negative or non-finite entry".into(),
-                    ));
+                    return Err(Error::Invalid("start: negative or non-finite entry".into()));
                 }
                 Belief::from_dense(v)
-                    .ok_or_else(|| ModelError::Invalid("start: no positive entry".into()))?
+                    .ok_or_else(|| Error::Invalid("start: no positive entry".into()))?
             }
         };
         Ok(Pomdp {
@@ -353,7 +213,7 @@ impl Pomdp {
     }
 
     /// Adds POMDP-IR information-reward variables (each validated against |S|).
-    pub fn with_info_variables(mut self, vars: Vec<InfoVariable>) -> Result<Pomdp, ModelError> {
+    pub fn with_info_variables(mut self, vars: Vec<InfoVariable>) -> Result<Pomdp, Error> {
         for v in &vars {
             v.validate(self.n_states())?;
         }
@@ -362,8 +222,8 @@ impl Pomdp {
     }
 
     /// Adds a belief-dependent reward ρ(b) earned at every step (ρPOMDP).
-    pub fn with_belief_reward(mut self, rho: BeliefReward) -> Result<Pomdp, ModelError> {
-        rho.validate().map_err(ModelError::Invalid)?;
+    pub fn with_belief_reward(mut self, rho: BeliefReward) -> Result<Pomdp, Error> {
+        rho.validate().map_err(Error::Invalid)?;
         self.belief_reward = Some(rho);
         Ok(self)
     }
@@ -372,9 +232,9 @@ impl Pomdp {
     /// fully observed variables of a factored model). The solver then searches, at a belief inside one class,
     /// only the α-vectors built in that class (SARSOP's MOMDP idea, on the flat model). A wrong declaration
     /// cannot make bounds invalid, only slower to improve.
-    pub fn with_observed_classes(mut self, classes: Vec<u32>) -> Result<Pomdp, ModelError> {
+    pub fn with_observed_classes(mut self, classes: Vec<u32>) -> Result<Pomdp, Error> {
         if classes.len() != self.n_states() {
-            return Err(ModelError::Size {
+            return Err(Error::Size {
                 what: "observed classes".into(),
                 expected: self.n_states(),
                 found: classes.len(),
@@ -388,16 +248,16 @@ impl Pomdp {
     /// (nothing is earned after it, whatever its transitions say) and only these final actions earn the
     /// information rewards, so the commit/null choices are the answer given when the episode ends, counted
     /// once. Without this declaration every action earns them at every step (plain POMDP-IR).
-    pub fn with_final_actions(mut self, is_final: Vec<bool>) -> Result<Pomdp, ModelError> {
+    pub fn with_final_actions(mut self, is_final: Vec<bool>) -> Result<Pomdp, Error> {
         if is_final.len() != self.n_actions() {
-            return Err(ModelError::Size {
+            return Err(Error::Size {
                 what: "final actions".into(),
                 expected: self.n_actions(),
                 found: is_final.len(),
             });
         }
         if !is_final.iter().any(|&f| f) {
-            return Err(ModelError::Invalid(
+            return Err(Error::Invalid(
                 "final actions: no action is flagged final".into(),
             ));
         }
@@ -422,11 +282,9 @@ impl Pomdp {
     }
 
     /// Replaces the initial belief.
-    pub fn with_initial(mut self, b: Belief) -> Result<Pomdp, ModelError> {
+    pub fn with_initial(mut self, b: Belief) -> Result<Pomdp, Error> {
         if b.idx.iter().any(|&s| s as usize >= self.n_states()) || b.idx.is_empty() {
-            return Err(ModelError::Invalid(
-                "initial belief: bad state index".into(),
-            ));
+            return Err(Error::Invalid("initial belief: bad state index".into()));
         }
         self.initial = b;
         Ok(self)

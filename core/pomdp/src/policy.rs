@@ -1,6 +1,7 @@
 //! α-vector policies and SARSOP's XML policy format (`<Policy>` / `<AlphaVector>` / `<Vector>`).
 
-use crate::model::Belief;
+use crate::error::ParseError;
+use crate::{Belief, Error};
 use std::fmt::Write as _;
 
 /// One α-vector: a linear lower bound on the value function, with the action that achieves it.
@@ -19,31 +20,6 @@ pub struct AlphaPolicy {
     pub n_states: usize,
     /// The vectors.
     pub vectors: Vec<AlphaVector>,
-}
-
-/// Errors reading a policy file.
-#[derive(Debug, thiserror::Error)]
-pub enum PolicyError {
-    /// The XML is not well formed.
-    #[error("{file}:{line}: malformed XML: {message}")]
-    Xml {
-        /// File name.
-        file: String,
-        /// Line.
-        line: u32,
-        /// The parser's message.
-        message: String,
-    },
-    /// Well-formed XML that is not a valid policy.
-    #[error("{file}:{line}: {message}")]
-    Format {
-        /// File name.
-        file: String,
-        /// Line.
-        line: u32,
-        /// What was expected.
-        message: String,
-    },
 }
 
 impl AlphaPolicy {
@@ -97,17 +73,19 @@ impl AlphaPolicy {
 
     /// Parses SARSOP's policy format (`<Vector>` dense rows and `<SparseVector>` with `<Entry>i v</Entry>`).
     /// `file` names the source in error messages.
-    pub fn from_sarsop_xml(text: &str, file: &str) -> Result<AlphaPolicy, PolicyError> {
-        let doc = roxmltree::Document::parse(text).map_err(|e| PolicyError::Xml {
+    pub fn from_sarsop_xml(text: &str, file: &str) -> Result<AlphaPolicy, Error> {
+        let doc = roxmltree::Document::parse(text).map_err(|e| ParseError {
             file: file.into(),
-            line: e.pos().row,
-            message: e.to_string(),
+            line: e.pos().row as usize,
+            message: format!("malformed XML: {e}"),
         })?;
-        let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row;
-        let err = |n: roxmltree::Node, m: String| PolicyError::Format {
-            file: file.into(),
-            line: line(n),
-            message: m,
+        let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
+        let err = |n: roxmltree::Node, m: String| {
+            Error::from(ParseError {
+                file: file.into(),
+                line: line(n),
+                message: m,
+            })
         };
         let root = doc.root_element();
         if root.tag_name().name() != "Policy" {

@@ -1,6 +1,7 @@
 //! POMCP (Silver & Veness 2010): online Monte-Carlo tree search over a generative model, with a particle
 //! belief at the root, UCB1 action selection and random rollouts. For models too large to solve offline.
 
+use crate::Error;
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -25,19 +26,19 @@ pub trait Generative {
     }
 }
 
-impl Generative for crate::model::Pomdp {
+impl Generative for crate::Pomdp {
     type State = usize;
     fn n_actions(&self) -> usize {
-        crate::model::Pomdp::n_actions(self)
+        crate::Pomdp::n_actions(self)
     }
     fn discount(&self) -> f64 {
-        crate::model::Pomdp::discount(self)
+        crate::Pomdp::discount(self)
     }
     fn sample_initial(&self, rng: &mut ChaCha8Rng) -> usize {
         self.initial().sample(rng)
     }
     fn step(&self, s: &usize, a: usize, rng: &mut ChaCha8Rng) -> (usize, usize, f64) {
-        crate::model::Pomdp::step(self, *s, a, rng)
+        crate::Pomdp::step(self, *s, a, rng)
     }
 }
 
@@ -85,19 +86,6 @@ pub struct Pomcp<'g, G: Generative> {
     rng: ChaCha8Rng,
     nodes: Vec<BeliefNode<G::State>>,
     root: usize,
-}
-
-/// Errors of the online planner.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum PomcpError {
-    /// No particle is consistent with the action and observation (the belief is lost).
-    #[error("no particle is consistent with action {action} and observation {observation}")]
-    ParticleDepletion {
-        /// The action.
-        action: usize,
-        /// The observation.
-        observation: usize,
-    },
 }
 
 impl<'g, G: Generative> Pomcp<'g, G> {
@@ -213,7 +201,7 @@ impl<'g, G: Generative> Pomcp<'g, G> {
 
     /// Moves the root to the history extended by (`action`, `observation`), keeping that subtree. If the
     /// subtree has no particles, it is refilled by rejection sampling from the old root's particles.
-    pub fn update(&mut self, action: usize, observation: usize) -> Result<(), PomcpError> {
+    pub fn update(&mut self, action: usize, observation: usize) -> Result<(), Error> {
         let next = self.nodes[self.root].actions[action]
             .children
             .get(&observation)
@@ -242,7 +230,7 @@ impl<'g, G: Generative> Pomcp<'g, G> {
                 }
             }
             if self.nodes[node].particles.is_empty() {
-                return Err(PomcpError::ParticleDepletion {
+                return Err(Error::ParticleDepletion {
                     action,
                     observation,
                 });

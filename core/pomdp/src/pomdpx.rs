@@ -16,20 +16,9 @@
 //! Flattening: the joint state index is mixed-radix over the state variables in declaration order (the first
 //! one most significant); the joint observation likewise over the observation variables.
 
-use crate::model::{Pomdp, PomdpSpec};
+use crate::error::ParseError;
+use crate::{Error, Pomdp, PomdpSpec};
 use roxmltree::{Document, Node};
-
-/// A POMDPX error with its location.
-#[derive(Debug, thiserror::Error, PartialEq)]
-#[error("{file}:{line}: {message}")]
-pub struct PomdpxError {
-    /// File name.
-    pub file: String,
-    /// 1-based line number (0 when not tied to a line).
-    pub line: u32,
-    /// What was found and what was expected.
-    pub message: String,
-}
 
 struct Var {
     prev: String,
@@ -72,15 +61,15 @@ struct Ctx<'a> {
 }
 
 impl<'a> Ctx<'a> {
-    fn err<T>(&self, n: Node, message: impl Into<String>) -> Result<T, PomdpxError> {
-        Err(PomdpxError {
+    fn err<T>(&self, n: Node, message: impl Into<String>) -> Result<T, ParseError> {
+        Err(ParseError {
             file: self.file.into(),
-            line: self.doc.text_pos_at(n.range().start).row,
+            line: self.doc.text_pos_at(n.range().start).row as usize,
             message: message.into(),
         })
     }
 
-    fn child<'n>(&self, n: Node<'n, 'n>, tag: &str) -> Result<Node<'n, 'n>, PomdpxError> {
+    fn child<'n>(&self, n: Node<'n, 'n>, tag: &str) -> Result<Node<'n, 'n>, ParseError> {
         match n.children().find(|c| c.has_tag_name(tag)) {
             Some(c) => Ok(c),
             None => self.err(
@@ -93,7 +82,7 @@ impl<'a> Ctx<'a> {
         }
     }
 
-    fn values(&self, n: Node) -> Result<Vec<String>, PomdpxError> {
+    fn values(&self, n: Node) -> Result<Vec<String>, ParseError> {
         if let Some(e) = n.children().find(|c| c.has_tag_name("ValueEnum")) {
             let v: Vec<String> = e
                 .text()
@@ -156,7 +145,7 @@ fn read_table(
     n: Node,
     allowed: &dyn Fn(Ref) -> bool,
     is_reward: bool,
-) -> Result<(Option<Ref>, Table), PomdpxError> {
+) -> Result<(Option<Ref>, Table), ParseError> {
     let var_node = cx.child(n, "Var")?;
     let var_name = var_node.text().unwrap_or("").trim().to_string();
     let child = if is_reward {
@@ -345,10 +334,14 @@ fn read_table(
 }
 
 /// Parses POMDPX text and flattens it. `file` names the source in error messages.
-pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
-    let doc = Document::parse(text).map_err(|e| PomdpxError {
+pub fn parse(text: &str, file: &str) -> Result<Pomdp, Error> {
+    parse_located(text, file).map_err(Error::from)
+}
+
+fn parse_located(text: &str, file: &str) -> Result<Pomdp, ParseError> {
+    let doc = Document::parse(text).map_err(|e| ParseError {
         file: file.into(),
-        line: e.pos().row,
+        line: e.pos().row as usize,
         message: format!("malformed XML: {e}"),
     })?;
     let cx = Ctx { file, doc: &doc };
@@ -367,7 +360,7 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
     let mut action = None;
     let mut reward = None;
     for c in vnode.children().filter(|c| c.is_element()) {
-        let attr = |name: &str| -> Result<String, PomdpxError> {
+        let attr = |name: &str| -> Result<String, ParseError> {
             match c.attribute(name) {
                 Some(v) => Ok(v.trim().to_string()),
                 None => cx.err(c, format!("expected attribute {name}=\"...\"")),
@@ -486,7 +479,7 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
             .1,
         );
     }
-    let missing = |what: &str, name: &str| PomdpxError {
+    let missing = |what: &str, name: &str| ParseError {
         file: file.into(),
         line: 0,
         message: format!("no {what} given for variable '{name}'"),
@@ -612,7 +605,7 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
         rewards,
         initial: Some(initial),
     };
-    let invalid = |e: crate::model::ModelError| PomdpxError {
+    let invalid = |e: Error| ParseError {
         file: file.into(),
         line: 0,
         message: format!("invalid model after flattening: {e}"),
@@ -634,9 +627,9 @@ pub fn parse(text: &str, file: &str) -> Result<Pomdp, PomdpxError> {
 }
 
 /// Reads and parses a `.pomdpx` file.
-pub fn read(path: &std::path::Path) -> Result<Pomdp, PomdpxError> {
+pub fn read(path: &std::path::Path) -> Result<Pomdp, Error> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| PomdpxError {
+    let text = std::fs::read_to_string(path).map_err(|e| ParseError {
         file: name.clone(),
         line: 0,
         message: format!("cannot read: {e}"),

@@ -4,7 +4,7 @@
 //! The solver lower-bounds a convex ρ by tangent α-vectors taken at each backed-up belief, and upper-bounds it
 //! by ρ's values at the simplex corners (convexity).
 
-use crate::model::Belief;
+use crate::Belief;
 
 /// Mixing weight with the uniform distribution used to keep tangents finite at zero-probability states.
 const TANGENT_SMOOTHING: f64 = 1e-9;

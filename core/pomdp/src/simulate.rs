@@ -1,6 +1,6 @@
 //! Policy evaluation by simulation: seeded, parallel over episodes, mean discounted return ± 95% CI.
 
-use crate::model::{Belief, Pomdp};
+use crate::{Belief, Pomdp};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;

@@ -11,6 +11,15 @@ fn with(body: &str) -> String {
 
 const FULL_T: &str = "T: * identity\nO: * uniform\n";
 
+/// The parse error of a text the reader must reject.
+fn parse_error(src: &str, file: &str) -> pomdp::ParseError {
+    match parse(src, file) {
+        Err(pomdp::Error::Parse(e)) => e,
+        Err(e) => panic!("expected a parse error, got {e}"),
+        Ok(_) => panic!("expected a parse error, the text was accepted"),
+    }
+}
+
 #[test]
 fn tiger_text_matches_generator() {
     let m = parse(common::TIGER, "tiger.pomdp").unwrap();
@@ -86,7 +95,7 @@ fn transition_forms_and_wildcard_overrides() {
     assert!((m.transition_prob(0, 1, 1) - 1.0 / 3.0).abs() < 1e-12);
     let matrix = "T: a\n0 1 0\n0 0 1\n1 0 0\nT: b uniform\nO: a identity\n";
     // O identity needs |O| = |S|: an error naming the line.
-    let e = parse(&with(matrix), "m.pomdp").unwrap_err();
+    let e = parse_error(&with(matrix), "m.pomdp");
     assert_eq!(e.line, 11, "{e}");
     assert!(e.message.contains("identity"), "{e}");
     let ok = "T: a\n0 1 0\n0 0 1\n1 0 0\nT: b uniform\nO: a : * : x 1\nO: b\n1 0\n0 1\n0.5 0.5\n";
@@ -130,13 +139,13 @@ fn errors_name_file_line_and_expectation() {
         ("T: * identity\nO: * : 0\n0.5 0.4\nO: a uniform\n", 0, "sum"),
     ];
     for (body, line, word) in cases {
-        let e = parse(&with(body), "bad.pomdp").unwrap_err();
+        let e = parse_error(&with(body), "bad.pomdp");
         assert_eq!(e.file, "bad.pomdp");
         assert_eq!(e.line, line, "{body:?}: {e}");
         assert!(e.message.contains(word), "{body:?}: {e}");
         assert!(e.to_string().starts_with(&format!("bad.pomdp:{line}:")));
     }
-    let e = parse("states: 2\n", "x").unwrap_err();
+    let e = parse_error("states: 2\n", "x");
     assert!(e.message.contains("discount"), "{e}");
 }
 

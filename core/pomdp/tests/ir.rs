@@ -1,7 +1,9 @@
 //! POMDP-IR: the greedy commit/null backup equals the flattened joint-action model; commits iff b > β.
 
-use pomdp::ir::{flatten_joint_actions, joint_action, InfoVariable};
-use pomdp::{backup, point_based_iteration, solve, Belief, Pomdp, PomdpSpec, SolverOptions};
+use pomdp::ir::{flatten_joint_actions, joint_action};
+use pomdp::{
+    backup, point_based_iteration, solve, Belief, InfoVariable, Pomdp, PomdpSpec, SolverOptions,
+};
 use std::time::Duration;
 
 /// A small room: the robot stands at one of `nl` locations; each of `prior.len()` objects is at a location

@@ -62,7 +62,7 @@ fn errors_name_line_and_expectation() {
     let line_of = |marker: &str| {
         TWO_VARS[..TWO_VARS.find(marker).unwrap()]
             .matches('\n')
-            .count() as u32
+            .count()
             + 1
     };
     let cases = [
@@ -107,13 +107,14 @@ fn errors_name_line_and_expectation() {
     for (text, word, line) in cases {
         match parse(&text, "bad.pomdpx") {
             Ok(_) => panic!("expected an error containing {word}"),
-            Err(e) => {
+            Err(pomdp::Error::Parse(e)) => {
                 assert!(e.message.contains(word), "{e}");
                 if line > 0 {
                     assert_eq!(e.line, line, "{e}");
                 }
                 assert!(e.to_string().starts_with("bad.pomdpx:"));
             }
+            Err(e) => panic!("expected a parse error containing {word}, got {e}"),
         }
     }
 }

@@ -36,8 +36,7 @@
 //! The robot's waypoint, the set of views taken and the fresh bit are always known to the robot. The
 //! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
 
-use pomdp::ir::InfoVariable;
-use pomdp::{Belief, Pomdp, PomdpSpec};
+use pomdp::{Belief, InfoVariable, Pomdp, PomdpSpec};
 
 use crate::room::RoomModel;
 use crate::Error;
