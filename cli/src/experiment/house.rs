@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 
 use roomsearch::house::{search_flat, search_rooms, House, HouseSearch};
-use roomsearch::{KnowledgeBase, PlanCache, PlannerConfig, RoomPomdp, World};
+use roomsearch::{PlanCache, PlannerConfig, RoomPomdp, World};
+use semanticmap::KnowledgeBase;
 use serde::Serialize;
 
 use super::plot;
@@ -60,7 +61,7 @@ fn answer_text(s: &HouseSearch, objects: &[String]) -> String {
 
 /// Runs the comparison for houses made of the first 1, 2, … rooms of the map.
 pub fn run(args: Args) -> Result<(), String> {
-    let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
+    let map = semanticmap::read_map(&args.map).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let kb0 = KnowledgeBase::from_program(&map).map_err(|e| e.to_string())?;
     let house = House::from_kb(&kb0).map_err(|e| e.to_string())?;

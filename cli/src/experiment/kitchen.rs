@@ -70,7 +70,7 @@ pub struct Args {
 
 /// Runs the experiment(s).
 pub fn run(args: Args) -> Result<(), String> {
-    let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
+    let map = semanticmap::read_map(&args.map).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let mut cfg = ExperimentConfig {
         run_interval: args.interval,

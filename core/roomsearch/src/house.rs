@@ -5,11 +5,11 @@
 
 use std::time::Instant;
 
+use semanticmap::kb::{atom_name, number};
+use semanticmap::{KnowledgeBase, RoomModel, Waypoint};
 use serde::Serialize;
 
-use crate::kb::{atom_name, number, KnowledgeBase};
 use crate::model::{PlannerConfig, RoomPomdp};
-use crate::room::{RoomModel, Waypoint};
 use crate::search::{run_room, solve_and_run, PlanCache, RunRecord};
 use crate::world::World;
 use crate::Error;

@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use semanticmap::KnowledgeBase;
 use serde::Serialize;
 
-use crate::kb::KnowledgeBase;
 use crate::model::PlannerConfig;
 use crate::search::{run_room, PlanCache, RunRecord};
 use crate::world::World;

@@ -28,7 +28,7 @@
 //! the planner walk around a table. Because it persists across runs, the map learns it: a view where the
 //! cereal box was seen and the coke was not makes "the coke is hidden from there" more likely, and the next
 //! run's model uses, per viewpoint k, object i and location combination c, the map's posterior
-//! P(i hidden from k | c, evidence) ([`HiddenBelief`], [`crate::KnowledgeBase::hidden_posterior`]) as the
+//! P(i hidden from k | c, evidence) ([`HiddenBelief`], [`semanticmap::KnowledgeBase::hidden_posterior`]) as the
 //! occlusion probability of its first view from k. That keeps the controller's belief equal to the map's
 //! posterior exactly: a run views each viewpoint once, and given the locations the occlusions of different
 //! viewpoints are independent. (The detector's errors, in contrast, are drawn afresh in every run.)
@@ -37,8 +37,8 @@
 //! waypoint is declared to the solver as its observed class (SARSOP's MOMDP grouping of α-vectors).
 
 use pomdp::{Belief, InfoVariable, Pomdp, PomdpSpec};
+use semanticmap::{HiddenBelief, RoomModel};
 
-use crate::room::RoomModel;
 use crate::Error;
 
 /// The planner's free constants.
@@ -90,66 +90,6 @@ impl Default for PlannerConfig {
     }
 }
 
-/// What is known about the occlusions of a room's views: for viewpoint k (index into
-/// [`RoomModel::viewpoints`]), object i and location combination c (mixed radix as the joint prior), the
-/// probability that a view from k hides object i, given that the objects are at c. Only entries where
-/// object i is at k's place matter.
-#[derive(Clone, Debug, PartialEq)]
-pub struct HiddenBelief {
-    n_objects: usize,
-    n_combos: usize,
-    p: Vec<f64>,
-}
-
-impl HiddenBelief {
-    /// From the table `p[(k · n_objects + i) · n_combos + c]`.
-    pub fn from_table(n_objects: usize, n_combos: usize, p: Vec<f64>) -> HiddenBelief {
-        HiddenBelief {
-            n_objects,
-            n_combos,
-            p,
-        }
-    }
-
-    /// Nothing learnt yet: every view hides at the prior occlusion probabilities.
-    pub fn prior(room: &RoomModel) -> HiddenBelief {
-        let viewpoints = room.viewpoints();
-        let m = room.objects.len();
-        let n_loc = room.places.len() + 1;
-        let n_combos = n_loc.pow(m as u32);
-        let mut p = Vec::with_capacity(viewpoints.len() * m * n_combos);
-        for &w in &viewpoints {
-            let place = room.waypoints[w].views.expect("a viewpoint views a place");
-            for i in 0..m {
-                for c in 0..n_combos {
-                    let mut locations = vec![0; m];
-                    let mut rest = c;
-                    for l in locations.iter_mut().rev() {
-                        *l = rest % n_loc;
-                        rest /= n_loc;
-                    }
-                    p.push(room.prior_hidden(i, place, &locations));
-                }
-            }
-        }
-        HiddenBelief {
-            n_objects: m,
-            n_combos,
-            p,
-        }
-    }
-
-    /// P(a view from viewpoint `k` hides object `i` | the objects at combination `c`).
-    pub fn get(&self, k: usize, i: usize, c: usize) -> f64 {
-        self.p[(k * self.n_objects + i) * self.n_combos + c]
-    }
-
-    /// The table (for cache keys and comparisons).
-    pub fn table(&self) -> &[f64] {
-        &self.p
-    }
-}
-
 /// What an action does, decoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoomAction {
@@ -196,7 +136,7 @@ impl RoomPomdp {
 
     /// Builds the POMDP-IR of `room` with the robot at the entrance, nothing viewed yet, the object
     /// locations distributed as `joint_prior` (mixed radix over [`RoomModel::location_names`], first object
-    /// slowest, as [`crate::KnowledgeBase::joint_location_posterior`] returns it) and the occlusions at their
+    /// slowest, as [`semanticmap::KnowledgeBase::joint_location_posterior`] returns it) and the occlusions at their
     /// prior probabilities (nothing learnt about them yet).
     pub fn build(
         room: &RoomModel,
@@ -208,7 +148,7 @@ impl RoomPomdp {
 
     /// As [`RoomPomdp::build`], with what is known about the occlusions: a view from viewpoint k hides
     /// object i (if at the viewed place) with probability `hidden.get(k, i, c)` for location combination c
-    /// (the map's posterior, [`crate::KnowledgeBase::hidden_posterior`]).
+    /// (the map's posterior, [`semanticmap::KnowledgeBase::hidden_posterior`]).
     pub fn build_with_occlusion(
         room: &RoomModel,
         cfg: &PlannerConfig,
@@ -245,10 +185,10 @@ impl RoomPomdp {
                 joint_prior.len()
             )));
         }
-        if hidden.p.len() != viewpoints.len() * m * n_combos {
+        if hidden.table().len() != viewpoints.len() * m * n_combos {
             return Err(Error::Pomdp(format!(
                 "occlusion belief has {} entries, the room needs {}",
-                hidden.p.len(),
+                hidden.table().len(),
                 viewpoints.len() * m * n_combos
             )));
         }

@@ -5,14 +5,13 @@
 use pomdp::ir::joint_action;
 use pomdp::solver::Clock;
 use pomdp::{solve, Belief, SolverOptions};
+use semanticmap::{KnowledgeBase, Observation, RoomModel};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
-use crate::kb::{KnowledgeBase, Observation};
 use crate::model::{PlannerConfig, RoomAction, RoomPomdp};
-use crate::room::RoomModel;
 use crate::world::Robot;
 use crate::Error;
 

@@ -9,8 +9,8 @@ use std::collections::HashMap;
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use semanticmap::RoomModel;
 
-use crate::room::RoomModel;
 use crate::Error;
 
 /// What the room controller drives: the simulated [`World`], or a real robot (the `room_planner` ROS node

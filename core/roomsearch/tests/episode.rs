@@ -5,7 +5,8 @@
 
 use pomdp::{solve, Belief, SolverOptions};
 use roomsearch::model::{RoomAction, RoomState};
-use roomsearch::{PlannerConfig, RoomModel, RoomPomdp};
+use roomsearch::{PlannerConfig, RoomPomdp};
+use semanticmap::RoomModel;
 
 mod common;
 

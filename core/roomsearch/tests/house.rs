@@ -1,10 +1,11 @@
 //! The house: rooms ranked by the semantic map, one POMDP-IR per room, and the flat model's limit.
 
 use roomsearch::house::{flat_prior, search_flat, search_rooms, House};
-use roomsearch::{Error, KnowledgeBase, PlanCache, PlannerConfig, RoomPomdp, World};
+use roomsearch::{Error, PlanCache, PlannerConfig, RoomPomdp, World};
+use semanticmap::KnowledgeBase;
 
 fn house_kb() -> KnowledgeBase {
-    let map = roomsearch::read_map(std::path::Path::new(concat!(
+    let map = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/house.pl"
     )))

@@ -14,7 +14,7 @@ fn required(seeds: usize) -> usize {
 
 #[test]
 fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
-    let map = roomsearch::read_map(std::path::Path::new(concat!(
+    let map = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
     )))
@@ -68,7 +68,7 @@ fn experiments_pass_their_checks_and_the_map_matches_the_controller() {
 
 #[test]
 fn an_experiment_is_reproducible_under_its_seed() {
-    let map = roomsearch::read_map(std::path::Path::new(concat!(
+    let map = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
     )))

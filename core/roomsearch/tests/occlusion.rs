@@ -1,10 +1,11 @@
 //! Occlusion is a property of the arrangement and the viewpoint: the simulator keeps it across runs, and the
 //! map learns it (the next run's model uses the map's posterior of each view's occlusion).
 
-use roomsearch::{KnowledgeBase, Observation, RoomModel, World};
+use roomsearch::World;
+use semanticmap::{KnowledgeBase, Observation, RoomModel};
 
 fn kitchen() -> KnowledgeBase {
-    let map = roomsearch::read_map(std::path::Path::new(concat!(
+    let map = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
     )))

@@ -18,8 +18,6 @@ use std::path::Path;
 
 use problog::{Engine, Term};
 
-use crate::model::HiddenBelief;
-use crate::room::RoomModel;
 use crate::Error;
 
 /// The line separating the map program from the machine-written evidence in a saved knowledge base.
@@ -352,56 +350,8 @@ fn consulted_file(line: &str) -> Option<&str> {
     (!arg.is_empty()).then_some(arg)
 }
 
-impl KnowledgeBase {
-    /// What the map has learnt about the occlusions of `room`'s views by `now`: for every viewpoint k, object
-    /// i and location combination c, P(hidden(i, place of k, k) | the objects at c, the evidence), from the
-    /// map's timeless `hides/3` (an occlusion is a property of the arrangement and the viewpoint). With it as
-    /// the POMDP's per-view occlusion probability the controller's belief stays the map's posterior exactly:
-    /// a run views each viewpoint once, and given the locations the occlusions of different viewpoints are
-    /// independent.
-    pub fn hidden_posterior(&self, room: &RoomModel, now: i64) -> Result<HiddenBelief, Error> {
-        let objects: Vec<String> = room.objects.iter().map(|o| o.name.clone()).collect();
-        let values = room.location_names();
-        let joint = self.joint_location_posterior(&room.name, &objects, &values, now)?;
-        let m = objects.len();
-        let (vars, located) = located_goals(&objects, &room.name);
-        let viewpoints = room.viewpoints();
-        let mut extra = String::from("\n");
-        for (k, &w) in viewpoints.iter().enumerate() {
-            let w = &room.waypoints[w].name;
-            for (i, o) in objects.iter().enumerate() {
-                extra.push_str(&format!(
-                    "room_hidden_query({k},{i},{}) :- views({w},Y), hidden({o},Y,{w}), {}.\n",
-                    vars.join(","),
-                    located.join(", ")
-                ));
-            }
-        }
-        extra.push_str(&format!(
-            "query(room_hidden_query(_,_,{})).\n",
-            vec!["_"; m].join(",")
-        ));
-        let mut engine = self.engine(now, &extra)?;
-        let probs = engine.probabilities()?.to_vec();
-        let combos = LocationCombos::new(&values);
-        let n_combos = joint.len();
-        let mut table = vec![0.0; viewpoints.len() * m * n_combos];
-        for (q, p) in engine.queries().iter().zip(probs) {
-            let args = q.term.args();
-            let bad = || Error::Room(format!("unexpected answer {}", q.text));
-            let k = int_value(&args[0]).ok_or_else(bad)? as usize;
-            let i = int_value(&args[1]).ok_or_else(bad)? as usize;
-            let c = combos.index(&args[2..]).map_err(|_| bad())?;
-            if joint[c] > 0.0 {
-                table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
-            }
-        }
-        Ok(HiddenBelief::from_table(m, n_combos, table))
-    }
-}
-
 /// The variables `L0, L1, ...` of `objects`' locations and the goals `located(Object, Room, Li)` binding them.
-fn located_goals(objects: &[String], room: &str) -> (Vec<String>, Vec<String>) {
+pub(crate) fn located_goals(objects: &[String], room: &str) -> (Vec<String>, Vec<String>) {
     let vars: Vec<String> = (0..objects.len()).map(|i| format!("L{i}")).collect();
     let goals = objects
         .iter()
@@ -412,7 +362,7 @@ fn located_goals(objects: &[String], room: &str) -> (Vec<String>, Vec<String>) {
 }
 
 /// Why a location answer has no index.
-enum BadLocation<'t> {
+pub(crate) enum BadLocation<'t> {
     /// The location is not an atom.
     NotAtom,
     /// The location is an atom that is not one of the values.
@@ -421,13 +371,13 @@ enum BadLocation<'t> {
 
 /// Maps one location per object (ProbLog answer arguments) to the mixed-radix index of the combination over
 /// `values`, first object slowest: the layout of [`KnowledgeBase::joint_location_posterior`].
-struct LocationCombos<'v> {
+pub(crate) struct LocationCombos<'v> {
     index: HashMap<&'v str, usize>,
     n: usize,
 }
 
 impl<'v> LocationCombos<'v> {
-    fn new(values: &'v [String]) -> Self {
+    pub(crate) fn new(values: &'v [String]) -> Self {
         LocationCombos {
             index: values
                 .iter()
@@ -438,7 +388,7 @@ impl<'v> LocationCombos<'v> {
         }
     }
 
-    fn index<'t>(&self, locations: &'t [Term]) -> Result<usize, BadLocation<'t>> {
+    pub(crate) fn index<'t>(&self, locations: &'t [Term]) -> Result<usize, BadLocation<'t>> {
         locations.iter().try_fold(0, |k, a| {
             let name = atom_name(a).ok_or(BadLocation::NotAtom)?;
             let v = self.index.get(name).ok_or(BadLocation::Unknown(name))?;
@@ -447,7 +397,8 @@ impl<'v> LocationCombos<'v> {
     }
 }
 
-fn int_value(t: &Term) -> Option<i64> {
+/// An integer term's value.
+pub(crate) fn int_value(t: &Term) -> Option<i64> {
     match t {
         Term::Int(v) => Some(*v),
         _ => None,

@@ -2,10 +2,10 @@
 
 use std::path::PathBuf;
 
-use roomsearch::{Error, KnowledgeBase, Observation, RoomModel};
+use semanticmap::{Error, KnowledgeBase, Observation, RoomModel};
 
 fn kitchen_map() -> String {
-    roomsearch::read_map(std::path::Path::new(concat!(
+    semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
     )))
@@ -13,7 +13,7 @@ fn kitchen_map() -> String {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("roomsearch-test-{name}-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("semanticmap-test-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -197,7 +197,7 @@ fn maps_share_their_rules_through_consult() {
     // Both maps consult maps/objects.pl: the expanded programs hold its rules once, no directive is left,
     // and the kitchen's room model reads the shared objects and perception model.
     let kitchen = kitchen_map();
-    let house = roomsearch::read_map(std::path::Path::new(concat!(
+    let house = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/house.pl"
     )))
@@ -213,12 +213,12 @@ fn maps_share_their_rules_through_consult() {
     let dir = temp_dir("consult");
     let top = dir.join("top.pl");
     std::fs::write(&top, "room(r).\n:- consult('absent.pl').\n").unwrap();
-    let err = roomsearch::read_map(&top).unwrap_err().to_string();
+    let err = semanticmap::read_map(&top).unwrap_err().to_string();
     assert!(
         err.contains("top.pl:2") && err.contains("absent.pl"),
         "{err}"
     );
     std::fs::write(&top, "room(r).\n\n:- consult(top.pl).\n").unwrap();
-    let err = roomsearch::read_map(&top).unwrap_err().to_string();
+    let err = semanticmap::read_map(&top).unwrap_err().to_string();
     assert!(err.contains("top.pl:3") && err.contains("itself"), "{err}");
 }

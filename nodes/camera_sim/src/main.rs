@@ -12,7 +12,8 @@
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
-use roomsearch::{KnowledgeBase, RoomModel, World};
+use roomsearch::World;
+use semanticmap::{KnowledgeBase, RoomModel};
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs};
 
 fn main() -> ExitCode {

@@ -15,7 +15,8 @@ use std::sync::mpsc::{channel, Receiver};
 use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
-use roomsearch::{KnowledgeBase, PlanCache, PlannerConfig, Robot, RoomModel};
+use roomsearch::{PlanCache, PlannerConfig, Robot};
+use semanticmap::{KnowledgeBase, RoomModel};
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, objsearch_msgs};
 
 fn main() -> ExitCode {

@@ -1,4 +1,4 @@
-//! `semantic_map`: paper A's semantic map as a ROS node, over `roomsearch::LiveMap` (the knowledge base, its
+//! `semantic_map`: paper A's semantic map as a ROS node, over `semanticmap::LiveMap` (the knowledge base, its
 //! ProbLog reasoning and its file).
 //!
 //! Usage: `semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
@@ -19,7 +19,7 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
-use roomsearch::{LiveMap, Marginal};
+use semanticmap::{LiveMap, Marginal};
 use rosrust_msg::objsearch_msgs;
 
 fn main() -> ExitCode {

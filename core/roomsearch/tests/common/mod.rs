@@ -1,10 +1,10 @@
 //! What several roomsearch tests start from: the kitchen's map, room model and prior.
 
-use roomsearch::{KnowledgeBase, RoomModel};
+use semanticmap::{KnowledgeBase, RoomModel};
 
 /// The kitchen's knowledge base (no evidence), its room model and the joint prior over the object locations.
 pub fn kitchen() -> (KnowledgeBase, RoomModel, Vec<f64>) {
-    let program = roomsearch::read_map(std::path::Path::new(concat!(
+    let program = semanticmap::read_map(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../maps/kitchen.pl"
     )))
