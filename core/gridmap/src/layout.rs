@@ -6,7 +6,7 @@
 //! `wall_thickness`, centred on the rectangle's edges (so rooms sharing an edge share one wall); doors cut free
 //! openings; furniture and obstacles become occupied. A cell belongs to a rectangle when its centre does.
 
-use crate::{MapError, OccupancyGrid, Pose2, FREE, OCCUPIED, UNKNOWN};
+use crate::{Error, OccupancyGrid, Pose2, FREE, OCCUPIED, UNKNOWN};
 use std::collections::HashSet;
 use std::path::Path;
 
@@ -123,12 +123,12 @@ fn grow(r: &Rect, d: f64) -> Rect {
 }
 
 /// Reads and validates a layout file; errors name the file and the offending entry.
-pub fn load_layout(path: &Path) -> Result<Layout, MapError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
+pub fn load_layout(path: &Path) -> Result<Layout, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.into(),
         source,
     })?;
-    let yaml_error = |message: String| MapError::Yaml {
+    let yaml_error = |message: String| Error::Yaml {
         path: path.into(),
         message,
     };

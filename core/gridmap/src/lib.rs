@@ -5,16 +5,16 @@
 //! [`load_map`] reads a map_server YAML file and its image; [`save_map`] writes one back
 //! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts.
 
+mod error;
 pub mod layout;
 mod mapfile;
 mod pgm;
 mod plan;
 
+pub use error::Error;
 pub use mapfile::{load_map, save_map, MapMetadata, Mode};
 pub use pgm::{read_pgm, write_pgm, Gray};
-pub use plan::{CellClass, Costmap, PlanError, SmallestFirst, EIGHT_NEIGHBOURS};
-
-use std::path::PathBuf;
+pub use plan::{CellClass, Costmap, SmallestFirst, EIGHT_NEIGHBOURS};
 
 /// Value of an unknown cell.
 pub const UNKNOWN: i8 = -1;
@@ -111,35 +111,6 @@ impl OccupancyGrid {
     pub fn is_free(&self, x: usize, y: usize, threshold: i8) -> bool {
         self.get(x, y).is_some_and(|v| v >= 0 && v < threshold)
     }
-}
-
-/// What went wrong reading or writing a map; every variant names the file.
-#[derive(Debug, thiserror::Error)]
-pub enum MapError {
-    /// The file could not be opened, read or written.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
-    /// The YAML metadata is malformed or a field is missing or out of range.
-    #[error("{path}: {message}")]
-    Yaml {
-        /// The YAML file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// The image is not a PGM this reader understands, or is truncated.
-    #[error("{path}: {message}")]
-    Image {
-        /// The image file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
 }
 
 #[cfg(test)]

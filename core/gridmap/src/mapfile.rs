@@ -5,7 +5,7 @@
 //! `p < free_thresh` → 0, otherwise −1 in `trinary` mode or `1 + 98·(p − free)/(occ − free)` in `scale`
 //! mode; `raw` mode copies the pixel value. Image row 0 is the top of the map.
 
-use crate::{pgm, Gray, MapError, OccupancyGrid, Pose2, FREE, OCCUPIED, UNKNOWN};
+use crate::{pgm, Error, Gray, OccupancyGrid, Pose2, FREE, OCCUPIED, UNKNOWN};
 use std::path::{Path, PathBuf};
 
 /// How pixel values become cell values (map_server's `mode`).
@@ -83,12 +83,12 @@ impl MapMetadata {
 }
 
 /// Loads a map_server map: the YAML file at `yaml_path` and the image it names.
-pub fn load_map(yaml_path: &Path) -> Result<(OccupancyGrid, MapMetadata), MapError> {
-    let text = std::fs::read_to_string(yaml_path).map_err(|source| MapError::Io {
+pub fn load_map(yaml_path: &Path) -> Result<(OccupancyGrid, MapMetadata), Error> {
+    let text = std::fs::read_to_string(yaml_path).map_err(|source| Error::Io {
         path: yaml_path.into(),
         source,
     })?;
-    let yaml_error = |message: String| MapError::Yaml {
+    let yaml_error = |message: String| Error::Yaml {
         path: yaml_path.into(),
         message,
     };
@@ -105,7 +105,7 @@ pub fn load_map(yaml_path: &Path) -> Result<(OccupancyGrid, MapMetadata), MapErr
 /// Writes `grid` as `<stem>.yaml` + `<stem>.pgm` in trinary mode, the way `map_saver` does
 /// (free 254, occupied 0, unknown 205; thresholds 0.65 / 0.196). Each file is written to a
 /// temporary name and renamed, so a crash never leaves half a map.
-pub fn save_map(grid: &OccupancyGrid, yaml_path: &Path) -> Result<(), MapError> {
+pub fn save_map(grid: &OccupancyGrid, yaml_path: &Path) -> Result<(), Error> {
     let image_path = yaml_path.with_extension("pgm");
     let mut pixels = Vec::with_capacity(grid.data.len());
     for row in (0..grid.height).rev() {
@@ -136,24 +136,14 @@ pub fn save_map(grid: &OccupancyGrid, yaml_path: &Path) -> Result<(), MapError> 
         free_thresh: 0.196,
         mode: Mode::Trinary,
     };
-    let text = serde_yaml::to_string(&meta).map_err(|e| MapError::Yaml {
+    let text = serde_yaml::to_string(&meta).map_err(|e| Error::Yaml {
         path: yaml_path.into(),
         message: e.to_string(),
     })?;
-    write_atomically(yaml_path, text.as_bytes())
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
-pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), MapError> {
-    let io = |source| MapError::Io {
-        path: path.into(),
+    atomicfile::write_atomically(yaml_path, text.as_bytes()).map_err(|source| Error::Io {
+        path: yaml_path.into(),
         source,
-    };
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    })
 }
 
 /// Converts image pixels to cell values per `meta`, flipping rows so that row 0 is the bottom.

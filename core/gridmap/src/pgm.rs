@@ -1,6 +1,6 @@
 //! Netpbm greyscale images (PGM, `P5` binary and `P2` plain), the image format of `map_saver`.
 
-use crate::MapError;
+use crate::Error;
 use std::path::Path;
 
 /// A greyscale image, row 0 at the top as stored in the file.
@@ -17,20 +17,20 @@ pub struct Gray {
 }
 
 /// Reads a PGM file (`P5` or `P2`, 8 or 16 bits per pixel).
-pub fn read_pgm(path: &Path) -> Result<Gray, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io {
+pub fn read_pgm(path: &Path) -> Result<Gray, Error> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.into(),
         source,
     })?;
-    parse_pgm(&bytes).map_err(|message| MapError::Image {
+    parse_pgm(&bytes).map_err(|message| Error::Image {
         path: path.into(),
         message,
     })
 }
 
 /// Writes an 8-bit binary PGM (`P5`). Pixels above 255 are an error.
-pub fn write_pgm(path: &Path, image: &Gray) -> Result<(), MapError> {
-    let image_error = |message: String| MapError::Image {
+pub fn write_pgm(path: &Path, image: &Gray) -> Result<(), Error> {
+    let image_error = |message: String| Error::Image {
         path: path.into(),
         message,
     };
@@ -44,7 +44,10 @@ pub fn write_pgm(path: &Path, image: &Gray) -> Result<(), MapError> {
     }
     let mut out = format!("P5\n{} {}\n{}\n", image.width, image.height, image.maxval).into_bytes();
     out.extend(image.pixels.iter().map(|&p| p as u8));
-    crate::mapfile::write_atomically(path, &out)
+    atomicfile::write_atomically(path, &out).map_err(|source| Error::Io {
+        path: path.into(),
+        source,
+    })
 }
 
 /// Parses PGM bytes; the error says what was expected where.

@@ -9,32 +9,10 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use crate::OccupancyGrid;
+use crate::{Error, OccupancyGrid};
 
 /// Extra cost factor for crossing an inflated (but not lethal) cell when the start lies in the inflation.
 const INFLATED_COST: f64 = 20.0;
-
-/// Why no path could be planned.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum PlanError {
-    /// The start is outside the grid.
-    #[error("the start ({0:.2}, {1:.2}) is outside the map")]
-    StartOutside(f64, f64),
-    /// The goal is outside the grid.
-    #[error("the goal ({0:.2}, {1:.2}) is outside the map")]
-    GoalOutside(f64, f64),
-    /// The start is in an occupied cell.
-    #[error("the start ({0:.2}, {1:.2}) is in an obstacle")]
-    StartInObstacle(f64, f64),
-    /// The goal is in an obstacle or closer to one than the robot's radius.
-    #[error(
-        "the goal ({0:.2}, {1:.2}) is in an obstacle or closer to one than the robot's radius"
-    )]
-    GoalBlocked(f64, f64),
-    /// Start and goal are not connected through free space.
-    #[error("no path from ({0:.2}, {1:.2}) to ({2:.2}, {3:.2}) through free space")]
-    NoPath(f64, f64, f64, f64),
-}
 
 /// What a cell is to the planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,22 +106,22 @@ impl Costmap {
 
     /// The shortest path from `from` to `to` (world coordinates, metres): the centres of the cells it crosses,
     /// with the exact start first and the exact goal last.
-    pub fn plan(&self, from: (f64, f64), to: (f64, f64)) -> Result<Vec<(f64, f64)>, PlanError> {
+    pub fn plan(&self, from: (f64, f64), to: (f64, f64)) -> Result<Vec<(f64, f64)>, Error> {
         let g = &self.grid;
         let (sx, sy) = g
             .world_to_cell(from.0, from.1)
-            .ok_or(PlanError::StartOutside(from.0, from.1))?;
+            .ok_or(Error::StartOutside(from.0, from.1))?;
         let (gx, gy) = g
             .world_to_cell(to.0, to.1)
-            .ok_or(PlanError::GoalOutside(to.0, to.1))?;
+            .ok_or(Error::GoalOutside(to.0, to.1))?;
         let w = g.width;
         let start = sy * w + sx;
         let goal = gy * w + gx;
         if self.class[start] == CellClass::Lethal {
-            return Err(PlanError::StartInObstacle(from.0, from.1));
+            return Err(Error::StartInObstacle(from.0, from.1));
         }
         if self.class[goal] != CellClass::Free {
-            return Err(PlanError::GoalBlocked(to.0, to.1));
+            return Err(Error::GoalBlocked(to.0, to.1));
         }
         let escaping = self.class[start] == CellClass::Inflated;
         let step_cost = |c: usize| match self.class[c] {
@@ -206,7 +184,7 @@ impl Costmap {
             }
         }
         if !cost[goal].is_finite() {
-            return Err(PlanError::NoPath(from.0, from.1, to.0, to.1));
+            return Err(Error::NoPath(from.0, from.1, to.0, to.1));
         }
         let mut cells = vec![goal];
         while let Some(&c) = cells.last() {
@@ -318,7 +296,7 @@ mod tests {
         let map = Costmap::new(&walled(), 0.25, 65, false);
         assert_eq!(map.class_at(0.55, 0.95), Some(CellClass::Inflated));
         let err = map.plan((0.15, 0.15), (0.85, 0.15)).unwrap_err();
-        assert!(matches!(err, PlanError::NoPath(..)), "{err}");
+        assert!(matches!(err, Error::NoPath(..)), "{err}");
     }
 
     #[test]
@@ -326,23 +304,23 @@ mod tests {
         let map = Costmap::new(&walled(), 0.1, 65, false);
         assert!(matches!(
             map.plan((0.15, 0.15), (0.55, 0.35)),
-            Err(PlanError::GoalBlocked(..))
+            Err(Error::GoalBlocked(..))
         ));
         assert!(matches!(
             map.plan((0.15, 0.15), (0.45, 0.35)),
-            Err(PlanError::GoalBlocked(..))
+            Err(Error::GoalBlocked(..))
         ));
         assert!(matches!(
             map.plan((0.15, 0.15), (3.0, 0.35)),
-            Err(PlanError::GoalOutside(..))
+            Err(Error::GoalOutside(..))
         ));
         assert!(matches!(
             map.plan((-1.0, 0.15), (0.15, 0.35)),
-            Err(PlanError::StartOutside(..))
+            Err(Error::StartOutside(..))
         ));
         assert!(matches!(
             map.plan((0.55, 0.15), (0.15, 0.35)),
-            Err(PlanError::StartInObstacle(..))
+            Err(Error::StartInObstacle(..))
         ));
     }
 

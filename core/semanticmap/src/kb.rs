@@ -13,7 +13,6 @@
 //! [`KnowledgeBase::load`] refuses a missing or corrupted file with a message naming file and line.
 
 use std::collections::HashMap;
-use std::io::Write;
 use std::path::Path;
 
 use problog::{Engine, Term};
@@ -152,29 +151,11 @@ impl KnowledgeBase {
     /// Writes the knowledge base (evaluated at its current time) to `path`: a new file in the same directory,
     /// flushed to disk, then renamed over the old one. On any failure the old file is left untouched.
     pub fn save(&self, path: &Path) -> Result<(), Error> {
-        let file = path.display().to_string();
-        let io = |msg: String| Error::KbIo {
-            path: file.clone(),
-            msg,
-        };
-        let dir = path
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = path
-            .file_name()
-            .ok_or_else(|| io("not a file path".into()))?
-            .to_string_lossy();
-        let tmp = dir.join(format!(".{name}.new-{}", std::process::id()));
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(&tmp)?;
-            f.write_all(self.source(self.now).as_bytes())?;
-            f.sync_all()?;
-            std::fs::rename(&tmp, path)
-        };
-        write().map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            io(e.to_string())
+        atomicfile::write_atomically(path, self.source(self.now).as_bytes()).map_err(|e| {
+            Error::KbIo {
+                path: path.display().to_string(),
+                msg: e.to_string(),
+            }
         })
     }
 
