@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong in 2D perception; every variant names what it is about.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum Vision2dError {
+pub enum Error {
     /// An image file could not be opened or decoded.
     #[error("{path}: cannot read image: {message}")]
     ReadImage {

@@ -1,6 +1,6 @@
 //! Plane homographies: normalised DLT, seeded RANSAC, projection, convexity, OpenCV's XML matrices.
 
-use crate::error::Vision2dError;
+use crate::Error;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use rand::seq::index::sample;
 use rand::SeedableRng;
@@ -37,25 +37,25 @@ impl Homography {
     }
 
     /// The inverse mapping; fails when the matrix is singular.
-    pub fn inverse(&self) -> Result<Homography, Vision2dError> {
+    pub fn inverse(&self) -> Result<Homography, Error> {
         self.0
             .try_inverse()
             .map(Homography)
-            .ok_or_else(|| Vision2dError::DegenerateHomography("the matrix is singular".into()))
+            .ok_or_else(|| Error::DegenerateHomography("the matrix is singular".into()))
     }
 
     /// The least-squares homography mapping `src[i]` to `dst[i]` (normalised DLT, Hartley & Zisserman Alg. 4.2)
     /// from at least 4 correspondences; fails for fewer points, collinear configurations or a singular result.
-    pub fn estimate(src: &[[f64; 2]], dst: &[[f64; 2]]) -> Result<Homography, Vision2dError> {
+    pub fn estimate(src: &[[f64; 2]], dst: &[[f64; 2]]) -> Result<Homography, Error> {
         if src.len() != dst.len() {
-            return Err(Vision2dError::InvalidParameter(format!(
+            return Err(Error::InvalidParameter(format!(
                 "{} source points but {} destination points",
                 src.len(),
                 dst.len()
             )));
         }
         if src.len() < 4 {
-            return Err(Vision2dError::NotEnough {
+            return Err(Error::NotEnough {
                 what: "correspondences",
                 found: src.len(),
                 needed: 4,
@@ -86,7 +86,7 @@ impl Homography {
         let hn = Matrix3::from_row_slice(h.as_slice());
         let td_inv = td
             .try_inverse()
-            .ok_or_else(|| Vision2dError::DegenerateHomography("bad normalisation".into()))?;
+            .ok_or_else(|| Error::DegenerateHomography("bad normalisation".into()))?;
         let m = td_inv * hn * ts;
         check_conditioning(&m)?;
         let scale = if m[(2, 2)].abs() > 1e-12 {
@@ -191,15 +191,13 @@ pub fn refine_reprojection(h: &Homography, src: &[[f64; 2]], dst: &[[f64; 2]]) -
 }
 
 /// Fails when a matrix is not finite or (relative to its size) nearly singular.
-fn check_conditioning(m: &Matrix3<f64>) -> Result<(), Vision2dError> {
+fn check_conditioning(m: &Matrix3<f64>) -> Result<(), Error> {
     if !m.iter().all(|v| v.is_finite()) {
-        return Err(Vision2dError::DegenerateHomography(
-            "non-finite entries".into(),
-        ));
+        return Err(Error::DegenerateHomography("non-finite entries".into()));
     }
     let norm = m.norm();
     if norm == 0.0 || (m.determinant() / norm.powi(3)).abs() < 1e-10 {
-        return Err(Vision2dError::DegenerateHomography(
+        return Err(Error::DegenerateHomography(
             "the matrix is (nearly) singular".into(),
         ));
     }
@@ -208,7 +206,7 @@ fn check_conditioning(m: &Matrix3<f64>) -> Result<(), Vision2dError> {
 
 /// Hartley normalisation: centroid to the origin, mean distance √2; fails when the points coincide or are
 /// collinear.
-fn normalisation(points: &[[f64; 2]]) -> Result<(Matrix3<f64>, Vec<[f64; 2]>), Vision2dError> {
+fn normalisation(points: &[[f64; 2]]) -> Result<(Matrix3<f64>, Vec<[f64; 2]>), Error> {
     let n = points.len() as f64;
     let cx = points.iter().map(|p| p[0]).sum::<f64>() / n;
     let cy = points.iter().map(|p| p[1]).sum::<f64>() / n;
@@ -218,9 +216,7 @@ fn normalisation(points: &[[f64; 2]]) -> Result<(Matrix3<f64>, Vec<[f64; 2]>), V
         .sum::<f64>()
         / n;
     if mean < 1e-9 || !mean.is_finite() {
-        return Err(Vision2dError::DegenerateHomography(
-            "all points coincide".into(),
-        ));
+        return Err(Error::DegenerateHomography("all points coincide".into()));
     }
     // Collinear points: the scatter matrix has a (nearly) zero eigenvalue.
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
@@ -232,7 +228,7 @@ fn normalisation(points: &[[f64; 2]]) -> Result<(Matrix3<f64>, Vec<[f64; 2]>), V
     }
     let smallest = 0.5 * (sxx + syy - ((sxx - syy).powi(2) + 4.0 * sxy * sxy).sqrt());
     if smallest < 1e-8 {
-        return Err(Vision2dError::DegenerateHomography(
+        return Err(Error::DegenerateHomography(
             "the points are collinear".into(),
         ));
     }
@@ -318,9 +314,9 @@ pub fn ransac_homography(
     src: &[[f64; 2]],
     dst: &[[f64; 2]],
     params: &RansacParams,
-) -> Result<RansacResult, Vision2dError> {
+) -> Result<RansacResult, Error> {
     if src.len() != dst.len() {
-        return Err(Vision2dError::InvalidParameter(format!(
+        return Err(Error::InvalidParameter(format!(
             "{} source points but {} destination points",
             src.len(),
             dst.len()
@@ -328,7 +324,7 @@ pub fn ransac_homography(
     }
     let n = src.len();
     if n < 4 {
-        return Err(Vision2dError::NotEnough {
+        return Err(Error::NotEnough {
             what: "matches",
             found: n,
             needed: 4,
@@ -373,7 +369,7 @@ pub fn ransac_homography(
         }
     }
     let (mut h, _) = best.ok_or_else(|| {
-        Vision2dError::DegenerateHomography(format!(
+        Error::DegenerateHomography(format!(
             "no usable 4-point sample among {n} correspondences"
         ))
     })?;
@@ -427,9 +423,9 @@ pub fn is_convex_quad(corners: &[[f64; 2]; 4]) -> bool {
 
 /// Reads the first 3×3 matrix of an OpenCV FileStorage XML file (e.g. the Oxford `H1to3p.xml`): the numbers
 /// between `<data>` and `</data>`, with a `<rows>`/`<cols>` check when present.
-pub fn read_opencv_homography(path: impl AsRef<Path>) -> Result<Homography, Vision2dError> {
+pub fn read_opencv_homography(path: impl AsRef<Path>) -> Result<Homography, Error> {
     let path = path.as_ref();
-    let err = |line: Option<usize>, message: String| Vision2dError::ParseHomography {
+    let err = |line: Option<usize>, message: String| Error::ParseHomography {
         path: match line {
             Some(l) => format!("{}:{l}", path.display()),
             None => path.display().to_string(),

@@ -1,6 +1,6 @@
 //! Gray and colour images, decoding (PNG, JPEG), Gaussian smoothing, affine warps and line drawing.
 
-use crate::error::Vision2dError;
+use crate::Error;
 use std::path::Path;
 
 /// A row-major image of pixels `P`.
@@ -17,8 +17,8 @@ pub type GrayImage = Image<f32>;
 /// An 8-bit RGB image.
 pub type RgbImage = Image<[u8; 3]>;
 
-fn decode(path: &Path) -> Result<image::DynamicImage, Vision2dError> {
-    let read_error = |message: String| Vision2dError::ReadImage {
+fn decode(path: &Path) -> Result<image::DynamicImage, Error> {
+    let read_error = |message: String| Error::ReadImage {
         path: path.to_path_buf(),
         message,
     };
@@ -31,12 +31,12 @@ fn decode(path: &Path) -> Result<image::DynamicImage, Vision2dError> {
 }
 
 /// Reads a PNG or JPEG file as a gray image (colour is converted with OpenCV's weights 0.299, 0.587, 0.114).
-pub fn load_gray(path: impl AsRef<Path>) -> Result<GrayImage, Vision2dError> {
+pub fn load_gray(path: impl AsRef<Path>) -> Result<GrayImage, Error> {
     Ok(load_rgb(path)?.to_gray())
 }
 
 /// Reads a PNG or JPEG file as an RGB image (gray files are expanded to three equal channels).
-pub fn load_rgb(path: impl AsRef<Path>) -> Result<RgbImage, Vision2dError> {
+pub fn load_rgb(path: impl AsRef<Path>) -> Result<RgbImage, Error> {
     let rgb = decode(path.as_ref())?.into_rgb8();
     let (width, height) = (rgb.width() as usize, rgb.height() as usize);
     let data = rgb.pixels().map(|p| p.0).collect();
@@ -49,9 +49,9 @@ pub fn load_rgb(path: impl AsRef<Path>) -> Result<RgbImage, Vision2dError> {
 
 impl<P: Copy> Image<P> {
     /// An image from row-major pixels; fails when `data.len() != width * height`.
-    pub fn from_vec(width: usize, height: usize, data: Vec<P>) -> Result<Self, Vision2dError> {
+    pub fn from_vec(width: usize, height: usize, data: Vec<P>) -> Result<Self, Error> {
         if data.len() != width * height {
-            return Err(Vision2dError::BufferSize {
+            return Err(Error::BufferSize {
                 len: data.len(),
                 width,
                 height,
@@ -248,7 +248,7 @@ impl RgbImage {
     }
 
     /// Writes the image as a PNG file.
-    pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), Vision2dError> {
+    pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), Error> {
         let path = path.as_ref();
         let bytes: Vec<u8> = self.data.iter().flatten().copied().collect();
         image::save_buffer_with_format(
@@ -259,7 +259,7 @@ impl RgbImage {
             image::ColorType::Rgb8,
             image::ImageFormat::Png,
         )
-        .map_err(|e| Vision2dError::WriteImage {
+        .map_err(|e| Error::WriteImage {
             path: path.to_path_buf(),
             message: e.to_string(),
         })

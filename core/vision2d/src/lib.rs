@@ -24,7 +24,7 @@ pub use colour::{
     back_project, bhattacharyya, detect_colour_blob, BlobParams, ColourBlob, HsHistogram, HUE_BINS,
     SAT_BINS,
 };
-pub use error::Vision2dError;
+pub use error::Error;
 pub use fast::{detect_fast, Keypoint};
 pub use homography::{
     fraction_within, is_convex_quad, ransac_homography, read_opencv_homography,

@@ -1,11 +1,11 @@
 //! Object models trained from rotated and scaled copies of an object image, and their detection in a scene.
 
 use crate::brief::{describe, BriefPattern, PATCH_SIZE};
-use crate::error::Vision2dError;
 use crate::fast::detect_fast;
 use crate::homography::{is_convex_quad, ransac_homography, Homography, RansacParams};
 use crate::image::GrayImage;
 use crate::matching::{match_descriptors, Feature, MatchParams};
+use crate::Error;
 use std::time::Instant;
 
 /// How an object model is trained.
@@ -118,7 +118,7 @@ pub struct Detection {
     /// One flag per match: a RANSAC inlier (all false when RANSAC failed).
     pub inliers: Vec<bool>,
     /// The object's location, or why it was not found (too few matches or inliers, a degenerate homography).
-    pub location: Result<Location, Vision2dError>,
+    pub location: Result<Location, Error>,
     /// Per-stage times.
     pub times: StageTimes,
 }
@@ -130,10 +130,10 @@ impl Detection {
     }
 }
 
-fn check_size(image: &GrayImage, what: &str) -> Result<(), Vision2dError> {
+fn check_size(image: &GrayImage, what: &str) -> Result<(), Error> {
     let min = PATCH_SIZE + 1;
     if image.width() < min || image.height() < min {
-        return Err(Vision2dError::ImageTooSmall {
+        return Err(Error::ImageTooSmall {
             what: what.to_string(),
             width: image.width(),
             height: image.height(),
@@ -149,7 +149,7 @@ impl ObjectModel {
     /// with room for the BRIEF patch, detects FAST corners, describes them and maps them back into the object
     /// image (corners off the object are dropped). Fails when the image is smaller than the patch or the
     /// parameters are out of range.
-    pub fn train(object: &GrayImage, params: &TrainParams) -> Result<Self, Vision2dError> {
+    pub fn train(object: &GrayImage, params: &TrainParams) -> Result<Self, Error> {
         Self::train_with_progress(object, params, |_, _| {})
     }
 
@@ -158,13 +158,13 @@ impl ObjectModel {
         object: &GrayImage,
         params: &TrainParams,
         mut progress: impl FnMut(usize, usize),
-    ) -> Result<Self, Vision2dError> {
+    ) -> Result<Self, Error> {
         check_size(object, "object image")?;
         if params.rotations == 0
             || params.scales.is_empty()
             || params.scales.iter().any(|&s| !(s > 0.0 && s <= 4.0))
         {
-            return Err(Vision2dError::InvalidParameter(format!(
+            return Err(Error::InvalidParameter(format!(
                 "training needs at least one rotation and scales in (0, 4], got {} rotations and scales {:?}",
                 params.rotations, params.scales
             )));
@@ -242,7 +242,7 @@ impl ObjectModel {
             }
         }
         if features.len() < 4 {
-            return Err(Vision2dError::NotEnough {
+            return Err(Error::NotEnough {
                 what: "object keypoints",
                 found: features.len(),
                 needed: 4,
@@ -285,7 +285,7 @@ impl ObjectModel {
         &self,
         scene: &GrayImage,
         max_keypoints: usize,
-    ) -> Result<Vec<Feature>, Vision2dError> {
+    ) -> Result<Vec<Feature>, Error> {
         Ok(self.describe_scene_timed(scene, max_keypoints)?.0)
     }
 
@@ -293,7 +293,7 @@ impl ObjectModel {
         &self,
         scene: &GrayImage,
         max_keypoints: usize,
-    ) -> Result<(Vec<Feature>, f64, f64), Vision2dError> {
+    ) -> Result<(Vec<Feature>, f64, f64), Error> {
         check_size(scene, "scene image")?;
         let start = Instant::now();
         let corners = detect_fast(
@@ -323,11 +323,7 @@ impl ObjectModel {
     /// Looks for the object in `scene`: FAST + BRIEF in the scene, matching against every training view, RANSAC
     /// homography. Fails (outer error) only when the scene is smaller than the BRIEF patch; a missing or
     /// implausible object is reported in [`Detection::location`].
-    pub fn detect(
-        &self,
-        scene: &GrayImage,
-        params: &DetectParams,
-    ) -> Result<Detection, Vision2dError> {
+    pub fn detect(&self, scene: &GrayImage, params: &DetectParams) -> Result<Detection, Error> {
         let (scene_features, keypoints_ms, describe_ms) =
             self.describe_scene_timed(scene, params.scene_keypoints)?;
         let start = Instant::now();
@@ -350,7 +346,7 @@ impl ObjectModel {
             inliers = r.inliers.clone();
             let count = r.inlier_count();
             if count < params.min_inliers {
-                return Err(Vision2dError::NotEnough {
+                return Err(Error::NotEnough {
                     what: "RANSAC inliers",
                     found: count,
                     needed: params.min_inliers,
@@ -373,15 +369,15 @@ impl ObjectModel {
     }
 
     /// The object's corners under `homography`; fails when they do not form a convex quadrilateral.
-    fn locate(&self, homography: Homography) -> Result<Location, Vision2dError> {
+    fn locate(&self, homography: Homography) -> Result<Location, Error> {
         let mut corners = [[0.0; 2]; 4];
         for (c, o) in corners.iter_mut().zip(self.corners()) {
             *c = homography.project(o).ok_or_else(|| {
-                Vision2dError::DegenerateHomography(format!("object corner {o:?} maps to infinity"))
+                Error::DegenerateHomography(format!("object corner {o:?} maps to infinity"))
             })?;
         }
         if !is_convex_quad(&corners) {
-            return Err(Vision2dError::DegenerateHomography(format!(
+            return Err(Error::DegenerateHomography(format!(
                 "the object's corners map to a non-convex quadrilateral {corners:?}"
             )));
         }

@@ -122,15 +122,15 @@ fn dlt_recovers_an_exact_homography_and_rejects_degenerate_input() {
     let collinear: Vec<[f64; 2]> = (0..6).map(|i| [i as f64, 2.0 * i as f64]).collect();
     assert!(matches!(
         Homography::estimate(&collinear, &collinear),
-        Err(Vision2dError::DegenerateHomography(_))
+        Err(Error::DegenerateHomography(_))
     ));
     assert!(matches!(
         Homography::estimate(&src[..3], &dst[..3]),
-        Err(Vision2dError::NotEnough { .. })
+        Err(Error::NotEnough { .. })
     ));
     assert!(matches!(
         ransac_homography(&collinear, &collinear, &RansacParams::default()),
-        Err(Vision2dError::DegenerateHomography(_))
+        Err(Error::DegenerateHomography(_))
     ));
 }
 
@@ -290,20 +290,20 @@ fn bad_input_gives_errors_naming_the_problem() {
     std::fs::write(&garbage, b"not a png at all").unwrap();
     let e = load_rgb(&garbage).unwrap_err();
     assert!(
-        matches!(e, Vision2dError::ReadImage { .. }) && e.to_string().contains("garbage.png"),
+        matches!(e, Error::ReadImage { .. }) && e.to_string().contains("garbage.png"),
         "{e}"
     );
 
     let tiny = GrayImage::from_vec(30, 30, vec![0.0; 900]).unwrap();
     let e = ObjectModel::train(&tiny, &TrainParams::default()).unwrap_err();
     assert!(
-        matches!(e, Vision2dError::ImageTooSmall { .. }) && e.to_string().contains("30x30"),
+        matches!(e, Error::ImageTooSmall { .. }) && e.to_string().contains("30x30"),
         "{e}"
     );
     let model = ObjectModel::train(&textured(120, 90), &TrainParams::single_view()).unwrap();
     assert!(matches!(
         model.detect(&tiny, &DetectParams::default()),
-        Err(Vision2dError::ImageTooSmall { .. })
+        Err(Error::ImageTooSmall { .. })
     ));
     assert!(GrayImage::from_vec(3, 3, vec![0.0; 8]).is_err());
     let empty = GrayImage::from_vec(0, 0, Vec::new()).unwrap();
@@ -311,7 +311,7 @@ fn bad_input_gives_errors_naming_the_problem() {
     assert!(detect_fast(&empty.gaussian_blur(2.0), 20.0, 10, 3).is_empty());
     assert!(matches!(
         ObjectModel::train(&empty, &TrainParams::default()),
-        Err(Vision2dError::ImageTooSmall { .. })
+        Err(Error::ImageTooSmall { .. })
     ));
     assert_eq!(
         detect_colour_blob(
@@ -324,7 +324,7 @@ fn bad_input_gives_errors_naming_the_problem() {
     let flat = GrayImage::from_vec(100, 100, vec![128.0; 10_000]).unwrap();
     assert!(matches!(
         ObjectModel::train(&flat, &TrainParams::default()),
-        Err(Vision2dError::NotEnough { .. })
+        Err(Error::NotEnough { .. })
     ));
     assert!(matches!(
         ObjectModel::train(
@@ -334,7 +334,7 @@ fn bad_input_gives_errors_naming_the_problem() {
                 ..TrainParams::default()
             }
         ),
-        Err(Vision2dError::InvalidParameter(_))
+        Err(Error::InvalidParameter(_))
     ));
 
     let xml = dir.join("h.xml");
