@@ -11,6 +11,8 @@ use std::f64::consts::PI;
 
 use gridmap::{CellClass, Costmap, OccupancyGrid, Pose2};
 
+use crate::Error;
+
 /// The base's physical limits and controller tolerances.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaseConfig {
@@ -49,7 +51,7 @@ impl Default for BaseConfig {
 
 impl BaseConfig {
     /// Checks that every limit is finite and positive.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         let positive = [
             ("max_linear", self.max_linear),
             ("max_angular", self.max_angular),
@@ -59,14 +61,16 @@ impl BaseConfig {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name} must be finite and positive, got {v}"));
+                return Err(Error::InvalidConfig(format!(
+                    "{name} must be finite and positive, got {v}"
+                )));
             }
         }
         if !(self.robot_radius.is_finite() && self.robot_radius >= 0.0) {
-            return Err(format!(
+            return Err(Error::InvalidConfig(format!(
                 "robot_radius must be finite and ≥ 0, got {}",
                 self.robot_radius
-            ));
+            )));
         }
         Ok(())
     }
@@ -102,7 +106,7 @@ pub struct Base {
 
 impl Base {
     /// A base standing at `pose`, with no map yet (it cannot take goals before [`Base::set_map`]).
-    pub fn new(pose: Pose2, cfg: BaseConfig) -> Result<Self, String> {
+    pub fn new(pose: Pose2, cfg: BaseConfig) -> Result<Self, Error> {
         cfg.validate()?;
         Ok(Base {
             cfg,
@@ -150,27 +154,23 @@ impl Base {
         let goal = self.task.as_ref()?.goal;
         match self.start(goal) {
             Ok(()) => None,
-            Err(why) => Some(GoalEnd::Failed(why)),
+            Err(why) => Some(GoalEnd::Failed(why.to_string())),
         }
     }
 
     /// Plans a path to `goal` and starts following it (replacing any goal in progress); on failure the base
     /// stops and the error says why.
-    pub fn start(&mut self, goal: Pose2) -> Result<(), String> {
+    pub fn start(&mut self, goal: Pose2) -> Result<(), Error> {
         self.stop();
         if !(goal.x.is_finite() && goal.y.is_finite() && goal.yaw.is_finite()) {
-            return Err(format!(
-                "the goal ({}, {}, yaw {}) is not finite",
-                goal.x, goal.y, goal.yaw
-            ));
+            return Err(Error::GoalNotFinite {
+                x: goal.x,
+                y: goal.y,
+                yaw: goal.yaw,
+            });
         }
-        let map = self
-            .costmap
-            .as_ref()
-            .ok_or_else(|| "no map received yet".to_string())?;
-        let path = map
-            .plan((self.pose.x, self.pose.y), (goal.x, goal.y))
-            .map_err(|e| e.to_string())?;
+        let map = self.costmap.as_ref().ok_or(Error::NoMap)?;
+        let path = map.plan((self.pose.x, self.pose.y), (goal.x, goal.y))?;
         self.task = Some(Task {
             goal,
             path,
@@ -368,7 +368,7 @@ mod tests {
                 yaw: 0.0,
             })
             .unwrap_err();
-        assert!(err.contains("no map"), "{err}");
+        assert!(matches!(err, Error::NoMap), "{err}");
         base.set_map(&room());
         let err = base
             .start(Pose2 {
@@ -377,7 +377,7 @@ mod tests {
                 yaw: 0.0,
             })
             .unwrap_err();
-        assert!(err.contains("obstacle"), "{err}");
+        assert!(err.to_string().contains("obstacle"), "{err}");
         let err = base
             .start(Pose2 {
                 x: 9.0,
@@ -385,7 +385,7 @@ mod tests {
                 yaw: 0.0,
             })
             .unwrap_err();
-        assert!(err.contains("outside the map"), "{err}");
+        assert!(err.to_string().contains("outside the map"), "{err}");
         let err = base
             .start(Pose2 {
                 x: f64::NAN,
@@ -393,7 +393,7 @@ mod tests {
                 yaw: 0.0,
             })
             .unwrap_err();
-        assert!(err.contains("not finite"), "{err}");
+        assert!(err.to_string().contains("not finite"), "{err}");
         assert_eq!(base.step(0.05), None);
         assert_eq!(
             base.pose(),
@@ -468,6 +468,7 @@ mod tests {
         };
         assert!(Base::new(Pose2::default(), cfg)
             .unwrap_err()
+            .to_string()
             .contains("max_linear"));
         let cfg = BaseConfig {
             robot_radius: f64::NAN,
@@ -475,6 +476,7 @@ mod tests {
         };
         assert!(Base::new(Pose2::default(), cfg)
             .unwrap_err()
+            .to_string()
             .contains("robot_radius"));
     }
 

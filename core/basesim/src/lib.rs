@@ -6,6 +6,8 @@
 
 mod action;
 mod base;
+mod error;
 
 pub use action::{Goal, GoalTracker, Status};
 pub use base::{wrap, Base, BaseConfig, GoalEnd};
+pub use error::Error;

@@ -86,7 +86,7 @@ struct Sim {
 fn run() -> Result<(), String> {
     rosrust::try_init("base_sim").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
     let params = Arc::new(Params::read()?);
-    let base = Base::new(params.start, params.base.clone())?;
+    let base = Base::new(params.start, params.base.clone()).map_err(|e| e.to_string())?;
     let sim = Arc::new(Mutex::new(Sim {
         base,
         goals: GoalTracker::new("base_sim", 5.0),
@@ -262,7 +262,7 @@ fn take_goal(
             );
             publish_plan(&s.base, out, params);
         }
-        Err(why) => finish(s, out, Status::Aborted, &why),
+        Err(why) => finish(s, out, Status::Aborted, &why.to_string()),
     }
 }
 
