@@ -1,0 +1,30 @@
+//! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
+
+use clap::Subcommand;
+use experiments::bench::{pomdp, problog, team, vision2d, vsearch};
+
+/// The benchmarks.
+#[derive(Subcommand)]
+pub enum Bench {
+    /// Grid visual search: baseline training, CC action selection, belief update, Fig. 4 trials.
+    Vsearch(vsearch::Args),
+    /// Our ProbLog engine vs ProbLog 2.3.0 on the paper's program and semantic-map programs.
+    Problog(problog::Args),
+    /// Time for our POMDP solver to reach SARSOP's 60-second lower bound on the standard models.
+    Pomdp(pomdp::Args),
+    /// Multirobot search: 1000 trials of one Table 1 column per method.
+    Team(team::Args),
+    /// 2D detection: our BRIEF (multi-view and single-view) beside OpenCV's ORB on the opencv-doc image pairs.
+    Vision2d(vision2d::Args),
+}
+
+/// Runs a benchmark.
+pub fn run(bench: Bench) -> Result<(), String> {
+    match bench {
+        Bench::Vsearch(args) => vsearch::run(args),
+        Bench::Problog(args) => problog::run(args),
+        Bench::Pomdp(args) => pomdp::run(args),
+        Bench::Team(args) => team::run(args),
+        Bench::Vision2d(args) => vision2d::run(args),
+    }
+}
