@@ -7,9 +7,6 @@ export PATH := /usr/bin:$(PATH)
 # (.cargo/config.toml) and regenerates every type when they change: build with neither, so a shell that has
 # sourced scripts/ros-env.sh (or any ROS setup) neither rebuilds the messages nor picks up other packages.
 CARGO ?= env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH cargo
-# The objsearch program's subcommands over C++ libraries (plain `cargo build` leaves them out).
-FEATURES := --features objsearch/pcl
-
 .PHONY: deps build test demo bench fmt lint venv
 
 # ProbLog 2.3.0 (PyPI) in a virtual environment: the reference the problog crate is tested against.
@@ -20,10 +17,12 @@ export OBJSEARCH_PROBLOG := $(CURDIR)/$(VENV)/bin/problog
 deps:
 	@scripts/install-deps.sh
 
-## build: build every crate (release), then install the ROS package (node binaries, launch files, maps,
-## genpy message classes) into the catkin-style workspace build/ws (see scripts/install-ros-package.sh).
+## build: build every crate (release), among them the objsearch-* programs over C++ libraries that `objsearch`
+## runs as its subcommands (objsearch-perceive3d: PCL; objsearch itself links no C++), then install the ROS
+## package (node binaries, launch files, maps, genpy message classes) into the catkin-style workspace build/ws
+## (see scripts/install-ros-package.sh).
 build: deps
-	$(CARGO) build --release --workspace $(FEATURES)
+	$(CARGO) build --release --workspace
 	@scripts/install-ros-package.sh
 
 ## venv: a Python virtual environment with problog==2.3.0 from PyPI (idempotent).
@@ -35,7 +34,7 @@ $(VENV)/.stamp:
 
 ## test: everything `build` does, then every test (the problog crate's against ProbLog 2.3.0).
 test: build venv
-	OBJSEARCH_REQUIRE_PREREQUISITES=1 $(CARGO) test --release --workspace $(FEATURES)
+	OBJSEARCH_REQUIRE_PREREQUISITES=1 $(CARGO) test --release --workspace
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and
@@ -63,4 +62,4 @@ bench: build venv
 ## lint: formatting and clippy, as CI would want them.
 lint:
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --workspace --all-targets $(FEATURES) -- -D warnings
+	$(CARGO) clippy --workspace --all-targets -- -D warnings

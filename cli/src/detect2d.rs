@@ -5,8 +5,8 @@ use experiments::bench::vision2d::ModelArgs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use vision2d::{
-    bhattacharyya, detect_colour_blob, load_gray, load_rgb, BlobParams, Detection, HsHistogram,
-    ObjectModel,
+    annotate, bhattacharyya, detect_colour_blob, load_gray, load_rgb, BlobParams, Detection,
+    HsHistogram, ObjectModel,
 };
 
 /// Arguments of `detect2d`.
@@ -107,18 +107,9 @@ pub fn run(args: Args) -> Result<(), String> {
     }
 
     if let Some(out) = &args.out {
-        let mut canvas = scene.to_rgb();
-        if let Some(b) = &blob {
-            let [x0, y0, x1, y1] = b.bbox.map(|v| v as f64);
-            canvas.draw_polygon(&[[x0, y0], [x1, y0], [x1, y1], [x0, y1]], [60, 140, 255], 1);
-        }
-        for ((_, s), inlier) in detection.matches.iter().zip(&detection.inliers) {
-            canvas.draw_cross(*s, if *inlier { [0, 230, 0] } else { [255, 60, 60] });
-        }
-        if let Ok(location) = &detection.location {
-            canvas.draw_polygon(&location.corners, [0, 255, 0], 3);
-        }
-        canvas.save_png(out).map_err(|e| e.to_string())?;
+        annotate(&scene, &detection, blob.as_ref())
+            .save_png(out)
+            .map_err(|e| e.to_string())?;
         println!("annotated   {} (quadrilateral and inliers green, outlier matches red, colour blob blue)", out.display());
     }
     Ok(())

@@ -1,15 +1,22 @@
-//! `objsearch`: the command-line program. Each subcommand lives in its own module.
+//! `objsearch`: the command-line program. It only parses arguments and dispatches: the work is done by the
+//! crate `experiments` (the papers' experiments and the benchmarks) and the `core/*` crates; each subcommand's
+//! parsing lives in its own module. It links no C++: a subcommand over PCL, OpenCV or octomap is a separate
+//! executable `objsearch-NAME` that `objsearch NAME` runs ([`external`]).
+//!
+//! Where code lives: `core/*` models, algorithms and simulators; `experiments/` scenarios, sweeps, tables,
+//! plots and benchmarks; `cli/` (this crate) argument parsing and dispatch; `nodes/*` thin ROS wrappers;
+//! `ffi/*` the C++ shims.
 
 mod bench;
 mod detect2d;
 mod experiment;
+mod external;
 mod map;
-#[cfg(feature = "pcl")]
-mod perceive3d;
 mod pomdp;
 mod problog;
 
 use clap::{Parser, Subcommand};
+use std::ffi::OsString;
 use std::process::ExitCode;
 
 /// objsearch: object search for mobile robots, offline tools.
@@ -40,11 +47,18 @@ enum Command {
     #[command(subcommand)]
     Pomdp(pomdp::PomdpCommand),
     /// Find a model point cloud in a scene (PCL 3D keypoints, correspondence grouping, ICP): poses and the
-    /// time of every stage.
-    #[cfg(feature = "pcl")]
-    Perceive3d(perceive3d::Perceive3d),
+    /// time of every stage. Runs the program objsearch-perceive3d (built by `make build`); see its --help.
+    #[command(disable_help_flag = true)]
+    Perceive3d {
+        /// The arguments of objsearch-perceive3d.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
     /// Find an object image in a scene image (BRIEF keypoints, RANSAC homography); optionally draw it.
     Detect2d(detect2d::Args),
+    /// Any other NAME runs the program objsearch-NAME (beside objsearch, else on PATH) with the arguments.
+    #[command(external_subcommand)]
+    External(Vec<OsString>),
 }
 
 fn main() -> ExitCode {
@@ -55,9 +69,12 @@ fn main() -> ExitCode {
         Command::Bench(b) => bench::run(b),
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
-        #[cfg(feature = "pcl")]
-        Command::Perceive3d(args) => perceive3d::run(&args),
+        Command::Perceive3d { args } => Err(external::exec("perceive3d", &args, true)),
         Command::Detect2d(args) => detect2d::run(args),
+        Command::External(words) => {
+            let name = words[0].to_string_lossy().into_owned();
+            Err(external::exec(&name, &words[1..], false))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

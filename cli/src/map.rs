@@ -44,11 +44,8 @@ pub fn run(cmd: MapCommand) -> Result<(), String> {
             Ok(())
         }
         MapCommand::Draw { layout, out } => {
-            let plan = gridmap::layout::load_layout(&layout).map_err(|e| e.to_string())?;
-            let grid = plan
-                .draw()
-                .map_err(|e| format!("{}: {e}", layout.display()))?;
-            gridmap::save_map(&grid, &out).map_err(|e| e.to_string())?;
+            let (plan, grid) =
+                gridmap::layout_file::draw_and_save(&layout, &out).map_err(|e| e.to_string())?;
             println!(
                 "{}: {} x {} cells, {} rooms, {} doors, {} furniture, {} waypoints",
                 out.display(),

@@ -6,6 +6,7 @@
 //! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts.
 
 pub mod layout;
+pub mod layout_file;
 mod mapfile;
 mod pgm;
 mod plan;

@@ -28,6 +28,7 @@ pub mod bdd;
 pub mod builtins;
 pub mod compile;
 pub mod engine;
+pub mod file;
 pub mod ground;
 pub mod num;
 pub mod output;

@@ -9,6 +9,7 @@
 
 #![warn(missing_docs)]
 
+mod annotate;
 mod brief;
 mod colour;
 mod error;
@@ -19,6 +20,7 @@ mod matching;
 mod model;
 mod peer;
 
+pub use annotate::annotate;
 pub use brief::{describe, BriefPattern, Descriptor, BRIEF_PAIRS, PATCH_SIZE};
 pub use colour::{
     back_project, bhattacharyya, detect_colour_blob, BlobParams, ColourBlob, HsHistogram, HUE_BINS,

@@ -4,6 +4,7 @@
 
 pub mod pomdp;
 pub mod problog;
+pub mod spawn;
 pub mod team;
 pub mod vision2d;
 pub mod vsearch;

@@ -1,12 +1,14 @@
 //! `objsearch bench problog`: ProbLog 2.3.0 (`problog FILE`) and `objsearch problog FILE`, both as
 //! subprocesses (process start included), on the same generated files in one run; then the
-//! incremental evidence update measured in-process.
+//! incremental evidence update measured in-process; and, beside ProbLog's, the start-up cost of the
+//! `objsearch` program itself (`objsearch --version`: wall time and max RSS, [`spawn::measure`]).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use super::spawn::{self, Startup};
 use problog::workload::{SemanticMap, PAPER_PROGRAM};
 
 /// Arguments of `bench problog`.
@@ -27,6 +29,9 @@ pub struct Args {
     /// Only the small sizes (a quick check of the harness).
     #[arg(long)]
     quick: bool,
+    /// Runs of `objsearch --version` and `problog --version` whose medians give the start-up figures.
+    #[arg(long, default_value_t = 21)]
+    startup_runs: usize,
 }
 
 /// Outcome of one timed run.
@@ -164,6 +169,14 @@ pub fn run(args: Args) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let me = std::env::current_exe().map_err(|e| format!("cannot find our own executable: {e}"))?;
     let timeout = Duration::from_secs(args.timeout);
+    // First, while this process is still small (see `spawn`): the start-up of both programs.
+    eprintln!(
+        "start-up: objsearch --version, problog --version and /bin/true, {} runs each …",
+        args.startup_runs
+    );
+    let ours_startup = spawn::measure(&me, &["--version"], args.startup_runs)?;
+    let problog_startup = spawn::measure(&problog, &["--version"], args.startup_runs)?;
+    let floor = spawn::measure(Path::new("/bin/true"), &[], args.startup_runs)?;
 
     let mut programs: Vec<(String, String)> = vec![("paper (Fig. 3)".into(), PAPER_PROGRAM.into())];
     let sizes: &[(usize, usize, usize)] = if args.quick {
@@ -328,11 +341,45 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     println!();
     println!("{incremental}");
+    println!();
+    let startup_csv = print_startup(&[
+        ("objsearch --version", ours_startup),
+        ("ProbLog 2.3.0: problog --version", problog_startup),
+        ("/bin/true (the machine's floor)", floor),
+    ]);
     let csv_path = args.out.join("problog_bench.csv");
     std::fs::write(&csv_path, csv).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    let startup_path = args.out.join("problog_startup.csv");
+    std::fs::write(&startup_path, startup_csv)
+        .map_err(|e| format!("{}: {e}", startup_path.display()))?;
     let png = plot(&rows, &args.out)?;
-    println!("results: {} and {}", csv_path.display(), png.join(", "));
+    println!(
+        "results: {}, {} and {}",
+        csv_path.display(),
+        startup_path.display(),
+        png.join(", ")
+    );
     Ok(())
+}
+
+/// Prints the start-up table (objsearch's target: under 10 ms and 10 MB) and returns it as CSV.
+fn print_startup(programs: &[(&str, Startup)]) -> String {
+    let runs = programs.first().map_or(0, |p| p.1.runs);
+    println!(
+        "start-up, spawn to exit (median of {runs} runs; objsearch's target: < 10 ms, < 10 MB max RSS):"
+    );
+    let mut csv = String::from("program,wall_ms,max_rss_mb,runs\n");
+    for (name, s) in programs {
+        println!(
+            "  {name:<36} {:>9.2} ms {:>8.1} MB max RSS",
+            s.wall_ms, s.max_rss_mb
+        );
+        csv.push_str(&format!(
+            "{name},{:.3},{:.2},{}\n",
+            s.wall_ms, s.max_rss_mb, s.runs
+        ));
+    }
+    csv
 }
 
 /// Plots log10(milliseconds) of both engines: against log10(observations) for the semantic-map sizes,

@@ -1,21 +1,26 @@
-//! `objsearch perceive3d` (built with the `pcl` feature, as `make build` does): the papers' perception, 3D
-//! keypoint recognition on point clouds through the Point Cloud Library. Finds instances of a model cloud in a scene cloud with `pcl_sys::recognize` (correspondence
-//! grouping, ICP, inlier check), prints every instance (pose, correspondences, inlier fraction) and the time of
-//! every stage, and shows the stages' progress on stderr. With `--repeat N` it is a benchmark: each stage's
-//! median, fastest and slowest time over N runs.
+//! `objsearch-perceive3d` (run as `objsearch perceive3d …`; built by `make build`, which has PCL): the
+//! papers' perception, 3D keypoint recognition on point clouds through the Point Cloud Library. A separate
+//! executable so that `objsearch` itself links no C++ and starts in milliseconds. Finds instances of a model
+//! cloud in a scene cloud with `pcl_sys::recognize` (correspondence grouping, ICP, inlier check), prints every
+//! instance (pose, correspondences, inlier fraction) and the time of every stage, and shows the stages'
+//! progress on stderr. With `--repeat N` it is a benchmark: each stage's median, fastest and slowest time
+//! over N runs.
 
+use clap::Parser;
 use pcl_sys::{
     recognize_with_progress, Instance, PointCloud, Recognition, RecognitionParams, Stage,
     StageEvent,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use std::time::Duration;
 
 /// Finds a model point cloud in a scene point cloud (PCD files) by 3D keypoint recognition (PCL correspondence
 /// grouping, then ICP and an inlier check) and prints the instances and the time of every stage.
-#[derive(clap::Args)]
-pub struct Perceive3d {
+#[derive(Parser)]
+#[command(name = "objsearch perceive3d", version)]
+struct Perceive3d {
     /// The model cloud (PCD), in the scene's unit (metres).
     #[arg(long)]
     model: PathBuf,
@@ -217,11 +222,21 @@ fn print_times(runs: &[Recognition]) {
     row("total", totals);
 }
 
-/// Runs `objsearch perceive3d`.
-pub fn run(cli: &Perceive3d) -> Result<(), String> {
+fn main() -> ExitCode {
+    match run(&Perceive3d::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("objsearch-perceive3d: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs the recognition `cli` asks for.
+fn run(cli: &Perceive3d) -> Result<(), String> {
     let read = |what: &str, path: &Path| {
         eprintln!(
-            "objsearch perceive3d: reading the {what} {}",
+            "objsearch-perceive3d: reading the {what} {}",
             path.display()
         );
         PointCloud::read_pcd(path).map_err(|e| format!("cannot read the {what}: {e}"))
@@ -240,7 +255,7 @@ pub fn run(cli: &Perceive3d) -> Result<(), String> {
         let found = recognize_with_progress(&model, &scene, &params, &mut |event| match event {
             StageEvent::Started(stage) => {
                 let index = Stage::ALL.iter().position(|&s| s == stage).unwrap_or(0) + 1;
-                eprint!("objsearch perceive3d: {prefix}[{index}/7] {stage}… ");
+                eprint!("objsearch-perceive3d: {prefix}[{index}/7] {stage}… ");
             }
             StageEvent::Finished(_, time) => eprintln!("{:.3} s", seconds(time)),
         })
@@ -310,7 +325,7 @@ pub fn run(cli: &Perceive3d) -> Result<(), String> {
         let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
         std::fs::write(path, text + "\n")
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        eprintln!("objsearch perceive3d: wrote {}", path.display());
+        eprintln!("objsearch-perceive3d: wrote {}", path.display());
     }
     Ok(())
 }

@@ -1,17 +1,15 @@
-//! `objsearch perceive3d` end to end on the milk carton bundled with pcl-sys (the model used as its own scene,
-//! where it is found at the identity). Needs the `pcl` feature.
-#![cfg(feature = "pcl")]
+//! `objsearch-perceive3d` end to end on the milk carton bundled with pcl-sys (the model used as its own scene,
+//! where it is found at the identity), and `objsearch perceive3d` running it.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn milk() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../ffi/pcl-sys/tests/data/milk.pcd")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../ffi/pcl-sys/tests/data/milk.pcd")
 }
 
 fn perceive3d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_objsearch"))
-        .arg("perceive3d")
+    Command::new(env!("CARGO_BIN_EXE_objsearch-perceive3d"))
         .args(args)
         .output()
         .expect("the binary runs")
@@ -89,7 +87,7 @@ fn errors_name_the_file_or_the_parameter() {
     assert_eq!(out.status.code(), Some(1));
     assert!(
         stderr.contains(
-            "objsearch: cannot read the model: cannot open '/nonexistent/model.pcd': No such file"
+            "objsearch-perceive3d: cannot read the model: cannot open '/nonexistent/model.pcd': No such file"
         ),
         "{stderr}"
     );
@@ -107,4 +105,51 @@ fn errors_name_the_file_or_the_parameter() {
 
     let out = perceive3d(&["--model", milk, "--scene", milk, "--repeat", "0"]);
     assert_eq!(out.status.code(), Some(2), "clap rejects --repeat 0");
+}
+
+/// `objsearch perceive3d ARGS` finds `objsearch-perceive3d` beside itself and runs it with ARGS, the exit status
+/// passed through (needs `objsearch` built beside it, as `make build` does).
+#[test]
+fn objsearch_runs_it_as_its_perceive3d_subcommand() {
+    let helper = Path::new(env!("CARGO_BIN_EXE_objsearch-perceive3d"));
+    let objsearch = helper.with_file_name("objsearch");
+    let test = "objsearch_runs_it_as_its_perceive3d_subcommand";
+    if test_prerequisites::require_path(
+        test,
+        &objsearch,
+        "make build (cargo build --release -p objsearch)",
+    )
+    .is_none()
+    {
+        return;
+    }
+    let milk = milk();
+    let milk = milk.to_str().unwrap();
+    let out = Command::new(&objsearch)
+        .args(["perceive3d", "--model", milk, "--scene", milk])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("instances: 1 hypothesis, 1 accepted"),
+        "{stdout}"
+    );
+    let out = Command::new(&objsearch)
+        .args([
+            "perceive3d",
+            "--model",
+            milk,
+            "--scene",
+            milk,
+            "--repeat",
+            "0",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "the helper's exit status");
 }
