@@ -9,7 +9,7 @@
 //! - [`room`]: paper A, the semantic map and POMDP-IR (`kitchen`, `house`).
 //! - [`grid`]: paper B's single-robot grid search (`cc-vs-baseline`, `cc-vs-heuristic`).
 //! - [`team`]: paper B's multirobot search (`team-table1`, `team-fig5`, `team-fig6`, `office`).
-//! - [`bench`]: the speed benchmarks, each beside its peer.
+//! - [`bench`](mod@bench): the speed benchmarks, each beside its peer.
 //! - [`chart`] and [`output`]: the one chart module and the CSV/JSON/progress helpers they all use.
 
 pub mod bench;
