@@ -68,7 +68,7 @@ pub struct Args {
 
 /// Runs the experiment(s).
 pub fn run(args: Args) -> Result<(), String> {
-    let map = roomsearch::read_map(&args.map).map_err(|e| e.to_string())?;
+    let map = semanticmap::read_map(&args.map).map_err(|e| e.to_string())?;
     create_out_dir(&args.out)?;
     let mut cfg = ExperimentConfig {
         run_interval: args.interval,
