@@ -7,6 +7,7 @@
 
 mod error;
 pub mod layout;
+pub mod layout_file;
 mod mapfile;
 mod pgm;
 mod plan;
