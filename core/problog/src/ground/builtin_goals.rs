@@ -1,0 +1,233 @@
+//! Built-in predicates as goals: unification, arithmetic, comparisons, type tests, `between/3`
+//! and `length/2`.
+
+use super::{gerr, Grounder, Lit, Sink};
+use crate::builtins::{self, Builtin, Num};
+use crate::program::Goal;
+use crate::term::Term;
+use crate::Error;
+
+impl Grounder {
+    pub(super) fn builtin<'g>(
+        &mut self,
+        b: Builtin,
+        args: &[Term],
+        loc: crate::Loc,
+        conts: &mut Vec<(&'g Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let arith = |g: &Grounder, t: &Term| -> Result<Num, Error> {
+            let deref = |t: &Term| g.deref(t);
+            builtins::eval(t, &deref, 0).map_err(|e| gerr(format!("{loc}: {e}")))
+        };
+        let test = |ok: bool,
+                    g: &mut Grounder,
+                    conts: &mut Vec<(&'g Goal, u32)>,
+                    lits: &mut Vec<Lit>,
+                    sink: &mut Sink<'_>| {
+            if ok {
+                g.solve(conts, lits, sink)
+            } else {
+                Ok(())
+            }
+        };
+        use std::cmp::Ordering::*;
+        use Builtin::*;
+        match b {
+            Unify | Is | Succ | Plus | Length => {
+                let m = self.mark();
+                let ok = match b {
+                    Unify => self.unify(&args[0], &args[1]),
+                    Is => {
+                        let v = arith(self, &args[1])?.to_term();
+                        self.unify(&args[0], &v)
+                    }
+                    Succ => match (self.deref(&args[0]), self.deref(&args[1])) {
+                        (Term::Int(a), _) if a >= 0 => self.unify(&args[1], &Term::Int(a + 1)),
+                        (Term::Var(_), Term::Int(b)) if b > 0 => {
+                            self.unify(&args[0], &Term::Int(b - 1))
+                        }
+                        (Term::Var(_), Term::Int(0)) => false,
+                        _ => return Err(gerr(format!("{loc}: succ/2: invalid arguments"))),
+                    },
+                    Plus => match (
+                        self.deref(&args[0]),
+                        self.deref(&args[1]),
+                        self.deref(&args[2]),
+                    ) {
+                        (Term::Int(a), Term::Int(b), _) => self.unify(&args[2], &Term::Int(a + b)),
+                        (Term::Int(a), _, Term::Int(c)) => self.unify(&args[1], &Term::Int(c - a)),
+                        (_, Term::Int(b), Term::Int(c)) => self.unify(&args[0], &Term::Int(c - b)),
+                        _ => return Err(gerr(format!("{loc}: plus/3: instantiation error"))),
+                    },
+                    Length => return self.length(args, loc, conts, lits, sink, m),
+                    _ => unreachable!("unifying builtin"),
+                };
+                let r = if ok {
+                    self.solve(conts, lits, sink)
+                } else {
+                    Ok(())
+                };
+                self.undo(m);
+                r
+            }
+            NotUnify => {
+                let m = self.mark();
+                let ok = self.unify(&args[0], &args[1]);
+                self.undo(m);
+                test(!ok, self, conts, lits, sink)
+            }
+            Same | NotSame => {
+                let a = self.full(&args[0])?;
+                let c = self.full(&args[1])?;
+                test((a == c) == (b == Same), self, conts, lits, sink)
+            }
+            Lt | Gt | Le | Ge | NumEq | NumNe => {
+                let x = arith(self, &args[0])?;
+                let y = arith(self, &args[1])?;
+                let o = builtins::compare(x, y);
+                let nan = x.as_f64().is_nan() || y.as_f64().is_nan();
+                let ok = !nan
+                    && match b {
+                        Lt => o == Less,
+                        Gt => o == Greater,
+                        Le => o != Greater,
+                        Ge => o != Less,
+                        NumEq => o == Equal,
+                        _ => o != Equal,
+                    };
+                test(ok || (nan && b == NumNe), self, conts, lits, sink)
+            }
+            Var | Nonvar | Atom | Atomic | Number | Integer | Float | Compound | Callable
+            | Ground | IsList => {
+                let t = self.deref(&args[0]);
+                let ok = match b {
+                    Var => matches!(t, Term::Var(_)),
+                    Nonvar => !matches!(t, Term::Var(_)),
+                    Atom => matches!(t, Term::Atom(_)),
+                    Atomic => matches!(
+                        t,
+                        Term::Atom(_) | Term::Int(_) | Term::Float(_) | Term::Str(_)
+                    ),
+                    Number => matches!(t, Term::Int(_) | Term::Float(_)),
+                    Integer => matches!(t, Term::Int(_)),
+                    Float => matches!(t, Term::Float(_)),
+                    Compound => matches!(t, Term::App(_)),
+                    Callable => matches!(t, Term::App(_) | Term::Atom(_)),
+                    Ground => self.full(&t)?.is_ground(),
+                    _ => self
+                        .list_items(&t)
+                        .is_some_and(|(_, tail)| tail.is_atom("[]")),
+                };
+                test(ok, self, conts, lits, sink)
+            }
+            Between => {
+                let lo = match self.deref(&args[0]) {
+                    Term::Int(i) => i,
+                    _ => {
+                        return Err(gerr(format!(
+                            "{loc}: between/3: lower bound must be an integer"
+                        )))
+                    }
+                };
+                let hi = match self.deref(&args[1]) {
+                    Term::Int(i) => i,
+                    t if t.is_atom("inf") => {
+                        return Err(gerr(format!(
+                            "{loc}: not supported: between/3 with an infinite bound"
+                        )))
+                    }
+                    _ => {
+                        return Err(gerr(format!(
+                            "{loc}: between/3: upper bound must be an integer"
+                        )))
+                    }
+                };
+                match self.deref(&args[2]) {
+                    Term::Int(x) => test(lo <= x && x <= hi, self, conts, lits, sink),
+                    Term::Var(_) => {
+                        for x in lo..=hi {
+                            let m = self.mark();
+                            if self.unify(&args[2], &Term::Int(x)) {
+                                self.solve(conts, lits, sink)?;
+                            }
+                            self.undo(m);
+                        }
+                        Ok(())
+                    }
+                    _ => Err(gerr(format!(
+                        "{loc}: between/3: third argument must be an integer"
+                    ))),
+                }
+            }
+        }
+    }
+
+    /// Items of a (partial) list and its tail, or `None` if `t` is not list-shaped.
+    pub(super) fn list_items(&self, t: &Term) -> Option<(Vec<Term>, Term)> {
+        let mut items = Vec::new();
+        let mut cur = self.deref(t);
+        loop {
+            match &cur {
+                Term::App(a) if a.name.as_str() == "." && a.args.len() == 2 => {
+                    items.push(a.args[0].clone());
+                    let next = self.deref(&a.args[1]);
+                    cur = next;
+                }
+                Term::Atom(_) | Term::Var(_) => return Some((items, cur)),
+                _ => return None,
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn length(
+        &mut self,
+        args: &[Term],
+        loc: crate::Loc,
+        conts: &mut Vec<(&Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+        m: (usize, usize),
+    ) -> Result<(), Error> {
+        let Some((items, tail)) = self.list_items(&args[0]) else {
+            return Ok(());
+        };
+        let ok = if tail.is_atom("[]") {
+            self.unify(&args[1], &Term::Int(items.len() as i64))
+        } else if let Term::Var(_) = tail {
+            match self.deref(&args[1]) {
+                Term::Int(n) if n >= items.len() as i64 => {
+                    let extra = (n as usize) - items.len();
+                    if extra > crate::parser::MAX_LIST * 10 {
+                        return Err(Error::Limit(format!(
+                            "{loc}: length/2: list of {n} elements"
+                        )));
+                    }
+                    let vb = self.alloc(extra as u32);
+                    let fresh = Term::list(
+                        (0..extra as u32).map(|k| Term::Var(vb + k)).collect(),
+                        Term::atom("[]"),
+                    );
+                    self.unify(&tail, &fresh)
+                }
+                Term::Int(_) => false,
+                _ => {
+                    return Err(gerr(format!(
+                        "{loc}: not supported: length/2 with a partial list and unbound length"
+                    )))
+                }
+            }
+        } else {
+            false
+        };
+        let r = if ok {
+            self.solve(conts, lits, sink)
+        } else {
+            Ok(())
+        };
+        self.undo(m);
+        r
+    }
+}

@@ -1,0 +1,73 @@
+//! The ground program: ground atoms, their rules over literals, and the random choice groups.
+
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+
+use crate::term::Term;
+
+/// Index of a ground atom in [`GroundProgram::atoms`].
+pub type AtomId = u32;
+/// Index of a random choice group in [`GroundProgram::groups`].
+pub type GroupId = u32;
+
+/// A literal of a ground rule body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Lit {
+    /// The atom is true.
+    Pos(AtomId),
+    /// The atom is false.
+    Neg(AtomId),
+    /// Choice `index` of the group was made.
+    Choice(GroupId, u32),
+}
+
+/// A random choice: one ground instance of a probabilistic clause or annotated disjunction.
+/// Its choices are mutually exclusive; with probability `1 - sum(probs)` none is made.
+#[derive(Clone, Debug)]
+pub struct Group {
+    /// Probability of each head.
+    pub probs: Vec<f64>,
+}
+
+/// The ground program found so far.
+#[derive(Clone, Debug, Default)]
+pub struct GroundProgram {
+    /// Ground atoms (internal auxiliary atoms are `'$aux'(N)`).
+    pub atoms: Vec<Term>,
+    /// Atom ids by term.
+    pub atom_ids: HashMap<Term, AtomId>,
+    /// Rules per atom: each body is a sorted conjunction of literals (empty = fact).
+    pub rules: Vec<Vec<Box<[Lit]>>>,
+    /// Atoms that have an empty-body rule (certainly true).
+    pub certain: Vec<bool>,
+    /// Random choice groups.
+    pub groups: Vec<Group>,
+    rule_set: HashSet<(AtomId, Box<[Lit]>)>,
+}
+
+impl GroundProgram {
+    pub(super) fn atom(&mut self, t: Term) -> AtomId {
+        if let Some(&id) = self.atom_ids.get(&t) {
+            return id;
+        }
+        let id = self.atoms.len() as AtomId;
+        self.atoms.push(t.clone());
+        self.atom_ids.insert(t, id);
+        self.rules.push(Vec::new());
+        self.certain.push(false);
+        id
+    }
+
+    pub(super) fn add_rule(&mut self, atom: AtomId, body: Box<[Lit]>) {
+        if self.certain[atom as usize] {
+            return;
+        }
+        if self.rule_set.insert((atom, body.clone())) {
+            if body.is_empty() {
+                self.certain[atom as usize] = true;
+                self.rules[atom as usize] = vec![body];
+            } else {
+                self.rules[atom as usize].push(body);
+            }
+        }
+    }
+}
