@@ -12,7 +12,7 @@ use std::rc::Rc;
 
 use crate::bdd::FALSE;
 use crate::compile::{compile, support};
-use crate::ground::{AtomId, Grounder};
+use crate::ground::{AtomId, Grounder, Lit};
 use crate::parser::parse_program;
 use crate::program::Program;
 use crate::term::{Show, Term};
@@ -134,9 +134,16 @@ impl Engine {
                 .map_err(|err| locate(err, q.loc))?;
             let p = propagated
                 .get_or_insert_with(|| crate::propagate::Propagated::new(&e.grounder.gp, &ev));
+            if answers.is_empty() {
+                // ProbLog lists a non-ground query without answers with probability 0.
+                let named = name_variables(&q.atom, nvars);
+                let id = e.atom_for_unprovable(&named);
+                e.add_answer(named, id, nvars, None)?;
+            }
             for (term, id) in answers {
                 if !p.is_false(&e.grounder.gp, id) {
-                    e.add_answer(term, id).map_err(|err| locate(err, q.loc))?;
+                    e.add_answer(term, id, nvars, Some(p))
+                        .map_err(|err| locate(err, q.loc))?;
                 }
             }
         }
@@ -164,22 +171,62 @@ impl Engine {
             answers
         };
         for (term, id) in answers {
-            ids.push(self.add_answer(term, id)?);
+            ids.extend(self.add_answer(term, id, nvars, None)?);
         }
         self.results_dirty = true;
         Ok(ids)
     }
 
     /// Registers one ground query answer (already grounded as atom `id`).
-    fn add_answer(&mut self, term: Term, id: AtomId) -> Result<QueryId, Error> {
-        if !term.is_ground() {
+    /// A non-ground answer is accepted when it is certainly true, as ProbLog accepts it: ProbLog
+    /// keeps one answer per clause that derived it, each must be certain (given the evidence,
+    /// when `propagated`), and each is listed with its variables named `X<n+1>`, `X<n+2>`, … for
+    /// a query with `query_vars` = n variables (numbered on for the next clause's answer).
+    fn add_answer(
+        &mut self,
+        term: Term,
+        id: AtomId,
+        query_vars: u32,
+        propagated: Option<&crate::propagate::Propagated>,
+    ) -> Result<Vec<QueryId>, Error> {
+        if term.is_ground() {
+            return Ok(vec![self.add_ground_answer(term, id)]);
+        }
+        let gp = &self.grounder.gp;
+        let mut by_clause: Vec<(u32, Vec<&[Lit]>)> = Vec::new();
+        for (c, b) in gp.nonground_rules.get(&id).map_or(&[][..], |b| &b[..]) {
+            match by_clause.iter_mut().find(|(k, _)| k == c) {
+                Some((_, bs)) => bs.push(b),
+                None => by_clause.push((*c, vec![b])),
+            }
+        }
+        let certain = |bodies: &[&[Lit]]| match propagated {
+            Some(p) => p.any_true(gp, bodies),
+            None => bodies.iter().any(|b| b.is_empty()),
+        };
+        if by_clause.is_empty() || !by_clause.iter().all(|(_, bs)| certain(bs)) {
             return Err(Error::Grounding(format!(
-                "not supported: non-ground query answer {}",
+                "non-ground query answer {} is probabilistic (ProbLog: NonGroundQuery)",
                 Show(&term)
             )));
         }
+        let nv = max_var(&term);
+        let mut ids = Vec::new();
+        for k in 0..by_clause.len() as u32 {
+            let named = name_variables(&term, query_vars + k * nv);
+            let atom = self.atom_for_unprovable(&named);
+            let gp = &mut self.grounder.gp;
+            gp.rules[atom as usize] = vec![Box::new([])];
+            gp.certain[atom as usize] = true;
+            ids.push(self.add_ground_answer(named, atom));
+        }
+        Ok(ids)
+    }
+
+    /// Registers one ground query answer (already grounded as atom `id`).
+    fn add_ground_answer(&mut self, term: Term, id: AtomId) -> QueryId {
         if let Some(&q) = self.query_index.get(&id) {
-            return Ok(q);
+            return q;
         }
         let q = self.queries.len();
         self.queries.push(QueryAtom {
@@ -190,7 +237,7 @@ impl Engine {
         self.query_index.insert(id, q);
         self.attach_root(id);
         self.results_dirty = true;
-        Ok(q)
+        q
     }
 
     fn atom_for_unprovable(&mut self, atom: &Term) -> AtomId {
@@ -421,14 +468,22 @@ impl Engine {
     }
 
     /// Every query answer with its probability, as `(text, probability)`.
+    /// Two answers with the same text (different calls of an instantiation-sensitive
+    /// predicate) give one row with the later answer's probability, as ProbLog's query table does.
     pub fn query_all(&mut self) -> Result<Vec<(String, f64)>, Error> {
         self.refresh()?;
-        Ok(self
-            .queries
-            .iter()
-            .map(|q| q.text.clone())
-            .zip(self.results.iter().copied())
-            .collect())
+        let mut rows: Vec<(String, f64)> = Vec::with_capacity(self.queries.len());
+        let mut row_of: HashMap<&str, usize> = HashMap::default();
+        for (q, &p) in self.queries.iter().zip(&self.results) {
+            match row_of.get(q.text.as_str()) {
+                Some(&r) => rows[r].1 = p,
+                None => {
+                    row_of.insert(&q.text, rows.len());
+                    rows.push((q.text.clone(), p));
+                }
+            }
+        }
+        Ok(rows)
     }
 
     /// Natural log of the probability of all evidence (sum over components).
@@ -466,6 +521,20 @@ fn max_var(t: &Term) -> u32 {
         }
     }
     m
+}
+
+/// `t` with each variable `Var(k)` replaced by the atom `X<n+1+k>`, as ProbLog names the variables
+/// of a query with `n` variables in its output.
+fn name_variables(t: &Term, n: u32) -> Term {
+    match t {
+        Term::Var(k) => Term::atom(&format!("X{}", n + 1 + k)),
+        Term::App(a) => Term::App(std::rc::Rc::new(crate::term::App {
+            name: a.name,
+            args: a.args.iter().map(|x| name_variables(x, n)).collect(),
+            op: a.op,
+        })),
+        _ => t.clone(),
+    }
 }
 
 fn locate(err: Error, loc: crate::Loc) -> Error {

@@ -63,6 +63,35 @@ pub struct Clause {
     pub loc: Loc,
 }
 
+impl Goal {
+    /// Whether the goal itself succeeds or fails depending on how instantiated its arguments are
+    /// (not just on their values): `\+`, `\=`, `==`, `\==` and the type tests.
+    pub fn is_instantiation_test(&self) -> bool {
+        use Builtin::*;
+        match self {
+            Goal::Not(_) => true,
+            Goal::Builtin { builtin, .. } => matches!(
+                builtin,
+                NotUnify
+                    | Same
+                    | NotSame
+                    | Var
+                    | Nonvar
+                    | Atom
+                    | Atomic
+                    | Number
+                    | Integer
+                    | Float
+                    | Compound
+                    | Callable
+                    | Ground
+                    | IsList
+            ),
+            _ => false,
+        }
+    }
+}
+
 impl Clause {
     /// Whether this clause introduces a random choice.
     pub fn is_probabilistic(&self) -> bool {
@@ -112,6 +141,10 @@ pub struct Pred {
     pub var_heads: Vec<(u32, u32)>,
     /// Whether any clause defines the predicate (false when only called).
     pub defined: bool,
+    /// Whether its answers are kept per call, as ProbLog keeps them, instead of shared by term:
+    /// true when it reaches, or is reached from, a predicate with `==`, `\==`, `\=`, a type
+    /// test or a negation, where answers can depend on how instantiated a call is.
+    pub instantiation_sensitive: bool,
 }
 
 /// A query or evidence directive.
@@ -465,7 +498,54 @@ impl Program {
         for pc in clauses {
             b.add(pc)?;
         }
+        b.prog.mark_instantiation_sensitive();
         Ok(b.prog)
+    }
+
+    /// Marks the predicates whose answers are kept per call: those with a meta-logical goal (see
+    /// [`Goal::is_instantiation_test`]) in a body, their callers, and everything these call.
+    fn mark_instantiation_sensitive(&mut self) {
+        let mut calls: Vec<Vec<usize>> = vec![Vec::new(); self.preds.len()];
+        let mut direct = vec![false; self.preds.len()];
+        for (pid, pred) in self.preds.iter().enumerate() {
+            for &(cid, _) in &pred.heads {
+                let mut stack = vec![&self.clauses[cid as usize].body];
+                while let Some(g) = stack.pop() {
+                    direct[pid] |= g.is_instantiation_test();
+                    match g {
+                        Goal::Conj(gs) | Goal::Disj(gs) => stack.extend(gs.iter()),
+                        Goal::Not(g) => stack.push(g),
+                        Goal::Call { pred, .. } => calls[pid].push(*pred),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        // Callers of sensitive predicates are sensitive, and so are the predicates they call
+        // (a sensitive caller can tell apart answers that shared atoms would merge).
+        let mut sensitive = direct;
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for pid in 0..self.preds.len() {
+                if !sensitive[pid] && calls[pid].iter().any(|&q| sensitive[q]) {
+                    sensitive[pid] = true;
+                    changed = true;
+                }
+            }
+        }
+        let mut stack: Vec<usize> = (0..self.preds.len()).filter(|&p| sensitive[p]).collect();
+        while let Some(p) = stack.pop() {
+            for &q in &calls[p] {
+                if !sensitive[q] {
+                    sensitive[q] = true;
+                    stack.push(q);
+                }
+            }
+        }
+        for (pred, s) in self.preds.iter_mut().zip(sensitive) {
+            pred.instantiation_sensitive = s;
+        }
     }
 
     /// The predicate index for a callable term, if any clause or call mentions it.

@@ -131,4 +131,33 @@ impl Propagated {
         memo.insert(a, Some(result));
         result
     }
+
+    /// Whether some rule body in `bodies` is certainly true given the propagated values.
+    pub fn any_true(&self, gp: &GroundProgram, bodies: &[&[Lit]]) -> bool {
+        let mut visiting = Vec::new();
+        bodies.iter().any(|b| self.body_true(gp, b, &mut visiting))
+    }
+
+    fn body_true(&self, gp: &GroundProgram, body: &[Lit], visiting: &mut Vec<AtomId>) -> bool {
+        body.iter().all(|&l| match l {
+            Lit::Pos(b) => self.atom_true(gp, b, visiting),
+            Lit::Neg(b) => self.atoms.get(&b) == Some(&false),
+            Lit::Choice(g, i) => self.choices.get(&(g, i)) == Some(&true),
+        })
+    }
+
+    fn atom_true(&self, gp: &GroundProgram, a: AtomId, visiting: &mut Vec<AtomId>) -> bool {
+        if gp.certain[a as usize] || self.atoms.get(&a) == Some(&true) {
+            return true;
+        }
+        if visiting.contains(&a) || visiting.len() > 10_000 {
+            return false;
+        }
+        visiting.push(a);
+        let r = gp.rules[a as usize]
+            .iter()
+            .any(|b| self.body_true(gp, b, visiting));
+        visiting.pop();
+        r
+    }
 }

@@ -78,3 +78,16 @@ fn random_programs_match_problog() {
         .collect();
     check_all("random", programs);
 }
+
+/// ProbLog 2.3.0 prints a failed non-ground query with its n variables named `X<n+1>`, … (checked
+/// against `problog` on this program).
+#[test]
+fn failed_nonground_queries_are_printed_as_problog_names_them() {
+    let src = "edge(n1,n2). path(X,Y) :- edge(X,Y). edge(A,B,C) :- fail.
+        query(path(n0,X)). query(edge(A,B,C)). query(path(X,Y,X)). path(_,_,_) :- fail.";
+    let out = problog::run_source(src).expect("program");
+    assert_eq!(
+        out,
+        "edge(X4,X5,X6):\t0         \npath(X3,X4,X3):\t0         \n   path(n0,X2):\t0         \n"
+    );
+}

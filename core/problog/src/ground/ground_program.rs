@@ -20,6 +20,9 @@ pub enum Lit {
     Choice(GroupId, u32),
 }
 
+/// One derivation of an answer: the clause (index in the program) and the rule body it gave.
+pub type Derivation = (u32, Box<[Lit]>);
+
 /// A random choice: one ground instance of a probabilistic clause or annotated disjunction.
 /// Its choices are mutually exclusive; with probability `1 - sum(probs)` none is made.
 #[derive(Clone, Debug)]
@@ -41,6 +44,10 @@ pub struct GroundProgram {
     pub certain: Vec<bool>,
     /// Random choice groups.
     pub groups: Vec<Group>,
+    /// Every rule body recorded for a non-ground answer atom with the clause that derived it,
+    /// also those that an empty body made redundant. ProbLog keeps a non-ground answer per
+    /// clause and refuses it when one of them is probabilistic.
+    pub nonground_rules: HashMap<AtomId, Vec<Derivation>>,
     rule_set: HashSet<(AtomId, Box<[Lit]>)>,
 }
 
@@ -52,6 +59,16 @@ impl GroundProgram {
         let id = self.atoms.len() as AtomId;
         self.atoms.push(t.clone());
         self.atom_ids.insert(t, id);
+        self.rules.push(Vec::new());
+        self.certain.push(false);
+        id
+    }
+
+    /// A new atom for `t` that is not shared by term (an answer of one call of an
+    /// instantiation-sensitive predicate).
+    pub(super) fn fresh_atom(&mut self, t: Term) -> AtomId {
+        let id = self.atoms.len() as AtomId;
+        self.atoms.push(t);
         self.rules.push(Vec::new());
         self.certain.push(false);
         id

@@ -29,7 +29,7 @@ use crate::program::Program;
 use crate::term::{Show, Term};
 use crate::Error;
 
-pub use ground_program::{AtomId, GroundProgram, Group, GroupId, Lit};
+pub use ground_program::{AtomId, Derivation, GroundProgram, Group, GroupId, Lit};
 use tables::{TState, Table};
 
 /// Default limit on nested tabled calls.

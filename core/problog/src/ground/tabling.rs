@@ -41,16 +41,7 @@ impl Grounder {
             }
             None => {
                 let tid = self.tables.len() as u32;
-                self.tables.push(Table {
-                    pred,
-                    key: key.clone(),
-                    key_vars,
-                    answers: Vec::new(),
-                    answer_set: HashSet::default(),
-                    state: TState::Complete,
-                    low: 0,
-                    loop_dep: false,
-                });
+                self.tables.push(Table::new(pred, key.clone(), key_vars));
                 self.table_ids.insert(key, tid);
                 tid
             }
@@ -105,14 +96,54 @@ impl Grounder {
             }
             self.epoch += 1;
         }
-        for &m in &self.members[members_start..] {
+        let done: Vec<u32> = self.members.drain(members_start..).chain([tid]).collect();
+        for &m in &done {
             self.tables[m as usize].state = TState::Complete;
         }
-        self.members.truncate(members_start);
-        self.tables[tid as usize].state = TState::Complete;
+        for m in done {
+            self.publish(m);
+        }
         self.stack.pop();
         self.epoch += 1;
         Ok(())
+    }
+
+    /// Makes a completed table of an instantiation-sensitive predicate the answer of later ground
+    /// calls, as ProbLog's call cache does: a ground call's answer is its atom; a non-ground
+    /// call whose answers are all ground makes each answer atom the result of that ground call,
+    /// replacing an earlier one.
+    fn publish(&mut self, tid: u32) {
+        let t = &self.tables[tid as usize];
+        if !self.prog.preds[t.pred].instantiation_sensitive {
+            return;
+        }
+        if t.key_vars == 0 {
+            if let Some(&(_, _, atom)) = t.answers.first() {
+                self.gp.atom_ids.insert(t.key.clone(), atom);
+            }
+            return;
+        }
+        if t.answers.iter().any(|&(_, nv, _)| nv > 0) {
+            return;
+        }
+        let pred = t.pred;
+        for (answer, _, atom) in t.answers.clone() {
+            self.gp.atom_ids.insert(answer.clone(), atom);
+            let g = match self.table_ids.get(&answer) {
+                Some(&g) if self.tables[g as usize].state == TState::Complete => g,
+                Some(_) => continue,
+                None => {
+                    let g = self.tables.len() as u32;
+                    self.tables.push(Table::new(pred, answer.clone(), 0));
+                    self.table_ids.insert(answer.clone(), g);
+                    g
+                }
+            };
+            let gt = &mut self.tables[g as usize];
+            gt.answers = vec![(answer, 0, atom)];
+            gt.answer_set = HashSet::from_iter([atom]);
+            gt.answer_atoms.clear();
+        }
     }
 
     pub(super) fn run_clauses(&mut self, tid: u32) -> Result<(), Error> {
@@ -235,9 +266,26 @@ impl Grounder {
                 return Ok(());
             }
         }
-        let atom = self.gp.atom(answer.clone());
-        self.gp.add_rule(atom, body.into_boxed_slice());
         let t = &mut self.tables[tid as usize];
+        let atom = if prog.preds[t.pred].instantiation_sensitive {
+            match t.answer_atoms.get(&answer) {
+                Some(&a) => a,
+                None => {
+                    let a = self.gp.fresh_atom(answer.clone());
+                    t.answer_atoms.insert(answer.clone(), a);
+                    a
+                }
+            }
+        } else {
+            self.gp.atom(answer.clone())
+        };
+        if nv > 0 {
+            let bodies = self.gp.nonground_rules.entry(atom).or_default();
+            if !bodies.iter().any(|(c, b)| *c == cid && **b == body[..]) {
+                bodies.push((cid, body.clone().into_boxed_slice()));
+            }
+        }
+        self.gp.add_rule(atom, body.into_boxed_slice());
         if t.answer_set.insert(atom) {
             t.answers.push((answer, nv, atom));
             self.answers_added += 1;

@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+pub mod nonground;
 pub mod random;
 
 use std::collections::BTreeMap;
@@ -122,6 +123,25 @@ pub fn ours(src: &str) -> Answer {
 pub fn compare(ours: &Answer, theirs: &Answer, tol: f64) -> Result<(), String> {
     match (ours, theirs) {
         (Answer::Ok(a, at), Answer::Ok(b, bt)) => {
+            // The variables of certainly-true non-ground answers (`p(X5)`) are numbered by
+            // ProbLog's internal variable allocation; compare them up to renaming.
+            let rename = |m: &BTreeMap<String, f64>| -> BTreeMap<String, f64> {
+                m.iter().map(|(k, p)| (number_variables(k), *p)).collect()
+            };
+            // Lines are compared as a sorted set when the text has variables: their names decide
+            // the sort order and the padding, and ProbLog may list one answer once per clause.
+            let rename_text = |t: &str| -> String {
+                if !has_variables(t) {
+                    return t.to_string();
+                }
+                let lines: std::collections::BTreeSet<String> = t
+                    .lines()
+                    .map(|l| number_variables(l).trim_start().to_string())
+                    .collect();
+                lines.into_iter().map(|l| l + "\n").collect()
+            };
+            let (a, b) = (&rename(a), &rename(b));
+            let (at, bt) = (&rename_text(at), &rename_text(bt));
             // ProbLog 2.3.0 reports a spurious non-ground answer such as `r(X2)` with probability 0
             // for recursive predicates without a base case; we report no answer.
             // Which zero-probability answers of a non-ground query ProbLog lists also depends on its
@@ -185,6 +205,45 @@ pub fn compare(ours: &Answer, theirs: &Answer, tol: f64) -> Result<(), String> {
             Err(format!("we fail ({e}) but ProbLog answers {b:?}"))
         }
     }
+}
+
+/// `text` with the variables `X<digits>` of each line renumbered `X1`, `X2`, … by first occurrence.
+pub fn number_variables(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut seen: Vec<String> = Vec::new();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_word = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_');
+        if starts_word && chars[i] == 'X' && i + 1 < chars.len() && chars[i + 1].is_ascii_digit() {
+            let mut j = i + 1;
+            while j < chars.len() && chars[j].is_ascii_digit() {
+                j += 1;
+            }
+            if j == chars.len() || !(chars[j].is_alphanumeric() || chars[j] == '_') {
+                let name: String = chars[i..j].iter().collect();
+                let k = match seen.iter().position(|s| *s == name) {
+                    Some(k) => k,
+                    None => {
+                        seen.push(name);
+                        seen.len() - 1
+                    }
+                };
+                out.push_str(&format!("X{}", k + 1));
+                i = j;
+                continue;
+            }
+        }
+        out.push(chars[i]);
+        i += 1;
+    }
+    out
+}
+
+/// Whether `text` names a variable `X<digits>`.
+pub fn has_variables(text: &str) -> bool {
+    text.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .any(|w| w.len() > 1 && w.starts_with('X') && w[1..].chars().all(|c| c.is_ascii_digit()))
 }
 
 /// A fresh scratch directory under the target directory.
