@@ -14,8 +14,8 @@ use crate::bdd::FALSE;
 use crate::compile::{compile, support};
 use crate::ground::{AtomId, Grounder, Lit};
 use crate::parser::parse_program;
-use crate::program::Program;
-use crate::term::{Show, Term};
+use crate::program::{Directive, Program, QUERY_RULE};
+use crate::term::{Show, Sym, Term};
 use crate::Error;
 
 /// Handle of one query answer (an index into [`Engine::queries`]).
@@ -119,8 +119,17 @@ impl Engine {
             .map(|a| (*a, e.evidence[a]))
             .collect();
         let mut propagated = None;
-        for q in &prog.queries {
+        let mut queries = prog.queries.clone();
+        queries.extend(e.rule_queries()?);
+        for q in &queries {
             let nvars = max_var(&q.atom);
+            if let Some((n, 1)) = q.atom.functor() {
+                if matches!(n.as_str(), "\\+" | "not") {
+                    e.add_negated_query(&q.atom.args()[0], nvars)
+                        .map_err(|err| locate(err, q.loc))?;
+                    continue;
+                }
+            }
             if nvars == 0 {
                 e.add_query_template(&q.atom, 0)
                     .map_err(|err| locate(err, q.loc))?;
@@ -148,6 +157,57 @@ impl Engine {
             }
         }
         Ok(e)
+    }
+
+    /// The queries that rules `query(Q) :- Body` define: one per answer of the body.
+    fn rule_queries(&mut self) -> Result<Vec<Directive>, Error> {
+        let prog = self.grounder.program().clone();
+        let Some(&pid) = prog
+            .pred_ids
+            .get(&(Sym::new(QUERY_RULE), 1))
+            .filter(|&&p| prog.preds[p].defined)
+        else {
+            return Ok(Vec::new());
+        };
+        let loc = prog.clauses[prog.preds[pid].heads[0].0 as usize].loc;
+        let template = Term::app(Sym::new(QUERY_RULE), vec![Term::Var(0)]);
+        let answers = self
+            .grounder
+            .ground_atom(&template, 1)
+            .map_err(|err| locate(err, loc))?;
+        Ok(answers
+            .into_iter()
+            .map(|(t, _)| Directive {
+                atom: t.args()[0].clone(),
+                loc,
+            })
+            .collect())
+    }
+
+    /// `query(\+ A)`: one answer `\+ A'` per answer `A'` of `A` with the complementary
+    /// probability, or `\+ A` itself with probability 1 when `A` has no answer.
+    fn add_negated_query(&mut self, atom: &Term, nvars: u32) -> Result<(), Error> {
+        let not = |t: Term| Term::op(Sym::new("\\+"), vec![t]);
+        let answers = self.grounder.ground_atom(atom, nvars)?;
+        // ProbLog prints a negated query as `\+p(a)`.
+        let text = |t: &Term| format!("\\+{}", Show(t));
+        if answers.is_empty() {
+            let named = name_variables(atom, nvars);
+            let id = self.grounder.gp.certain_atom(not(named.clone()));
+            self.add_ground_answer_as(not(named.clone()), id, text(&named));
+        }
+        for (t, id) in answers {
+            if !t.is_ground() {
+                return Err(Error::Grounding(format!(
+                    "non-ground query answer {} (ProbLog: NonGroundQuery)",
+                    Show(&not(t))
+                )));
+            }
+            let neg = self.grounder.gp.negation_atom(not(t.clone()), id);
+            self.add_ground_answer_as(not(t.clone()), neg, text(&t));
+        }
+        self.results_dirty = true;
+        Ok(())
     }
 
     /// The query answers, in the order they were found.
@@ -214,10 +274,7 @@ impl Engine {
         let mut ids = Vec::new();
         for k in 0..by_clause.len() as u32 {
             let named = name_variables(&term, query_vars + k * nv);
-            let atom = self.atom_for_unprovable(&named);
-            let gp = &mut self.grounder.gp;
-            gp.rules[atom as usize] = vec![Box::new([])];
-            gp.certain[atom as usize] = true;
+            let atom = self.grounder.gp.certain_atom(named.clone());
             ids.push(self.add_ground_answer(named, atom));
         }
         Ok(ids)
@@ -225,12 +282,18 @@ impl Engine {
 
     /// Registers one ground query answer (already grounded as atom `id`).
     fn add_ground_answer(&mut self, term: Term, id: AtomId) -> QueryId {
+        let text = Show(&term).to_string();
+        self.add_ground_answer_as(term, id, text)
+    }
+
+    /// [`Engine::add_ground_answer`] printed as `text`.
+    fn add_ground_answer_as(&mut self, term: Term, id: AtomId, text: String) -> QueryId {
         if let Some(&q) = self.query_index.get(&id) {
             return q;
         }
         let q = self.queries.len();
         self.queries.push(QueryAtom {
-            text: Show(&term).to_string(),
+            text,
             term,
             atom: id,
         });

@@ -169,7 +169,12 @@ pub struct Program {
     pub queries: Vec<Directive>,
     /// `evidence(…)` directives with their value, in source order.
     pub evidence: Vec<(Directive, bool)>,
+    /// `:- unknown(fail).`: calls to predicates without clauses fail instead of being errors.
+    pub unknown_fails: bool,
 }
+
+/// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
+pub const QUERY_RULE: &str = "'$query'";
 
 /// ProbLog's `library(lists)` predicates, written out in Prolog (our own definitions).
 const LISTS_LIBRARY: &str = r#"
@@ -264,8 +269,18 @@ impl Builder {
             }
         }
         let (head, body) = match t.functor() {
-            Some((n, 2)) if n.as_str() == ":-" => (&t.args()[0], Some(&t.args()[1])),
+            // ProbLog reads `Head <- Body` as `Head :- Body`.
+            Some((n, 2)) if matches!(n.as_str(), ":-" | "<-") => (&t.args()[0], Some(&t.args()[1])),
             _ => (t, None),
+        };
+        // `query(Q) :- Body`: each answer of the body makes `Q` a query ([`QUERY_RULE`]).
+        let renamed;
+        let head = match head.functor() {
+            Some((n, 1)) if n.as_str() == "query" => {
+                renamed = Term::app(Sym::new(QUERY_RULE), head.args().to_vec());
+                &renamed
+            }
+            _ => head,
         };
         let heads = self.heads(head, loc)?;
         let body = match body {
@@ -322,6 +337,25 @@ impl Builder {
 
     fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
         if let Some((n, 1)) = d.functor() {
+            if n.as_str() == "unknown" {
+                return match &d.args()[0] {
+                    v if v.is_atom("fail") => {
+                        self.prog.unknown_fails = true;
+                        Ok(())
+                    }
+                    v if v.is_atom("error") => {
+                        self.prog.unknown_fails = false;
+                        Ok(())
+                    }
+                    v => Err(err(
+                        loc,
+                        format!(
+                            "unknown/1 takes fail or error, not {}",
+                            crate::term::Show(v)
+                        ),
+                    )),
+                };
+            }
             if n.as_str() == "use_module" {
                 let arg = &d.args()[0];
                 if let Some((l, 1)) = arg.functor() {

@@ -306,7 +306,7 @@ pub mod ops {
     /// Infix operator `name`: priority and type (`xfx`, `xfy`, `yfx`).
     pub fn infix(name: &str) -> Option<(u32, &'static str)> {
         Some(match name {
-            ":-" | "-->" => (1200, "xfx"),
+            ":-" | "<-" | "-->" => (1200, "xfx"),
             ";" => (1100, "xfy"),
             "->" => (1050, "xfy"),
             "," => (1000, "xfy"),

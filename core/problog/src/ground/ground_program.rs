@@ -74,6 +74,20 @@ impl GroundProgram {
         id
     }
 
+    /// A new atom named `t` that is certainly true.
+    pub fn certain_atom(&mut self, t: Term) -> AtomId {
+        let id = self.fresh_atom(t);
+        self.add_rule(id, Box::new([]));
+        id
+    }
+
+    /// A new atom named `t` that holds exactly when atom `a` does not (a query `\+ A`).
+    pub fn negation_atom(&mut self, t: Term, a: AtomId) -> AtomId {
+        let id = self.fresh_atom(t);
+        self.add_rule(id, Box::new([Lit::Neg(a)]));
+        id
+    }
+
     pub(super) fn add_rule(&mut self, atom: AtomId, body: Box<[Lit]>) {
         if self.certain[atom as usize] {
             return;

@@ -101,6 +101,7 @@ impl Grounder {
             .ok_or_else(|| gerr(format!("not an atom: {}", Show(atom))))?;
         let pred = match self.prog.pred_ids.get(&(name, arity)) {
             Some(&p) if self.prog.preds[p].defined => p,
+            _ if self.prog.unknown_fails => return Ok(Vec::new()),
             _ => {
                 return Err(gerr(format!(
                     "unknown predicate {name}/{arity}: no clauses found"

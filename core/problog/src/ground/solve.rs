@@ -63,6 +63,9 @@ impl Grounder {
             },
             Goal::Call { term, pred, loc } => {
                 if !self.prog.preds[*pred].defined {
+                    if self.prog.unknown_fails {
+                        return Ok(());
+                    }
                     let p = &self.prog.preds[*pred];
                     return Err(gerr(format!(
                         "{loc}: unknown predicate {}/{}: no clauses found",
