@@ -88,7 +88,7 @@ fn unsupported_features_say_so() {
     let f = write("cut.pl", "a :- b, !.\nb.\nquery(a).\n");
     let (ok, _, err) = run(&f);
     assert!(!ok);
-    assert!(err.contains("not supported: cut"), "{err}");
+    assert!(err.contains("unsupported: cut"), "{err}");
     let f = write("unknown.pl", "a :- zzz.\nquery(a).\n");
     let (ok, _, err) = run(&f);
     assert!(!ok);

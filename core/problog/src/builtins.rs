@@ -95,11 +95,18 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
     })
 }
 
-/// ProbLog built-ins this engine refuses with "not supported" rather than mis-evaluating.
+/// ProbLog built-ins this engine refuses with "unsupported" rather than mis-evaluating.
 pub fn is_unsupported(name: &str, arity: usize) -> bool {
     matches!(
         (name, arity),
         ("findall", 3)
+            | ("findall", 4)
+            | ("forall", 2)
+            | ("aggregate_all", 3)
+            | ("aggregate_all", 4)
+            | ("clause", 2)
+            | ("msort", 2)
+            | ("sort", 4)
             | ("all", 3)
             | ("all_or_none", 3)
             | ("once", 1)
@@ -178,7 +185,7 @@ pub fn compare(a: Num, b: Num) -> std::cmp::Ordering {
 }
 
 fn overflow() -> String {
-    "not supported: integer overflow (ProbLog uses unbounded integers)".into()
+    "unsupported: integer overflow (ProbLog uses unbounded integers)".into()
 }
 
 fn int_pow(a: i64, b: i64) -> Result<Num, String> {
@@ -344,7 +351,7 @@ pub fn eval(t: &Term, deref: &dyn Fn(&Term) -> Term, depth: usize) -> Result<Num
                     std::cmp::Ordering::Equal => 0,
                 })),
                 _ => Err(format!(
-                    "not supported: arithmetic function '{name}'/{}",
+                    "unsupported: arithmetic function '{name}'/{}",
                     args.len()
                 )),
             }

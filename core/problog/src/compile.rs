@@ -231,7 +231,7 @@ pub fn compile(gp: &GroundProgram, roots: &[AtomId], mut bdd: Bdd) -> Result<Com
         for &a in &comp {
             if deps(gp, a).any(|(d, pos)| !pos && members.contains(&d)) {
                 return Err(Error::Grounding(format!(
-                    "not supported: negation in a cycle (through {})",
+                    "unsupported: negation in a cycle (through {})",
                     crate::term::Show(&gp.atoms[a as usize])
                 )));
             }

@@ -321,7 +321,7 @@ impl Engine {
     pub fn add_evidence(&mut self, atom: &Term, value: bool) -> Result<(), Error> {
         if !atom.is_ground() {
             return Err(Error::Grounding(format!(
-                "not supported: non-ground evidence {}",
+                "unsupported: non-ground evidence {}",
                 Show(atom)
             )));
         }
@@ -603,7 +603,7 @@ fn name_variables(t: &Term, n: u32) -> Term {
 fn locate(err: Error, loc: crate::Loc) -> Error {
     match err {
         Error::Grounding(m)
-            if !m.contains(':') || m.starts_with("unknown") || m.starts_with("not supported") =>
+            if !m.contains(':') || m.starts_with("unknown") || m.starts_with("unsupported") =>
         {
             Error::Grounding(format!("{loc}: {m}"))
         }

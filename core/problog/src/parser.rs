@@ -287,7 +287,7 @@ impl<'a> Lexer<'a> {
             }
         }
         if self.peek() == Some('0') && self.peek_at(1) == Some('\'') {
-            return Err((loc, "not supported: character code literals (0'c)".into()));
+            return Err((loc, "unsupported: character code literals (0'c)".into()));
         }
         while let Some(c) = self.peek().filter(|c| c.is_ascii_digit()) {
             s.push(c);
@@ -524,7 +524,7 @@ impl Parser {
                     }
                 }
             }
-            Tok::LBrace => Err((loc, "not supported: curly-brace terms".into())),
+            Tok::LBrace => Err((loc, "unsupported: curly-brace terms".into())),
             Tok::Name(n) => self.after_name(n, false, max, loc),
             Tok::Quoted(q) => self.after_name(q, true, max, loc),
             Tok::Comma => Err((loc, "unexpected ','".into())),

@@ -329,7 +329,7 @@ impl Builder {
     fn evidence(&mut self, atom: &Term, value: bool, loc: Loc) -> Result<(), Error> {
         let atom = check_atom(atom, loc, "evidence")?;
         if !atom.is_ground() {
-            return Err(err(loc, "not supported: non-ground evidence"));
+            return Err(err(loc, "unsupported: non-ground evidence"));
         }
         self.prog.evidence.push((Directive { atom, loc }, value));
         Ok(())
@@ -369,15 +369,18 @@ impl Builder {
                         return Ok(());
                     }
                 }
-                return Err(err(
-                    loc,
-                    format!("not supported: module {}", crate::term::Show(arg)),
-                ));
+                let shown = crate::term::Show(arg).to_string();
+                let what = if shown.trim_matches('\'').ends_with(".py") {
+                    format!("Python externs (use_module of {shown})")
+                } else {
+                    format!("module {shown}")
+                };
+                return Err(err(loc, format!("unsupported: {what}")));
             }
         }
         Err(err(
             loc,
-            format!("not supported: directive :- {}", crate::term::Show(d)),
+            format!("unsupported: directive :- {}", crate::term::Show(d)),
         ))
     }
 
@@ -411,10 +414,7 @@ impl Builder {
                 ));
             }
             if let Some(Term::Atom(s)) = h.prob.as_ref() {
-                return Err(err(
-                    loc,
-                    format!("not supported: probability annotation {s}"),
-                ));
+                return Err(err(loc, format!("unsupported: probability annotation {s}")));
             }
             heads.push(h);
         }
@@ -447,7 +447,7 @@ impl Builder {
             }
         };
         match t {
-            Term::Var(_) => Err(err(loc, "not supported: variable goals (meta-calls)")),
+            Term::Var(_) => Err(err(loc, "unsupported: variable goals (meta-calls)")),
             Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
                 loc,
                 format!("goal is not callable: {}", crate::term::Show(t)),
@@ -469,7 +469,7 @@ impl Builder {
                             .iter()
                             .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
                         {
-                            return Err(err(loc, "not supported: if-then-else (->)"));
+                            return Err(err(loc, "unsupported: if-then-else (->)"));
                         }
                         Ok(Goal::Disj(
                             alts.iter()
@@ -480,8 +480,8 @@ impl Builder {
                     ("\\+", 1) | ("not", 1) => {
                         Ok(Goal::Not(Box::new(self.goal(&t.args()[0], loc)?)))
                     }
-                    ("->", 2) | ("*->", 2) => Err(err(loc, "not supported: if-then-else (->)")),
-                    ("!", 0) => Err(err(loc, "not supported: cut (!)")),
+                    ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
+                    ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
                     ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
                     _ => {
                         if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
@@ -492,10 +492,7 @@ impl Builder {
                             });
                         }
                         if crate::builtins::is_unsupported(name.as_str(), arity) {
-                            return Err(err(
-                                loc,
-                                format!("not supported: built-in {name}/{arity}"),
-                            ));
+                            return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
                         }
                         let pred = self.pred_id(name, arity);
                         Ok(Goal::Call {

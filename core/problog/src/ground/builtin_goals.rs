@@ -135,7 +135,7 @@ impl Grounder {
                     Term::Int(i) => i,
                     t if t.is_atom("inf") => {
                         return Err(gerr(format!(
-                            "{loc}: not supported: between/3 with an infinite bound"
+                            "{loc}: unsupported: between/3 with an infinite bound"
                         )))
                     }
                     _ => {
@@ -215,7 +215,7 @@ impl Grounder {
                 Term::Int(_) => false,
                 _ => {
                     return Err(gerr(format!(
-                        "{loc}: not supported: length/2 with a partial list and unbound length"
+                        "{loc}: unsupported: length/2 with a partial list and unbound length"
                     )))
                 }
             }

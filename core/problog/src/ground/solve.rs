@@ -140,7 +140,7 @@ impl Grounder {
         self.min_hit = outer_hit.min(hit);
         if hit < depth {
             return Err(gerr(
-                "not supported: negation (\\+) on a goal that depends on itself (negative cycle)",
+                "unsupported: negation (\\+) on a goal that depends on itself (negative cycle)",
             ));
         }
         if certain {

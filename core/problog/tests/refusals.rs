@@ -1,0 +1,65 @@
+//! Every feature we do not support is refused with its position (`line:col`), its name and the
+//! word "unsupported", never answered with a wrong number (issue #19).
+
+fn refusal(src: &str) -> String {
+    match problog::run_source(src) {
+        Ok(out) => panic!("expected a refusal for {src:?}, got {out:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn unsupported_features_are_refused_with_position_and_name() {
+    let cases = [
+        (
+            "a.\n:- use_module('ext.py').\nquery(a).",
+            "2:1",
+            "Python externs",
+        ),
+        (
+            "a.\n:- use_module(library(db)).\nquery(a).",
+            "2:1",
+            "module library(db)",
+        ),
+        (
+            "a.\n:- use_module(library(cut)).\nquery(a).",
+            "2:1",
+            "module library(cut)",
+        ),
+        ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
+        (
+            "b.\na :- findall(X, b, L).\nquery(a).",
+            "2:1",
+            "built-in findall/3",
+        ),
+        (
+            "b.\na :- forall(b, b).\nquery(a).",
+            "2:1",
+            "built-in forall/2",
+        ),
+        ("b.\na :- call(b).\nquery(a).", "2:1", "built-in call/1"),
+        (
+            "b.\na :- sort([b], L).\nquery(a).",
+            "2:1",
+            "built-in sort/2",
+        ),
+        ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
+        (
+            "b.\n:- consult('other.pl').\nquery(b).",
+            "2:1",
+            "directive :- consult",
+        ),
+        (
+            "b.\na :- subquery(b, P).\nquery(a).",
+            "2:1",
+            "built-in subquery/2",
+        ),
+        ("b.\na :- X, b.\nquery(a).", "2:1", "variable goals"),
+    ];
+    for (src, pos, feature) in cases {
+        let msg = refusal(src);
+        assert!(msg.contains("unsupported"), "{src:?}: {msg}");
+        assert!(msg.contains(pos), "{src:?}: no position {pos} in {msg}");
+        assert!(msg.contains(feature), "{src:?}: no {feature:?} in {msg}");
+    }
+}
