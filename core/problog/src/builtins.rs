@@ -59,6 +59,8 @@ pub enum Builtin {
     Succ,
     /// `plus/3`.
     Plus,
+    /// `sort/2` (of a list of ground terms).
+    Sort,
 }
 
 /// The built-in `name/arity`, if the engine implements it.
@@ -91,6 +93,7 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("between", 3) => Between,
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
+        ("sort", 2) => Sort,
         _ => return None,
     })
 }
@@ -116,7 +119,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
             | ("=..", 2)
             | ("arg", 3)
             | ("functor", 3)
-            | ("sort", 2)
             | ("compare", 3)
             | ("@<", 2)
             | ("@>", 2)
@@ -355,6 +357,67 @@ pub fn eval(t: &Term, deref: &dyn Fn(&Term) -> Term, depth: usize) -> Result<Num
                     args.len()
                 )),
             }
+        }
+    }
+}
+
+/// ProbLog 2.3.0's standard order of (ground) terms, its `struct_cmp`: numbers < strings <
+/// atoms and compound terms; compound terms by arity, then name, then arguments. Numbers of
+/// equal value put the float first; numbers of different value compare as their printed text
+/// (ProbLog's comparison falls through to the functor's text there: `10` sorts before `9`).
+pub fn standard_order(a: &Term, b: &Term) -> std::cmp::Ordering {
+    use std::cmp::Ordering;
+    fn rank(t: &Term) -> u8 {
+        match t {
+            Term::Var(_) => 0,
+            Term::Int(_) | Term::Float(_) => 1,
+            Term::Str(_) => 2,
+            Term::Atom(_) | Term::App(_) => 3,
+        }
+    }
+    fn number_text(t: &Term) -> String {
+        match t {
+            Term::Int(i) => i.to_string(),
+            Term::Float(x) => crate::term::python_float(*x),
+            _ => String::new(),
+        }
+    }
+    match rank(a).cmp(&rank(b)) {
+        Ordering::Equal => {}
+        o => return o,
+    }
+    match (a, b) {
+        (Term::Var(x), Term::Var(y)) => x.cmp(y),
+        (Term::Int(_) | Term::Float(_), _) => {
+            let value = |t: &Term| match t {
+                Term::Int(i) => *i as f64,
+                Term::Float(x) => *x,
+                _ => f64::NAN,
+            };
+            if value(a) == value(b) {
+                match (a, b) {
+                    (Term::Float(_), Term::Int(_)) => Ordering::Less,
+                    (Term::Int(_), Term::Float(_)) => Ordering::Greater,
+                    _ => Ordering::Equal,
+                }
+            } else {
+                number_text(a).cmp(&number_text(b))
+            }
+        }
+        (Term::Str(x), Term::Str(y)) => x.as_str().cmp(y.as_str()),
+        _ => {
+            let (na, aa) = a.functor().expect("callable");
+            let (nb, ab) = b.functor().expect("callable");
+            aa.cmp(&ab)
+                .then_with(|| na.as_str().cmp(nb.as_str()))
+                .then_with(|| {
+                    a.args()
+                        .iter()
+                        .zip(b.args())
+                        .map(|(x, y)| standard_order(x, y))
+                        .find(|o| *o != Ordering::Equal)
+                        .unwrap_or(Ordering::Equal)
+                })
         }
     }
 }

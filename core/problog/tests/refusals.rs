@@ -39,9 +39,14 @@ fn unsupported_features_are_refused_with_position_and_name() {
         ),
         ("b.\na :- call(b).\nquery(a).", "2:1", "built-in call/1"),
         (
-            "b.\na :- sort([b], L).\nquery(a).",
+            "b.\na :- msort([b], L).\nquery(a).",
             "2:1",
-            "built-in sort/2",
+            "built-in msort/2",
+        ),
+        (
+            "b.\na :- sort([X], L).\nquery(a).",
+            "2:1",
+            "sort/2 of a list with variables",
         ),
         ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
         (

@@ -1,5 +1,5 @@
-//! Built-in predicates as goals: unification, arithmetic, comparisons, type tests, `between/3`
-//! and `length/2`.
+//! Built-in predicates as goals: unification, arithmetic, comparisons, type tests, `between/3`,
+//! `length/2` and `sort/2`.
 
 use super::{gerr, Grounder, Lit, Sink};
 use crate::builtins::{self, Builtin, Num};
@@ -121,6 +121,34 @@ impl Grounder {
                         .is_some_and(|(_, tail)| tail.is_atom("[]")),
                 };
                 test(ok, self, conts, lits, sink)
+            }
+            Sort => {
+                let list = self.full(&args[0])?;
+                let items = match self.list_items(&list) {
+                    Some((items, tail)) if tail.is_atom("[]") => items,
+                    _ => {
+                        return Err(gerr(format!(
+                            "{loc}: sort/2: the first argument is not a list"
+                        )))
+                    }
+                };
+                if !items.iter().all(Term::is_ground) {
+                    return Err(gerr(format!(
+                        "{loc}: unsupported: sort/2 of a list with variables"
+                    )));
+                }
+                let mut items = items;
+                items.sort_by(builtins::standard_order);
+                items.dedup();
+                let sorted = Term::list(items, Term::atom("[]"));
+                let m = self.mark();
+                let r = if self.unify(&args[1], &sorted) {
+                    self.solve(conts, lits, sink)
+                } else {
+                    Ok(())
+                };
+                self.undo(m);
+                r
             }
             Between => {
                 let lo = match self.deref(&args[0]) {
