@@ -206,6 +206,14 @@ numlist(L, H, []) :- L > H.
 numlist(L, H, [L|T]) :- L =< H, L1 is L + 1, numlist(L1, H, T).
 permutation([], []).
 permutation(L, [X|P]) :- select(X, L, R), permutation(R, P).
+nextto(X, Y, [X, Y|_]).
+nextto(X, Y, [_|T]) :- nextto(X, Y, T).
+same_length([], []).
+same_length([_|A], [_|B]) :- same_length(A, B).
+proper_length(L, N) :- is_list(L), length(L, N).
+delete([], _, []).
+delete([H|T], E, [H|R]) :- E \= H, delete(T, E, R).
+delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
 "#;
 
 struct Builder {
