@@ -59,6 +59,8 @@ pub enum Builtin {
     Succ,
     /// `plus/3`.
     Plus,
+    /// `sort/2` (of a list of ground terms).
+    Sort,
 }
 
 /// The built-in `name/arity`, if the engine implements it.
@@ -91,15 +93,23 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("between", 3) => Between,
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
+        ("sort", 2) => Sort,
         _ => return None,
     })
 }
 
-/// ProbLog built-ins this engine refuses with "not supported" rather than mis-evaluating.
+/// ProbLog built-ins this engine refuses with "unsupported" rather than mis-evaluating.
 pub fn is_unsupported(name: &str, arity: usize) -> bool {
     matches!(
         (name, arity),
         ("findall", 3)
+            | ("findall", 4)
+            | ("forall", 2)
+            | ("aggregate_all", 3)
+            | ("aggregate_all", 4)
+            | ("clause", 2)
+            | ("msort", 2)
+            | ("sort", 4)
             | ("all", 3)
             | ("all_or_none", 3)
             | ("once", 1)
@@ -109,7 +119,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
             | ("=..", 2)
             | ("arg", 3)
             | ("functor", 3)
-            | ("sort", 2)
             | ("compare", 3)
             | ("@<", 2)
             | ("@>", 2)
@@ -178,7 +187,7 @@ pub fn compare(a: Num, b: Num) -> std::cmp::Ordering {
 }
 
 fn overflow() -> String {
-    "not supported: integer overflow (ProbLog uses unbounded integers)".into()
+    "unsupported: integer overflow (ProbLog uses unbounded integers)".into()
 }
 
 fn int_pow(a: i64, b: i64) -> Result<Num, String> {
@@ -344,10 +353,71 @@ pub fn eval(t: &Term, deref: &dyn Fn(&Term) -> Term, depth: usize) -> Result<Num
                     std::cmp::Ordering::Equal => 0,
                 })),
                 _ => Err(format!(
-                    "not supported: arithmetic function '{name}'/{}",
+                    "unsupported: arithmetic function '{name}'/{}",
                     args.len()
                 )),
             }
+        }
+    }
+}
+
+/// ProbLog 2.3.0's standard order of (ground) terms, its `struct_cmp`: numbers < strings <
+/// atoms and compound terms; compound terms by arity, then name, then arguments. Numbers of
+/// equal value put the float first; numbers of different value compare as their printed text
+/// (ProbLog's comparison falls through to the functor's text there: `10` sorts before `9`).
+pub fn standard_order(a: &Term, b: &Term) -> std::cmp::Ordering {
+    use std::cmp::Ordering;
+    fn rank(t: &Term) -> u8 {
+        match t {
+            Term::Var(_) => 0,
+            Term::Int(_) | Term::Float(_) => 1,
+            Term::Str(_) => 2,
+            Term::Atom(_) | Term::App(_) => 3,
+        }
+    }
+    fn number_text(t: &Term) -> String {
+        match t {
+            Term::Int(i) => i.to_string(),
+            Term::Float(x) => crate::term::python_float(*x),
+            _ => String::new(),
+        }
+    }
+    match rank(a).cmp(&rank(b)) {
+        Ordering::Equal => {}
+        o => return o,
+    }
+    match (a, b) {
+        (Term::Var(x), Term::Var(y)) => x.cmp(y),
+        (Term::Int(_) | Term::Float(_), _) => {
+            let value = |t: &Term| match t {
+                Term::Int(i) => *i as f64,
+                Term::Float(x) => *x,
+                _ => f64::NAN,
+            };
+            if value(a) == value(b) {
+                match (a, b) {
+                    (Term::Float(_), Term::Int(_)) => Ordering::Less,
+                    (Term::Int(_), Term::Float(_)) => Ordering::Greater,
+                    _ => Ordering::Equal,
+                }
+            } else {
+                number_text(a).cmp(&number_text(b))
+            }
+        }
+        (Term::Str(x), Term::Str(y)) => x.as_str().cmp(y.as_str()),
+        _ => {
+            let (na, aa) = a.functor().expect("callable");
+            let (nb, ab) = b.functor().expect("callable");
+            aa.cmp(&ab)
+                .then_with(|| na.as_str().cmp(nb.as_str()))
+                .then_with(|| {
+                    a.args()
+                        .iter()
+                        .zip(b.args())
+                        .map(|(x, y)| standard_order(x, y))
+                        .find(|o| *o != Ordering::Equal)
+                        .unwrap_or(Ordering::Equal)
+                })
         }
     }
 }

@@ -12,10 +12,10 @@ use std::rc::Rc;
 
 use crate::bdd::FALSE;
 use crate::compile::{compile, support};
-use crate::ground::{AtomId, Grounder};
+use crate::ground::{AtomId, Grounder, Lit};
 use crate::parser::parse_program;
-use crate::program::Program;
-use crate::term::{Show, Term};
+use crate::program::{Directive, Program, QUERY_RULE};
+use crate::term::{Show, Sym, Term};
 use crate::Error;
 
 /// Handle of one query answer (an index into [`Engine::queries`]).
@@ -119,8 +119,17 @@ impl Engine {
             .map(|a| (*a, e.evidence[a]))
             .collect();
         let mut propagated = None;
-        for q in &prog.queries {
+        let mut queries = prog.queries.clone();
+        queries.extend(e.rule_queries()?);
+        for q in &queries {
             let nvars = max_var(&q.atom);
+            if let Some((n, 1)) = q.atom.functor() {
+                if matches!(n.as_str(), "\\+" | "not") {
+                    e.add_negated_query(&q.atom.args()[0], nvars)
+                        .map_err(|err| locate(err, q.loc))?;
+                    continue;
+                }
+            }
             if nvars == 0 {
                 e.add_query_template(&q.atom, 0)
                     .map_err(|err| locate(err, q.loc))?;
@@ -134,13 +143,71 @@ impl Engine {
                 .map_err(|err| locate(err, q.loc))?;
             let p = propagated
                 .get_or_insert_with(|| crate::propagate::Propagated::new(&e.grounder.gp, &ev));
+            if answers.is_empty() {
+                // ProbLog lists a non-ground query without answers with probability 0.
+                let named = name_variables(&q.atom, nvars);
+                let id = e.atom_for_unprovable(&named);
+                e.add_answer(named, id, nvars, None)?;
+            }
             for (term, id) in answers {
                 if !p.is_false(&e.grounder.gp, id) {
-                    e.add_answer(term, id).map_err(|err| locate(err, q.loc))?;
+                    e.add_answer(term, id, nvars, Some(p))
+                        .map_err(|err| locate(err, q.loc))?;
                 }
             }
         }
         Ok(e)
+    }
+
+    /// The queries that rules `query(Q) :- Body` define: one per answer of the body.
+    fn rule_queries(&mut self) -> Result<Vec<Directive>, Error> {
+        let prog = self.grounder.program().clone();
+        let Some(&pid) = prog
+            .pred_ids
+            .get(&(Sym::new(QUERY_RULE), 1))
+            .filter(|&&p| prog.preds[p].defined)
+        else {
+            return Ok(Vec::new());
+        };
+        let loc = prog.clauses[prog.preds[pid].heads[0].0 as usize].loc;
+        let template = Term::app(Sym::new(QUERY_RULE), vec![Term::Var(0)]);
+        let answers = self
+            .grounder
+            .ground_atom(&template, 1)
+            .map_err(|err| locate(err, loc))?;
+        Ok(answers
+            .into_iter()
+            .map(|(t, _)| Directive {
+                atom: t.args()[0].clone(),
+                loc,
+            })
+            .collect())
+    }
+
+    /// `query(\+ A)`: one answer `\+ A'` per answer `A'` of `A` with the complementary
+    /// probability, or `\+ A` itself with probability 1 when `A` has no answer.
+    fn add_negated_query(&mut self, atom: &Term, nvars: u32) -> Result<(), Error> {
+        let not = |t: Term| Term::op(Sym::new("\\+"), vec![t]);
+        let answers = self.grounder.ground_atom(atom, nvars)?;
+        // ProbLog prints a negated query as `\+p(a)`.
+        let text = |t: &Term| format!("\\+{}", Show(t));
+        if answers.is_empty() {
+            let named = name_variables(atom, nvars);
+            let id = self.grounder.gp.certain_atom(not(named.clone()));
+            self.add_ground_answer_as(not(named.clone()), id, text(&named));
+        }
+        for (t, id) in answers {
+            if !t.is_ground() {
+                return Err(Error::Grounding(format!(
+                    "non-ground query answer {} (ProbLog: NonGroundQuery)",
+                    Show(&not(t))
+                )));
+            }
+            let neg = self.grounder.gp.negation_atom(not(t.clone()), id);
+            self.add_ground_answer_as(not(t.clone()), neg, text(&t));
+        }
+        self.results_dirty = true;
+        Ok(())
     }
 
     /// The query answers, in the order they were found.
@@ -164,33 +231,76 @@ impl Engine {
             answers
         };
         for (term, id) in answers {
-            ids.push(self.add_answer(term, id)?);
+            ids.extend(self.add_answer(term, id, nvars, None)?);
         }
         self.results_dirty = true;
         Ok(ids)
     }
 
     /// Registers one ground query answer (already grounded as atom `id`).
-    fn add_answer(&mut self, term: Term, id: AtomId) -> Result<QueryId, Error> {
-        if !term.is_ground() {
+    /// A non-ground answer is accepted when it is certainly true, as ProbLog accepts it: ProbLog
+    /// keeps one answer per clause that derived it, each must be certain (given the evidence,
+    /// when `propagated`), and each is listed with its variables named `X<n+1>`, `X<n+2>`, … for
+    /// a query with `query_vars` = n variables (numbered on for the next clause's answer).
+    fn add_answer(
+        &mut self,
+        term: Term,
+        id: AtomId,
+        query_vars: u32,
+        propagated: Option<&crate::propagate::Propagated>,
+    ) -> Result<Vec<QueryId>, Error> {
+        if term.is_ground() {
+            return Ok(vec![self.add_ground_answer(term, id)]);
+        }
+        let gp = &self.grounder.gp;
+        let mut by_clause: Vec<(u32, Vec<&[Lit]>)> = Vec::new();
+        for (c, b) in gp.nonground_rules.get(&id).map_or(&[][..], |b| &b[..]) {
+            match by_clause.iter_mut().find(|(k, _)| k == c) {
+                Some((_, bs)) => bs.push(b),
+                None => by_clause.push((*c, vec![b])),
+            }
+        }
+        let certain = |bodies: &[&[Lit]]| match propagated {
+            Some(p) => p.any_true(gp, bodies),
+            None => bodies.iter().any(|b| b.is_empty()),
+        };
+        if by_clause.is_empty() || !by_clause.iter().all(|(_, bs)| certain(bs)) {
             return Err(Error::Grounding(format!(
-                "not supported: non-ground query answer {}",
+                "non-ground query answer {} is probabilistic (ProbLog: NonGroundQuery)",
                 Show(&term)
             )));
         }
+        let nv = max_var(&term);
+        let mut ids = Vec::new();
+        for k in 0..by_clause.len() as u32 {
+            let named = name_variables(&term, query_vars + k * nv);
+            let atom = self.grounder.gp.certain_atom(named.clone());
+            ids.push(self.add_ground_answer(named, atom));
+        }
+        Ok(ids)
+    }
+
+    /// Registers one ground query answer (already grounded as atom `id`).
+    fn add_ground_answer(&mut self, term: Term, id: AtomId) -> QueryId {
+        let text = Show(&term).to_string();
+        self.add_ground_answer_as(term, id, text)
+    }
+
+    /// [`Engine::add_ground_answer`] printed as `text`.
+    fn add_ground_answer_as(&mut self, term: Term, id: AtomId, text: String) -> QueryId {
         if let Some(&q) = self.query_index.get(&id) {
-            return Ok(q);
+            return q;
         }
         let q = self.queries.len();
         self.queries.push(QueryAtom {
-            text: Show(&term).to_string(),
+            text,
             term,
             atom: id,
         });
         self.query_index.insert(id, q);
         self.attach_root(id);
         self.results_dirty = true;
-        Ok(q)
+        q
     }
 
     fn atom_for_unprovable(&mut self, atom: &Term) -> AtomId {
@@ -211,7 +321,7 @@ impl Engine {
     pub fn add_evidence(&mut self, atom: &Term, value: bool) -> Result<(), Error> {
         if !atom.is_ground() {
             return Err(Error::Grounding(format!(
-                "not supported: non-ground evidence {}",
+                "unsupported: non-ground evidence {}",
                 Show(atom)
             )));
         }
@@ -421,14 +531,22 @@ impl Engine {
     }
 
     /// Every query answer with its probability, as `(text, probability)`.
+    /// Two answers with the same text (different calls of an instantiation-sensitive
+    /// predicate) give one row with the later answer's probability, as ProbLog's query table does.
     pub fn query_all(&mut self) -> Result<Vec<(String, f64)>, Error> {
         self.refresh()?;
-        Ok(self
-            .queries
-            .iter()
-            .map(|q| q.text.clone())
-            .zip(self.results.iter().copied())
-            .collect())
+        let mut rows: Vec<(String, f64)> = Vec::with_capacity(self.queries.len());
+        let mut row_of: HashMap<&str, usize> = HashMap::default();
+        for (q, &p) in self.queries.iter().zip(&self.results) {
+            match row_of.get(q.text.as_str()) {
+                Some(&r) => rows[r].1 = p,
+                None => {
+                    row_of.insert(&q.text, rows.len());
+                    rows.push((q.text.clone(), p));
+                }
+            }
+        }
+        Ok(rows)
     }
 
     /// Natural log of the probability of all evidence (sum over components).
@@ -468,10 +586,24 @@ fn max_var(t: &Term) -> u32 {
     m
 }
 
+/// `t` with each variable `Var(k)` replaced by the atom `X<n+1+k>`, as ProbLog names the variables
+/// of a query with `n` variables in its output.
+fn name_variables(t: &Term, n: u32) -> Term {
+    match t {
+        Term::Var(k) => Term::atom(&format!("X{}", n + 1 + k)),
+        Term::App(a) => Term::App(std::rc::Rc::new(crate::term::App {
+            name: a.name,
+            args: a.args.iter().map(|x| name_variables(x, n)).collect(),
+            op: a.op,
+        })),
+        _ => t.clone(),
+    }
+}
+
 fn locate(err: Error, loc: crate::Loc) -> Error {
     match err {
         Error::Grounding(m)
-            if !m.contains(':') || m.starts_with("unknown") || m.starts_with("not supported") =>
+            if !m.contains(':') || m.starts_with("unknown") || m.starts_with("unsupported") =>
         {
             Error::Grounding(format!("{loc}: {m}"))
         }

@@ -63,6 +63,35 @@ pub struct Clause {
     pub loc: Loc,
 }
 
+impl Goal {
+    /// Whether the goal itself succeeds or fails depending on how instantiated its arguments are
+    /// (not just on their values): `\+`, `\=`, `==`, `\==` and the type tests.
+    pub fn is_instantiation_test(&self) -> bool {
+        use Builtin::*;
+        match self {
+            Goal::Not(_) => true,
+            Goal::Builtin { builtin, .. } => matches!(
+                builtin,
+                NotUnify
+                    | Same
+                    | NotSame
+                    | Var
+                    | Nonvar
+                    | Atom
+                    | Atomic
+                    | Number
+                    | Integer
+                    | Float
+                    | Compound
+                    | Callable
+                    | Ground
+                    | IsList
+            ),
+            _ => false,
+        }
+    }
+}
+
 impl Clause {
     /// Whether this clause introduces a random choice.
     pub fn is_probabilistic(&self) -> bool {
@@ -112,6 +141,10 @@ pub struct Pred {
     pub var_heads: Vec<(u32, u32)>,
     /// Whether any clause defines the predicate (false when only called).
     pub defined: bool,
+    /// Whether its answers are kept per call, as ProbLog keeps them, instead of shared by term:
+    /// true when it reaches, or is reached from, a predicate with `==`, `\==`, `\=`, a type
+    /// test or a negation, where answers can depend on how instantiated a call is.
+    pub instantiation_sensitive: bool,
 }
 
 /// A query or evidence directive.
@@ -136,7 +169,12 @@ pub struct Program {
     pub queries: Vec<Directive>,
     /// `evidence(…)` directives with their value, in source order.
     pub evidence: Vec<(Directive, bool)>,
+    /// `:- unknown(fail).`: calls to predicates without clauses fail instead of being errors.
+    pub unknown_fails: bool,
 }
+
+/// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
+pub const QUERY_RULE: &str = "'$query'";
 
 /// ProbLog's `library(lists)` predicates, written out in Prolog (our own definitions).
 const LISTS_LIBRARY: &str = r#"
@@ -168,6 +206,14 @@ numlist(L, H, []) :- L > H.
 numlist(L, H, [L|T]) :- L =< H, L1 is L + 1, numlist(L1, H, T).
 permutation([], []).
 permutation(L, [X|P]) :- select(X, L, R), permutation(R, P).
+nextto(X, Y, [X, Y|_]).
+nextto(X, Y, [_|T]) :- nextto(X, Y, T).
+same_length([], []).
+same_length([_|A], [_|B]) :- same_length(A, B).
+proper_length(L, N) :- is_list(L), length(L, N).
+delete([], _, []).
+delete([H|T], E, [H|R]) :- E \= H, delete(T, E, R).
+delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
 "#;
 
 struct Builder {
@@ -231,8 +277,18 @@ impl Builder {
             }
         }
         let (head, body) = match t.functor() {
-            Some((n, 2)) if n.as_str() == ":-" => (&t.args()[0], Some(&t.args()[1])),
+            // ProbLog reads `Head <- Body` as `Head :- Body`.
+            Some((n, 2)) if matches!(n.as_str(), ":-" | "<-") => (&t.args()[0], Some(&t.args()[1])),
             _ => (t, None),
+        };
+        // `query(Q) :- Body`: each answer of the body makes `Q` a query ([`QUERY_RULE`]).
+        let renamed;
+        let head = match head.functor() {
+            Some((n, 1)) if n.as_str() == "query" => {
+                renamed = Term::app(Sym::new(QUERY_RULE), head.args().to_vec());
+                &renamed
+            }
+            _ => head,
         };
         let heads = self.heads(head, loc)?;
         let body = match body {
@@ -281,7 +337,7 @@ impl Builder {
     fn evidence(&mut self, atom: &Term, value: bool, loc: Loc) -> Result<(), Error> {
         let atom = check_atom(atom, loc, "evidence")?;
         if !atom.is_ground() {
-            return Err(err(loc, "not supported: non-ground evidence"));
+            return Err(err(loc, "unsupported: non-ground evidence"));
         }
         self.prog.evidence.push((Directive { atom, loc }, value));
         Ok(())
@@ -289,6 +345,25 @@ impl Builder {
 
     fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
         if let Some((n, 1)) = d.functor() {
+            if n.as_str() == "unknown" {
+                return match &d.args()[0] {
+                    v if v.is_atom("fail") => {
+                        self.prog.unknown_fails = true;
+                        Ok(())
+                    }
+                    v if v.is_atom("error") => {
+                        self.prog.unknown_fails = false;
+                        Ok(())
+                    }
+                    v => Err(err(
+                        loc,
+                        format!(
+                            "unknown/1 takes fail or error, not {}",
+                            crate::term::Show(v)
+                        ),
+                    )),
+                };
+            }
             if n.as_str() == "use_module" {
                 let arg = &d.args()[0];
                 if let Some((l, 1)) = arg.functor() {
@@ -302,15 +377,18 @@ impl Builder {
                         return Ok(());
                     }
                 }
-                return Err(err(
-                    loc,
-                    format!("not supported: module {}", crate::term::Show(arg)),
-                ));
+                let shown = crate::term::Show(arg).to_string();
+                let what = if shown.trim_matches('\'').ends_with(".py") {
+                    format!("Python externs (use_module of {shown})")
+                } else {
+                    format!("module {shown}")
+                };
+                return Err(err(loc, format!("unsupported: {what}")));
             }
         }
         Err(err(
             loc,
-            format!("not supported: directive :- {}", crate::term::Show(d)),
+            format!("unsupported: directive :- {}", crate::term::Show(d)),
         ))
     }
 
@@ -344,10 +422,7 @@ impl Builder {
                 ));
             }
             if let Some(Term::Atom(s)) = h.prob.as_ref() {
-                return Err(err(
-                    loc,
-                    format!("not supported: probability annotation {s}"),
-                ));
+                return Err(err(loc, format!("unsupported: probability annotation {s}")));
             }
             heads.push(h);
         }
@@ -380,7 +455,7 @@ impl Builder {
             }
         };
         match t {
-            Term::Var(_) => Err(err(loc, "not supported: variable goals (meta-calls)")),
+            Term::Var(_) => Err(err(loc, "unsupported: variable goals (meta-calls)")),
             Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
                 loc,
                 format!("goal is not callable: {}", crate::term::Show(t)),
@@ -402,7 +477,7 @@ impl Builder {
                             .iter()
                             .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
                         {
-                            return Err(err(loc, "not supported: if-then-else (->)"));
+                            return Err(err(loc, "unsupported: if-then-else (->)"));
                         }
                         Ok(Goal::Disj(
                             alts.iter()
@@ -413,8 +488,8 @@ impl Builder {
                     ("\\+", 1) | ("not", 1) => {
                         Ok(Goal::Not(Box::new(self.goal(&t.args()[0], loc)?)))
                     }
-                    ("->", 2) | ("*->", 2) => Err(err(loc, "not supported: if-then-else (->)")),
-                    ("!", 0) => Err(err(loc, "not supported: cut (!)")),
+                    ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
+                    ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
                     ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
                     _ => {
                         if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
@@ -425,10 +500,7 @@ impl Builder {
                             });
                         }
                         if crate::builtins::is_unsupported(name.as_str(), arity) {
-                            return Err(err(
-                                loc,
-                                format!("not supported: built-in {name}/{arity}"),
-                            ));
+                            return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
                         }
                         let pred = self.pred_id(name, arity);
                         Ok(Goal::Call {
@@ -465,7 +537,54 @@ impl Program {
         for pc in clauses {
             b.add(pc)?;
         }
+        b.prog.mark_instantiation_sensitive();
         Ok(b.prog)
+    }
+
+    /// Marks the predicates whose answers are kept per call: those with a meta-logical goal (see
+    /// [`Goal::is_instantiation_test`]) in a body, their callers, and everything these call.
+    fn mark_instantiation_sensitive(&mut self) {
+        let mut calls: Vec<Vec<usize>> = vec![Vec::new(); self.preds.len()];
+        let mut direct = vec![false; self.preds.len()];
+        for (pid, pred) in self.preds.iter().enumerate() {
+            for &(cid, _) in &pred.heads {
+                let mut stack = vec![&self.clauses[cid as usize].body];
+                while let Some(g) = stack.pop() {
+                    direct[pid] |= g.is_instantiation_test();
+                    match g {
+                        Goal::Conj(gs) | Goal::Disj(gs) => stack.extend(gs.iter()),
+                        Goal::Not(g) => stack.push(g),
+                        Goal::Call { pred, .. } => calls[pid].push(*pred),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        // Callers of sensitive predicates are sensitive, and so are the predicates they call
+        // (a sensitive caller can tell apart answers that shared atoms would merge).
+        let mut sensitive = direct;
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for pid in 0..self.preds.len() {
+                if !sensitive[pid] && calls[pid].iter().any(|&q| sensitive[q]) {
+                    sensitive[pid] = true;
+                    changed = true;
+                }
+            }
+        }
+        let mut stack: Vec<usize> = (0..self.preds.len()).filter(|&p| sensitive[p]).collect();
+        while let Some(p) = stack.pop() {
+            for &q in &calls[p] {
+                if !sensitive[q] {
+                    sensitive[q] = true;
+                    stack.push(q);
+                }
+            }
+        }
+        for (pred, s) in self.preds.iter_mut().zip(sensitive) {
+            pred.instantiation_sensitive = s;
+        }
     }
 
     /// The predicate index for a callable term, if any clause or call mentions it.
