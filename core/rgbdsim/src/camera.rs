@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::RgbdError;
+use crate::Error;
 
 /// Pinhole intrinsics without distortion; pixel (0, 0) is the centre of the top-left pixel (as ROS's
 /// camera_info and OpenCV have it).
@@ -31,15 +31,15 @@ impl Intrinsics {
         height: usize,
         hfov_deg: f64,
         vfov_deg: f64,
-    ) -> Result<Intrinsics, RgbdError> {
+    ) -> Result<Intrinsics, Error> {
         if width == 0 || height == 0 || width > 8192 || height > 8192 {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "image size {width} x {height}: each side must be 1 to 8192 pixels"
             )));
         }
         for (what, fov) in [("horizontal", hfov_deg), ("vertical", vfov_deg)] {
             if !(fov.is_finite() && fov > 0.0 && fov < 170.0) {
-                return Err(RgbdError::Invalid(format!(
+                return Err(Error::Invalid(format!(
                     "{what} field of view {fov}° must be in (0, 170)"
                 )));
             }

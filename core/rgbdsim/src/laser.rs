@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::noise::{Gaussian, NoiseModel};
 use crate::scene::{first_hit, Scene};
-use crate::RgbdError;
+use crate::Error;
 
 /// The laser's beams and range limits (sensor_msgs/LaserScan's fields).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,9 +37,9 @@ impl Default for LaserConfig {
 
 impl LaserConfig {
     /// Checks the beams and the range limits; the error names the bad value.
-    pub fn validate(&self) -> Result<(), RgbdError> {
+    pub fn validate(&self) -> Result<(), Error> {
         if self.beams < 2 || self.beams > 100_000 {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "laser beams must be 2 to 100000, got {}",
                 self.beams
             )));
@@ -49,7 +49,7 @@ impl LaserConfig {
             && self.angle_min < self.angle_max
             && self.angle_max - self.angle_min <= std::f64::consts::TAU)
         {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "laser angles [{}, {}] must be finite, increasing and span at most 2π",
                 self.angle_min, self.angle_max
             )));
@@ -59,7 +59,7 @@ impl LaserConfig {
             && self.range_max > self.range_min
             && self.range_max.is_finite())
         {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "laser range [{}, {}] must be finite with 0 <= min < max",
                 self.range_min, self.range_max
             )));

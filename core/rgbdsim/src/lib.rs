@@ -8,6 +8,7 @@
 
 pub mod camera;
 pub mod cloud;
+pub mod error;
 pub mod laser;
 pub mod noise;
 pub mod render;
@@ -15,48 +16,13 @@ pub mod scene;
 pub mod texture;
 pub mod world;
 
-use std::path::PathBuf;
-
 pub use camera::{Intrinsics, Mount};
+pub use error::Error;
 pub use laser::LaserConfig;
 pub use noise::NoiseModel;
 pub use render::{Frame, NO_SOLID};
 pub use scene::{Scene, Shape, Solid};
 pub use world::{Placement, World};
-
-/// What can go wrong loading a world or changing it.
-#[derive(Debug, thiserror::Error)]
-pub enum RgbdError {
-    /// A file could not be read.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        message: String,
-    },
-    /// A file is malformed or its content is inconsistent.
-    #[error("{path}: {message}")]
-    File {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong, naming the entry.
-        message: String,
-    },
-    /// A value is out of range; the message names it.
-    #[error("{0}")]
-    Invalid(String),
-    /// A name that the world does not have.
-    #[error("unknown {what} {name:?} (known: {})", known.join(", "))]
-    Unknown {
-        /// `object`, `door` or `furniture`.
-        what: &'static str,
-        /// The name asked for.
-        name: String,
-        /// The names there are.
-        known: Vec<String>,
-    },
-}
 
 /// The sensors on the robot: the camera and its mount, the laser, their noise and its seed.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,7 +54,7 @@ impl Default for Rig {
 
 impl Rig {
     /// Checks the noise and the laser's configuration.
-    pub fn validate(&self) -> Result<(), RgbdError> {
+    pub fn validate(&self) -> Result<(), Error> {
         self.noise.validate()?;
         self.laser.validate()
     }

@@ -6,7 +6,7 @@
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::RgbdError;
+use crate::Error;
 
 /// The noise and range limits of the simulated sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,7 +56,7 @@ impl NoiseModel {
     }
 
     /// Checks that every value is usable; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), RgbdError> {
+    pub fn validate(&self) -> Result<(), Error> {
         let non_negative = [
             ("depth_sigma_base", self.depth_sigma_base),
             ("depth_sigma_quadratic", self.depth_sigma_quadratic),
@@ -66,19 +66,19 @@ impl NoiseModel {
         ];
         for (name, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(RgbdError::Invalid(format!(
+                return Err(Error::Invalid(format!(
                     "noise {name} must be a non-negative number, got {v}"
                 )));
             }
         }
         if !(self.max_depth.is_finite() && self.max_depth > self.min_depth) {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "noise max_depth {} must be finite and beyond min_depth {}",
                 self.max_depth, self.min_depth
             )));
         }
         if self.edge_jump_ratio.is_nan() || self.edge_jump_ratio <= 0.0 {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "noise edge_jump_ratio must be positive (infinity: no holes), got {}",
                 self.edge_jump_ratio
             )));

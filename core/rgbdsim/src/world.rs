@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::scene::{Scene, Shape, Solid};
 use crate::texture::Texture;
-use crate::RgbdError;
+use crate::Error;
 
 /// A world file as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -131,28 +131,28 @@ pub struct World {
 
 impl World {
     /// Reads a world file and the layout it names; errors name the file and the offending entry.
-    pub fn load(path: &Path) -> Result<World, RgbdError> {
-        let text = std::fs::read_to_string(path).map_err(|e| RgbdError::Io {
+    pub fn load(path: &Path) -> Result<World, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.into(),
             message: e.to_string(),
         })?;
-        let file: WorldFile = serde_yaml::from_str(&text).map_err(|e| RgbdError::File {
+        let file: WorldFile = serde_yaml::from_str(&text).map_err(|e| Error::File {
             path: path.into(),
             message: e.to_string(),
         })?;
         let layout_path = path.parent().unwrap_or(Path::new(".")).join(&file.layout);
-        let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| RgbdError::File {
+        let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| Error::File {
             path: layout_path.clone(),
             message: e.to_string(),
         })?;
-        World::new(layout, file).map_err(|e| RgbdError::File {
+        World::new(layout, file).map_err(|e| Error::File {
             path: path.into(),
             message: e.to_string(),
         })
     }
 
     /// A world from a layout and a world file; every door starts open.
-    pub fn new(layout: Layout, file: WorldFile) -> Result<World, RgbdError> {
+    pub fn new(layout: Layout, file: WorldFile) -> Result<World, Error> {
         let world = World {
             door_open: vec![true; layout.doors.len()],
             layout,
@@ -162,8 +162,8 @@ impl World {
         Ok(world)
     }
 
-    fn validate(&self) -> Result<(), RgbdError> {
-        let bad = |m: String| Err(RgbdError::Invalid(m));
+    fn validate(&self) -> Result<(), Error> {
+        let bad = |m: String| Err(Error::Invalid(m));
         let positive = |what: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -230,12 +230,12 @@ impl World {
     }
 
     /// Whether the named door is open.
-    pub fn door_is_open(&self, door: &str) -> Result<bool, RgbdError> {
+    pub fn door_is_open(&self, door: &str) -> Result<bool, Error> {
         Ok(self.door_open[self.door_index(door)?])
     }
 
     /// Opens or closes a door.
-    pub fn set_door(&mut self, door: &str, open: bool) -> Result<(), RgbdError> {
+    pub fn set_door(&mut self, door: &str, open: bool) -> Result<(), Error> {
         let i = self.door_index(door)?;
         self.door_open[i] = open;
         Ok(())
@@ -270,13 +270,13 @@ impl World {
 
     /// Moves an object onto a piece of furniture; nothing changes when the object or the furniture is unknown or
     /// the object's centre would not be over the furniture's top.
-    pub fn place(&mut self, object: &str, placement: Placement) -> Result<(), RgbdError> {
+    pub fn place(&mut self, object: &str, placement: Placement) -> Result<(), Error> {
         let i = self
             .file
             .objects
             .iter()
             .position(|o| o.name == object)
-            .ok_or_else(|| RgbdError::Unknown {
+            .ok_or_else(|| Error::Unknown {
                 what: "object",
                 name: object.into(),
                 known: self.file.objects.iter().map(|o| o.name.clone()).collect(),
@@ -286,11 +286,11 @@ impl World {
         Ok(())
     }
 
-    fn check_placement(&self, object: &str, p: &Placement) -> Result<(), RgbdError> {
+    fn check_placement(&self, object: &str, p: &Placement) -> Result<(), Error> {
         let f = self
             .layout
             .furniture_named(&p.furniture)
-            .ok_or_else(|| RgbdError::Unknown {
+            .ok_or_else(|| Error::Unknown {
                 what: "furniture",
                 name: p.furniture.clone(),
                 known: self
@@ -303,7 +303,7 @@ impl World {
         let (cx, cy) = f.centre();
         let (x, y) = (cx + p.offset[0], cy + p.offset[1]);
         if !(p.offset.iter().all(|v| v.is_finite()) && p.yaw.is_finite() && inside(&f.rect, x, y)) {
-            return Err(RgbdError::Invalid(format!(
+            return Err(Error::Invalid(format!(
                 "object {object:?}: offset {:?} (yaw {}) puts its centre off the top of {:?} {:?}",
                 p.offset, p.yaw, p.furniture, f.rect
             )));
@@ -311,12 +311,12 @@ impl World {
         Ok(())
     }
 
-    fn door_index(&self, door: &str) -> Result<usize, RgbdError> {
+    fn door_index(&self, door: &str) -> Result<usize, Error> {
         self.layout
             .doors
             .iter()
             .position(|d| d.name == door)
-            .ok_or_else(|| RgbdError::Unknown {
+            .ok_or_else(|| Error::Unknown {
                 what: "door",
                 name: door.into(),
                 known: self.layout.doors.iter().map(|d| d.name.clone()).collect(),
