@@ -1,7 +1,7 @@
 //! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
 
 use clap::Subcommand;
-use experiments::bench::{pomdp, problog, team, vision2d, vsearch};
+use experiments::bench::{pomdp, problog, rgbd, team, vision2d, vsearch};
 
 /// The benchmarks.
 #[derive(Subcommand)]
@@ -14,6 +14,8 @@ pub enum Bench {
     Pomdp(pomdp::Args),
     /// Multirobot search: 1000 trials of one Table 1 column per method.
     Team(team::Args),
+    /// The simulated RGB-D camera and laser: frames per second of 640×480 RGB-D on one core.
+    Rgbd(rgbd::Args),
     /// 2D detection: our BRIEF (multi-view and single-view) beside OpenCV's ORB on the opencv-doc image pairs.
     Vision2d(vision2d::Args),
 }
@@ -25,6 +27,7 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Problog(args) => problog::run(args),
         Bench::Pomdp(args) => pomdp::run(args),
         Bench::Team(args) => team::run(args),
+        Bench::Rgbd(args) => rgbd::run(args),
         Bench::Vision2d(args) => vision2d::run(args),
     }
 }
