@@ -99,7 +99,7 @@ pub enum PacketError {
 
 /// Why a team state or simulation could not be set up.
 #[derive(Debug, thiserror::Error)]
-pub enum TeamError {
+pub enum Error {
     /// A parameter is out of range.
     #[error("{name}: {message}")]
     InvalidParameter {
@@ -116,16 +116,16 @@ pub enum TeamError {
     Vsearch(#[from] vsearch::Error),
 }
 
-/// `Ok(())` when `ok`, else an [`TeamError::InvalidParameter`] naming `name`.
+/// `Ok(())` when `ok`, else an [`Error::InvalidParameter`] naming `name`.
 pub(crate) fn check(
     ok: bool,
     name: &'static str,
     message: impl FnOnce() -> String,
-) -> Result<(), TeamError> {
+) -> Result<(), Error> {
     if ok {
         Ok(())
     } else {
-        Err(TeamError::InvalidParameter {
+        Err(Error::InvalidParameter {
             name,
             message: message(),
         })

@@ -2,7 +2,7 @@
 //! discovery flag per target and an action map, broadcasts them over an unreliable link, and merges what it
 //! receives; a simulator runs robot teams on grids with obstacles for the paper's Table 1 and Figs. 5–6.
 //!
-//! - [`TeamState`]: {B_i, f_i} per target (Eq. 11), the action map M (Eq. 12, optionally decaying), the merge
+//! - [`TeamState`] (`state.rs`): {B_i, f_i} per target (Eq. 11), the action map M (Eq. 12, optionally decaying), the merge
 //!   of a teammate's [`TeamPacket`] (Eq. 13 with visit-count trust weights, Eq. 14), stale and invalid packets
 //!   refused ([`Receipt`], [`PacketError`]), target choice (Eq. 15) traded off against A* distance.
 //! - [`TeamPacket`]: field for field `objsearch_msgs/TeamBelief`, with a compact binary encoding.
@@ -49,18 +49,23 @@
 //! neighbouring cell, after which nobody looks for them again: that caps every row near 0.97.
 
 mod error;
+mod merge;
 pub mod office;
 mod packet;
 mod path;
+mod scenario;
 mod sim;
 mod state;
+mod summary;
 
-pub use error::{PacketError, TeamError};
+pub use error::{Error, PacketError};
+pub use merge::Sharing;
 pub use packet::{GridInfo, TeamPacket};
 pub use path::{first_step, neighbours};
+pub use scenario::{PriorSpec, Scenario, World};
 pub use sim::{
-    derive_seed, run_trial, run_trial_with_changes, run_trials, MapChange, Method, PriorSpec,
-    Scenario, Summary, TeamConfig, TrialOutcome, World, FOUND_THRESHOLD, LOOK_INTERVAL,
-    TABLE1_DECOYS, TEAM_SENSOR,
+    derive_seed, run_trial, run_trial_with_changes, MapChange, Method, TeamConfig, TrialOutcome,
+    FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS, TEAM_SENSOR,
 };
-pub use state::{Receipt, Sharing, TargetChoice, TeamState, Teammate};
+pub use state::{Receipt, TargetChoice, TeamState, Teammate};
+pub use summary::{run_trials, Summary};

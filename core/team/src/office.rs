@@ -9,7 +9,7 @@
 //! doors close, so they differ only by the doors.
 
 use crate::error::check;
-use crate::{MapChange, Scenario, TeamConfig, TeamError, TrialOutcome, World};
+use crate::{Error, MapChange, Scenario, TeamConfig, TrialOutcome, World};
 use gridmap::layout::Layout;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -42,7 +42,7 @@ impl OfficeFloor {
         cell: f64,
         obstacle_fraction: f64,
         start: &str,
-    ) -> Result<Self, TeamError> {
+    ) -> Result<Self, Error> {
         let params = SearchGridParams {
             cell_size: cell,
             obstacle_fraction,
@@ -117,7 +117,7 @@ impl OfficeFloor {
     }
 
     /// The grid with the doors `closed` (indices into `doors`) closed.
-    pub fn closed(&self, closed: &[usize]) -> Result<SearchGrid, TeamError> {
+    pub fn closed(&self, closed: &[usize]) -> Result<SearchGrid, Error> {
         let cells: Vec<usize> = closed
             .iter()
             .flat_map(|&d| self.doors[d].1.iter().copied())
@@ -126,7 +126,7 @@ impl OfficeFloor {
     }
 
     /// The start cells of `robots` robots: the start and the free cells nearest to it (not doorways).
-    pub fn starts(&self, robots: usize) -> Result<Vec<usize>, TeamError> {
+    pub fn starts(&self, robots: usize) -> Result<Vec<usize>, Error> {
         let field = DistanceField::new(&Traversability::from_search_grid(&self.grid), self.start)?;
         let mut cells: Vec<usize> = self
             .grid
@@ -197,13 +197,13 @@ pub fn plan_trial(
 /// after each. `world_on` builds the world (policy) on a grid. Same seed, same pairs.
 pub fn run_pairs(
     floor: &OfficeFloor,
-    world_on: &(dyn Fn(SearchGrid) -> Result<World, TeamError> + Sync),
+    world_on: &(dyn Fn(SearchGrid) -> Result<World, Error> + Sync),
     config: &TeamConfig,
     close_doors: usize,
     trials: usize,
     seed: u64,
     progress: impl Fn() + Sync,
-) -> Result<Vec<TrialPair>, TeamError> {
+) -> Result<Vec<TrialPair>, Error> {
     let open = world_on(floor.grid.clone())?;
     let starts = floor.starts(config.robots)?;
     let targets = floor.target_cells(&starts);
@@ -260,9 +260,9 @@ pub fn accuracy(outcomes: &[&TrialOutcome], checkpoints: usize) -> Vec<f64> {
         .collect()
 }
 
-/// An [`TeamError::InvalidParameter`] naming `name`.
-fn invalid(name: &'static str, message: String) -> TeamError {
-    TeamError::InvalidParameter { name, message }
+/// An [`Error::InvalidParameter`] naming `name`.
+fn invalid(name: &'static str, message: String) -> Error {
+    Error::InvalidParameter { name, message }
 }
 
 #[cfg(test)]
@@ -280,7 +280,7 @@ mod tests {
     }
 
     /// A world with a hand-made kernel (looks where the belief is): no training in tests.
-    fn world_on(grid: SearchGrid) -> Result<World, TeamError> {
+    fn world_on(grid: SearchGrid) -> Result<World, Error> {
         let base = SearchGrid::open(5, 5).unwrap();
         let n = base.len();
         let w: Vec<f64> = (0..n * n)

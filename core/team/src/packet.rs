@@ -2,7 +2,9 @@
 //! encoding for links that carry bytes.
 
 use crate::error::PacketError;
+use crate::merge::Heard;
 use gridmap::Pose2;
+use vsearch::SearchGrid;
 
 /// Geometry of the search grid, as `nav_msgs/MapMetaData` carries it (without `map_load_time`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -77,6 +79,116 @@ impl TeamPacket {
     /// The contents are checked only when the packet is received ([`crate::TeamState::receive`]).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, PacketError> {
         bincode::deserialize(bytes).map_err(|e| PacketError::Malformed(e.to_string()))
+    }
+
+    /// Checks a received packet against the receiver: `robot_id`, its `grid` and its `targets`. Returns, for
+    /// each of the packet's targets, the receiver's index, and the packet as Eq. 13 uses it (beliefs
+    /// normalised on the receiver's free cells). Fails, naming the sender and the problem, for a packet from
+    /// `robot_id` itself, an unknown or repeated target, another grid size, arrays of the wrong length,
+    /// negative or non-finite values, a belief with no mass on the free cells, or a bad `current_target`.
+    pub(crate) fn check(
+        &self,
+        robot_id: &str,
+        grid: &SearchGrid,
+        targets: &[String],
+    ) -> Result<(Vec<usize>, Heard), PacketError> {
+        let robot = || self.robot_id.clone();
+        if self.robot_id == robot_id {
+            return Err(PacketError::OwnPacket { robot: robot() });
+        }
+        let n = grid.len();
+        if self.grid.width as usize != grid.width() || self.grid.height as usize != grid.height() {
+            return Err(PacketError::GridSize {
+                robot: robot(),
+                got_width: self.grid.width,
+                got_height: self.grid.height,
+                width: grid.width(),
+                height: grid.height(),
+            });
+        }
+        let mut index = Vec::with_capacity(self.targets.len());
+        for (k, name) in self.targets.iter().enumerate() {
+            if self.targets[..k].contains(name) {
+                return Err(PacketError::DuplicateTarget {
+                    robot: robot(),
+                    target: name.clone(),
+                });
+            }
+            match targets.iter().position(|t| t == name) {
+                Some(i) => index.push(i),
+                None => {
+                    return Err(PacketError::UnknownTarget {
+                        robot: robot(),
+                        target: name.clone(),
+                        known: targets.to_vec(),
+                    })
+                }
+            }
+        }
+        let lengths = [
+            ("beliefs", self.beliefs.len(), self.targets.len() * n),
+            ("discovered", self.discovered.len(), self.targets.len()),
+            ("action_map", self.action_map.len(), n),
+        ];
+        for (what, got, expected) in lengths {
+            if got != expected {
+                return Err(PacketError::Length {
+                    robot: robot(),
+                    what,
+                    got,
+                    expected,
+                });
+            }
+        }
+        let bad = |v: f32| !(v.is_finite() && v >= 0.0);
+        if let Some((j, &v)) = self.action_map.iter().enumerate().find(|(_, &v)| bad(v)) {
+            return Err(PacketError::BadValue {
+                robot: robot(),
+                what: "action_map".into(),
+                index: j,
+                value: v,
+            });
+        }
+        if self.current_target < -1 || self.current_target >= self.targets.len() as i32 {
+            return Err(PacketError::CurrentTarget {
+                robot: robot(),
+                index: self.current_target,
+                count: self.targets.len(),
+            });
+        }
+        let mut heard = Heard {
+            beliefs: vec![None; targets.len()],
+            action_map: self.action_map.iter().map(|&m| m as f64).collect(),
+        };
+        for (k, &i) in index.iter().enumerate() {
+            let block = &self.beliefs[k * n..(k + 1) * n];
+            if let Some((j, &v)) = block.iter().enumerate().find(|(_, &v)| bad(v)) {
+                return Err(PacketError::BadValue {
+                    robot: robot(),
+                    what: format!("beliefs of {}", self.targets[k]),
+                    index: j,
+                    value: v,
+                });
+            }
+            let values: Vec<f64> = (0..n)
+                .map(|j| {
+                    if grid.is_blocked(j) {
+                        0.0
+                    } else {
+                        block[j] as f64
+                    }
+                })
+                .collect();
+            let sum: f64 = values.iter().sum();
+            if !(sum > 0.0 && sum.is_finite()) {
+                return Err(PacketError::NoMass {
+                    robot: robot(),
+                    target: self.targets[k].clone(),
+                });
+            }
+            heard.beliefs[i] = Some(values.iter().map(|v| v / sum).collect());
+        }
+        Ok((index, heard))
     }
 }
 

@@ -13,18 +13,19 @@
 //! covered distance d is the fraction of targets localised by the last tick at which the robots' mean
 //! travelled distance was at most d × map side.
 
-use crate::error::{check, TeamError};
+use crate::error::{check, Error};
+use crate::merge::Sharing;
 use crate::packet::GridInfo;
 use crate::path::{first_step, neighbours};
-use crate::state::{Sharing, TargetChoice, TeamState};
+use crate::scenario::{PriorSpec, Scenario, World};
+use crate::state::{TargetChoice, TeamState};
 use gridmap::Pose2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use vsearch::{
-    Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
-    ObservationModel, Policy, SearchGrid, Sensed, Traversability, View,
+    DistanceField, HotSpotParams, HotSpotPlanner, Observation, ObservationModel, Policy, Sensed,
+    View,
 };
 
 /// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
@@ -115,74 +116,6 @@ impl Method {
     }
 }
 
-/// The initial belief of every target (the same for every robot).
-///
-/// **Interpretation** of the paper's §4.2: for Fig. 5, "a Gaussian bias (20 %) was added to initial belief in a
-/// 3×3 area around every target — the belief vector was then normalized": each target's belief starts
-/// uniform over the free cells (total 1), a 3×3 Gaussian bump (σ = 1 cell, weights e^{−d²/2} on the free cells
-/// of the window) of total `bias` (0.2) is added around that target's true cell, and the belief is
-/// normalised. Each robot keeps one belief per target, so "every target" is read as "each target's belief
-/// around its own target". For Table 1, "prior belief was assigned to multiple areas in the map (including
-/// the target location)": the same bump on the true cell and on `decoys` further free cells drawn at random
-/// (not the true cell), so the prior points at several areas of which one holds the target. `bias = 0` is the
-/// uninformed (uniform) prior.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PriorSpec {
-    /// Mass added in each bump, relative to the uniform part's 1 (non-negative).
-    pub bias: f64,
-    /// Bumps on random free cells besides the one on the target's true cell.
-    pub decoys: usize,
-}
-
-impl PriorSpec {
-    /// The prior with bumps centred on the cells `areas`.
-    pub fn belief(&self, grid: &SearchGrid, areas: &[usize]) -> Result<Belief, TeamError> {
-        let u = 1.0 / grid.free_count() as f64;
-        let mut values: Vec<f64> = (0..grid.len())
-            .map(|j| if grid.is_blocked(j) { 0.0 } else { u })
-            .collect();
-        for &c in areas {
-            let (cx, cy) = grid.coords(c);
-            let mut bump = Vec::with_capacity(9);
-            for y in cy.saturating_sub(1)..=(cy + 1).min(grid.height() - 1) {
-                for x in cx.saturating_sub(1)..=(cx + 1).min(grid.width() - 1) {
-                    let j = grid.index(x, y);
-                    if !grid.is_blocked(j) {
-                        let d2 = grid.cell_distance(j, c).powi(2);
-                        bump.push((j, (-d2 / 2.0).exp()));
-                    }
-                }
-            }
-            let total: f64 = bump.iter().map(|b| b.1).sum();
-            for (j, w) in bump {
-                values[j] += self.bias * w / total;
-            }
-        }
-        let sum: f64 = values.iter().sum();
-        values.iter_mut().for_each(|v| *v /= sum);
-        Ok(Belief::from_prior(grid, values)?)
-    }
-
-    /// The priors of targets in cells `targets`: for each, a bump on its cell plus `decoys` bumps on other
-    /// free cells drawn from `rng` (one draw per target).
-    pub fn priors(
-        &self,
-        grid: &SearchGrid,
-        targets: &[usize],
-        rng: &mut impl Rng,
-    ) -> Result<Vec<Belief>, TeamError> {
-        targets
-            .iter()
-            .map(|&t| {
-                let others: Vec<usize> = grid.free_cells().filter(|&c| c != t).collect();
-                let mut areas = vec![t];
-                areas.extend(others.choose_multiple(rng, self.decoys));
-                self.belief(grid, &areas)
-            })
-            .collect()
-    }
-}
-
 /// Everything about a team search but the layout.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TeamConfig {
@@ -255,7 +188,7 @@ impl Default for TeamConfig {
 
 impl TeamConfig {
     /// Checks the parameters, naming the first out of range.
-    pub fn validate(&self) -> Result<(), TeamError> {
+    pub fn validate(&self) -> Result<(), Error> {
         check(self.robots >= 1, "robots", || "need at least one".into())?;
         check(self.targets >= 1, "targets", || "need at least one".into())?;
         check((0.0..=1.0).contains(&self.csr), "csr", || {
@@ -297,113 +230,6 @@ impl TeamConfig {
         self.choice.validate()?;
         self.hot_spots.validate()?;
         Ok(())
-    }
-}
-
-/// The map, sensor and policy every robot shares.
-#[derive(Clone, Debug)]
-pub struct World {
-    /// The search grid (unit cells: one move = one cell).
-    pub grid: SearchGrid,
-    /// Where robots can drive.
-    pub trav: Traversability,
-    /// Eq. 3, both for simulating detections and for the robots' belief updates.
-    pub model: ObservationModel,
-    /// The convolutional policy on `grid`.
-    pub policy: ConvPolicy,
-}
-
-impl World {
-    /// A world on `grid` (robots drive on its free cells).
-    pub fn new(
-        grid: SearchGrid,
-        model: ObservationModel,
-        policy: ConvPolicy,
-    ) -> Result<Self, TeamError> {
-        model.validate()?;
-        let trav = Traversability::from_search_grid(&grid);
-        Ok(World {
-            grid,
-            trav,
-            model,
-            policy,
-        })
-    }
-}
-
-/// Where robots start and targets are, and the targets' priors.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scenario {
-    /// Start cell of each robot.
-    pub robots: Vec<usize>,
-    /// True cell of each target.
-    pub targets: Vec<usize>,
-    /// Prior belief of each target.
-    pub priors: Vec<Belief>,
-}
-
-impl Scenario {
-    /// Distinct random free cells for robots and targets (no two in one cell, all reachable from the first
-    /// robot), and priors per `config.prior`.
-    pub fn random(
-        world: &World,
-        config: &TeamConfig,
-        rng: &mut impl Rng,
-    ) -> Result<Self, TeamError> {
-        let free: Vec<usize> = world.grid.free_cells().collect();
-        let n = config.robots + config.targets;
-        check(free.len() >= n, "robots and targets", || {
-            format!("{n} do not fit in {} free cells", free.len())
-        })?;
-        let first = *free.choose(rng).expect("free cells exist");
-        let field = DistanceField::new(&world.trav, first)?;
-        let mut reachable: Vec<usize> = free
-            .into_iter()
-            .filter(|&c| c != first && field.get(c).is_finite())
-            .collect();
-        check(reachable.len() + 1 >= n, "robots and targets", || {
-            format!(
-                "{n} do not fit in the {} cells reachable from cell {first}",
-                reachable.len() + 1
-            )
-        })?;
-        reachable.shuffle(rng);
-        let mut cells = vec![first];
-        cells.extend_from_slice(&reachable[..n - 1]);
-        let targets = cells.split_off(config.robots);
-        let priors = config.prior.priors(&world.grid, &targets, rng)?;
-        Ok(Scenario {
-            robots: cells,
-            targets,
-            priors,
-        })
-    }
-
-    /// A fixed layout with priors per `config.prior` (extra areas drawn from `rng`).
-    pub fn fixed(
-        world: &World,
-        config: &TeamConfig,
-        robots: Vec<usize>,
-        targets: Vec<usize>,
-        rng: &mut impl Rng,
-    ) -> Result<Self, TeamError> {
-        let mut cells = robots.clone();
-        cells.extend(&targets);
-        for (k, &c) in cells.iter().enumerate() {
-            world.grid.check_cell(c)?;
-            check(world.trav.is_traversable(c), "layout", || {
-                format!("cell {c} is an obstacle")
-            })?;
-            check(!cells[..k].contains(&c), "layout", || {
-                format!("cell {c} holds two robots or targets")
-            })?;
-        }
-        let priors = config.prior.priors(&world.grid, &targets, rng)?;
-        Ok(Scenario {
-            robots,
-            targets,
-            priors,
-        })
     }
 }
 
@@ -460,7 +286,7 @@ pub fn run_trial(
     config: &TeamConfig,
     scenario: &Scenario,
     seed: u64,
-) -> Result<TrialOutcome, TeamError> {
+) -> Result<TrialOutcome, Error> {
     run_trial_with_changes(world, config, scenario, seed, &[])
 }
 
@@ -484,7 +310,7 @@ pub fn run_trial_with_changes(
     scenario: &Scenario,
     seed: u64,
     changes: &[MapChange],
-) -> Result<TrialOutcome, TeamError> {
+) -> Result<TrialOutcome, Error> {
     config.validate()?;
     check(
         changes.windows(2).all(|w| w[0].tick <= w[1].tick)
@@ -537,7 +363,7 @@ pub fn run_trial_with_changes(
                 path: Vec::new(),
             })
         })
-        .collect::<Result<Vec<_>, TeamError>>()?;
+        .collect::<Result<Vec<_>, Error>>()?;
     let mut link = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0));
     let planner = HotSpotPlanner::new(config.hot_spots)?;
     let side = grid.width().max(grid.height()) as f64;
@@ -640,7 +466,7 @@ fn step_robot(
     robot: &mut Robot,
     weights: &mut [f64],
     truth: &[usize],
-) -> Result<(), TeamError> {
+) -> Result<(), Error> {
     let (grid, trav) = (&world.grid, &world.trav);
     let field = DistanceField::new(trav, robot.cell)?;
     let pursued = robot
@@ -701,7 +527,7 @@ fn choose_action(
     robot: &mut Robot,
     field: &DistanceField,
     weights: &mut [f64],
-) -> Result<Option<usize>, TeamError> {
+) -> Result<Option<usize>, Error> {
     let (grid, trav) = (&world.grid, &world.trav);
     let state = &mut robot.state;
     let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
@@ -770,90 +596,4 @@ fn choose_action(
         },
     };
     Ok(Some(goal))
-}
-
-/// Totals over many trials.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Summary {
-    /// Trials run.
-    pub trials: usize,
-    /// Fraction of targets localised at each checkpoint.
-    pub accuracy: Vec<f64>,
-    /// Standard error of each `accuracy` (over trials, each trial's fraction of targets localised).
-    pub accuracy_se: Vec<f64>,
-    /// Per robot, per cell: how many ticks the robot ended in that cell, over all trials.
-    pub visits: Vec<Vec<u64>>,
-    /// Fraction of trials in which every robot was pursuing the first target found when it was found.
-    pub all_chased_first_found: f64,
-    /// Fraction of trials in which every target was discovered.
-    pub completed: f64,
-    /// Fraction of targets first discovered at a wrong cell (belief over the threshold where the target is
-    /// not): how often the team's merged evidence is overconfident.
-    pub wrong: f64,
-}
-
-/// Runs `trials` trials in parallel, trial t from seed `derive_seed(seed, t)`: random scenarios, or `fixed`
-/// robots and targets for every trial. Calls `progress` after each trial. Same seed, same summary.
-pub fn run_trials(
-    world: &World,
-    config: &TeamConfig,
-    fixed: Option<(&[usize], &[usize])>,
-    trials: usize,
-    seed: u64,
-    progress: impl Fn() + Sync,
-) -> Result<Summary, TeamError> {
-    config.validate()?;
-    let outcomes: Vec<TrialOutcome> = (0..trials as u64)
-        .into_par_iter()
-        .map(|t| {
-            let trial_seed = derive_seed(seed, t);
-            let mut rng = ChaCha8Rng::seed_from_u64(trial_seed);
-            let scenario = match fixed {
-                Some((r, k)) => Scenario::fixed(world, config, r.to_vec(), k.to_vec(), &mut rng)?,
-                None => Scenario::random(world, config, &mut rng)?,
-            };
-            let out = run_trial(world, config, &scenario, trial_seed);
-            progress();
-            out
-        })
-        .collect::<Result<_, _>>()?;
-    let n = outcomes.len().max(1) as f64;
-    let mut accuracy = vec![0.0; config.checkpoints.len()];
-    let mut square = vec![0.0; config.checkpoints.len()];
-    let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
-    let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
-    for o in &outcomes {
-        wrong += o
-            .discovered_at
-            .iter()
-            .zip(&o.targets)
-            .filter(|(d, t)| d.is_some_and(|d| d != **t))
-            .count();
-        for ((a, q), &l) in accuracy.iter_mut().zip(&mut square).zip(&o.localised) {
-            let f = l as f64 / config.targets as f64;
-            *a += f / n;
-            *q += f * f / n;
-        }
-        for (v, path) in visits.iter_mut().zip(&o.paths) {
-            for &c in path {
-                v[c] += 1;
-            }
-        }
-        chased += o.all_chased_first_found as usize;
-        completed += o.discovered_at.iter().all(|d| d.is_some()) as usize;
-    }
-    let accuracy_se = accuracy
-        .iter()
-        .zip(&square)
-        .map(|(a, q)| ((q - a * a).max(0.0) / (n - 1.0).max(1.0)).sqrt())
-        .collect();
-    Ok(Summary {
-        trials: outcomes.len(),
-        accuracy,
-        accuracy_se,
-        visits,
-        all_chased_first_found: chased as f64 / n,
-        completed: completed as f64 / n,
-        wrong: wrong as f64 / (config.targets as f64 * n),
-    })
 }

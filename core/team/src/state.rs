@@ -1,13 +1,16 @@
 //! One robot's team state (Eq. 11, 12): a belief and a discovery flag per target, the action map; merging a
 //! teammate's packet (Eq. 13, 14) and choosing the next target (Eq. 15).
 
-use crate::error::{check, PacketError, TeamError};
+mod choice;
+
+pub use choice::TargetChoice;
+
+use crate::error::{check, Error, PacketError};
+use crate::merge::{merge, Heard, Sharing};
 use crate::packet::{GridInfo, TeamPacket};
 use gridmap::Pose2;
 use std::collections::BTreeMap;
-use vsearch::{
-    Belief, DistanceField, Observation, ObservationModel, SearchGrid, Traversability, View,
-};
+use vsearch::{Belief, Observation, ObservationModel, SearchGrid, View};
 
 /// What [`TeamState::receive`] did with a valid packet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,101 +37,6 @@ pub struct Teammate {
     pub current_target: Option<usize>,
     /// The teammate's search cell when it sent the packet, if its pose is on the grid.
     pub cell: Option<usize>,
-}
-
-/// How a robot picks its next target (Eq. 15 with a distance trade-off).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct TargetChoice {
-    /// Exponent γ_t of the travel discount: target i scores max_j B_i(j) / (1 + d_A*(robot, j))^γ_t (the
-    /// Eq. 9b discount applied to Eq. 15), and the same for the cell it verifies ([`TeamState::verify_cell`]).
-    /// 0 gives the paper's plain Eq. 15. The default, 5, values a near look highly: with a wide sensor every
-    /// analysis informs on most of the map, so analyses per distance travelled count more than standing on
-    /// the very peak. Chosen among γ_t ∈ {1, 2, 3, 4, 5, 6, 8} by Proposed's mean accuracy over Table 1's
-    /// four distances on seeds 11–13 (0.762, 0.797, 0.804, 0.805, 0.805, 0.804, 0.792; 4 and 5 apart by
-    /// 0.0005), not on the seeds the experiments report (1–3).
-    pub gamma: f64,
-    /// Factor (in \[0, 1\]) on the score of a target that a teammate, per its last packet, pursues and has
-    /// precedence on: it is nearer to the target's best cell than this robot, or as near and its robot id
-    /// sorts first. 1 ignores teammates; the default 0 ranks such a target below every other open one, so a
-    /// robot takes it only when nothing else is left. **Interpretation:** the paper allows overlap on purpose yet
-    /// has robots "rarely go to the same target"; the packet's `current_target` and pose make that possible
-    /// without negotiation, and the id order settles ties (e.g. a uniform prior) the same way on every robot.
-    pub teammate_factor: f64,
-    /// Factor (in \[0, 1\]) on the belief of cells nearer (by travel) to a teammate's last known cell than to
-    /// this robot, in target choice and in the action weights: robots leave each other's surroundings to each
-    /// other and spread over the map. 1 ignores teammates. **Interpretation** of "an additional cost is
-    /// included to trade-off distance of travel against expected likelihood of locating the target".
-    pub territory_factor: f64,
-    /// Belief (in \[0, 1\]) above which a robot goes to verify its target's best peak
-    /// ([`TeamState::verify_cell`]) instead of following the action weights. 1 never does. The default,
-    /// 0.003, lies just above the uniform belief of Fig. 6's map (1/359), so an uninformed robot explores by
-    /// the action weights only until its first looks have lowered the cells it saw, and below Table 1's
-    /// prior peaks, so a robot with prior knowledge checks the likely places first. In the calibrated world
-    /// ([`crate::TEAM_SENSOR`]) a look sees most of the 7×7 map the baseline policy is trained on, so the
-    /// trained kernel carries little, and robots that explored by it for long wandered near their start:
-    /// Fig. 6 (seed 1) put 0.50 as many visits per cell near the targets as elsewhere with level 0.01, 1.65
-    /// with 0.003; Table 1 is the same with both (its peaks lie above 0.01).
-    pub verify_level: f64,
-}
-
-impl Default for TargetChoice {
-    fn default() -> Self {
-        TargetChoice {
-            gamma: 5.0,
-            teammate_factor: 0.0,
-            territory_factor: 0.02,
-            verify_level: 0.003,
-        }
-    }
-}
-
-impl TargetChoice {
-    /// Checks the parameters, naming the first out of range.
-    pub fn validate(&self) -> Result<(), TeamError> {
-        check(
-            self.gamma.is_finite() && self.gamma >= 0.0,
-            "target gamma",
-            || format!("must be non-negative, got {}", self.gamma),
-        )?;
-        check(
-            (0.0..=1.0).contains(&self.teammate_factor),
-            "teammate factor",
-            || format!("must be in [0, 1], got {}", self.teammate_factor),
-        )?;
-        check(
-            (0.0..=1.0).contains(&self.territory_factor),
-            "territory factor",
-            || format!("must be in [0, 1], got {}", self.territory_factor),
-        )?;
-        check(
-            (0.0..=1.0).contains(&self.verify_level),
-            "verify level",
-            || format!("must be in [0, 1], got {}", self.verify_level),
-        )
-    }
-}
-
-/// What a robot's packets carry as its beliefs, and so what Eq. 13 merges.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Sharing {
-    /// The robot's current beliefs, teammates' earlier packets merged in (the paper: "broadcasting a package
-    /// that includes its current belief vectors"). Each packet is merged into the receiver's current belief
-    /// once, on arrival.
-    #[default]
-    Current,
-    /// Only the robot's own evidence (prior and own observations). The receiver keeps every teammate's newest
-    /// packet and recomputes its merged belief from its own evidence and those; its own observations update
-    /// its own evidence only. An ablation: evidence of two robots about one cell is then always averaged by
-    /// Eq. 13, never compounded, so the CSR only sets how fresh the merge is (see `experiment team-fig5`).
-    OwnEvidence,
-}
-
-/// One teammate's packet as Eq. 13 uses it: its beliefs per target (by the receiver's target index; `None`
-/// for targets the packet did not cover), each normalised on the receiver's free cells, and its visit counts.
-#[derive(Clone, Debug)]
-struct Heard {
-    beliefs: Vec<Option<Vec<f64>>>,
-    action_map: Vec<f64>,
 }
 
 /// One robot's view of the team search (paper B §3.5).
@@ -172,7 +80,7 @@ impl TeamState {
         priors: Vec<Belief>,
         decay: f64,
         preference: usize,
-    ) -> Result<Self, TeamError> {
+    ) -> Result<Self, Error> {
         check(!targets.is_empty(), "targets", || {
             "the list is empty".into()
         })?;
@@ -237,7 +145,7 @@ impl TeamState {
 
     /// Replaces the map the robot senses on (line of sight, views) by `grid`, the same size: a door that
     /// closed or opened. Beliefs and the action map are kept. Fails for a grid of another size.
-    pub fn set_grid(&mut self, grid: &SearchGrid) -> Result<(), TeamError> {
+    pub fn set_grid(&mut self, grid: &SearchGrid) -> Result<(), Error> {
         check(
             grid.width() == self.grid.width() && grid.height() == self.grid.height(),
             "grid",
@@ -336,7 +244,7 @@ impl TeamState {
         view: View,
         target: usize,
         at: usize,
-    ) -> Result<f64, TeamError> {
+    ) -> Result<f64, Error> {
         match self.sharing {
             Sharing::Current => {
                 Ok(self.beliefs[target].update_located(&self.grid, model, view, at)?)
@@ -463,9 +371,6 @@ impl TeamState {
     /// number is not newer than the last merged one from the same sender is ignored ([`Receipt::Stale`]).
     pub fn receive(&mut self, p: &TeamPacket) -> Result<Receipt, PacketError> {
         let robot = || p.robot_id.clone();
-        if p.robot_id == self.robot_id {
-            return Err(PacketError::OwnPacket { robot: robot() });
-        }
         if let Some(mate) = self.teammates.get(&p.robot_id) {
             if p.sequence <= mate.sequence {
                 return Ok(Receipt::Stale {
@@ -473,100 +378,7 @@ impl TeamState {
                 });
             }
         }
-        let n = self.grid.len();
-        if p.grid.width as usize != self.grid.width()
-            || p.grid.height as usize != self.grid.height()
-        {
-            return Err(PacketError::GridSize {
-                robot: robot(),
-                got_width: p.grid.width,
-                got_height: p.grid.height,
-                width: self.grid.width(),
-                height: self.grid.height(),
-            });
-        }
-        let mut index = Vec::with_capacity(p.targets.len());
-        for (k, name) in p.targets.iter().enumerate() {
-            if p.targets[..k].contains(name) {
-                return Err(PacketError::DuplicateTarget {
-                    robot: robot(),
-                    target: name.clone(),
-                });
-            }
-            match self.targets.iter().position(|t| t == name) {
-                Some(i) => index.push(i),
-                None => {
-                    return Err(PacketError::UnknownTarget {
-                        robot: robot(),
-                        target: name.clone(),
-                        known: self.targets.clone(),
-                    })
-                }
-            }
-        }
-        let lengths = [
-            ("beliefs", p.beliefs.len(), p.targets.len() * n),
-            ("discovered", p.discovered.len(), p.targets.len()),
-            ("action_map", p.action_map.len(), n),
-        ];
-        for (what, got, expected) in lengths {
-            if got != expected {
-                return Err(PacketError::Length {
-                    robot: robot(),
-                    what,
-                    got,
-                    expected,
-                });
-            }
-        }
-        let bad = |v: f32| !(v.is_finite() && v >= 0.0);
-        if let Some((j, &v)) = p.action_map.iter().enumerate().find(|(_, &v)| bad(v)) {
-            return Err(PacketError::BadValue {
-                robot: robot(),
-                what: "action_map".into(),
-                index: j,
-                value: v,
-            });
-        }
-        if p.current_target < -1 || p.current_target >= p.targets.len() as i32 {
-            return Err(PacketError::CurrentTarget {
-                robot: robot(),
-                index: p.current_target,
-                count: p.targets.len(),
-            });
-        }
-        let mut heard = Heard {
-            beliefs: vec![None; self.targets.len()],
-            action_map: p.action_map.iter().map(|&m| m as f64).collect(),
-        };
-        for (k, &i) in index.iter().enumerate() {
-            let block = &p.beliefs[k * n..(k + 1) * n];
-            if let Some((j, &v)) = block.iter().enumerate().find(|(_, &v)| bad(v)) {
-                return Err(PacketError::BadValue {
-                    robot: robot(),
-                    what: format!("beliefs of {}", p.targets[k]),
-                    index: j,
-                    value: v,
-                });
-            }
-            let values: Vec<f64> = (0..n)
-                .map(|j| {
-                    if self.grid.is_blocked(j) {
-                        0.0
-                    } else {
-                        block[j] as f64
-                    }
-                })
-                .collect();
-            let sum: f64 = values.iter().sum();
-            if !(sum > 0.0 && sum.is_finite()) {
-                return Err(PacketError::NoMass {
-                    robot: robot(),
-                    target: p.targets[k].clone(),
-                });
-            }
-            heard.beliefs[i] = Some(values.iter().map(|v| v / sum).collect());
-        }
+        let (index, heard) = p.check(&self.robot_id, &self.grid, &self.targets)?;
         let mut merged = Vec::with_capacity(index.len());
         for (k, &i) in index.iter().enumerate() {
             let b = match self.sharing {
@@ -617,187 +429,6 @@ impl TeamState {
             targets: index.len(),
         })
     }
-
-    /// The per-cell factors of [`TargetChoice::territory_factor`]: `territory_factor` on cells strictly nearer
-    /// (by travel) to some teammate's last known cell than to the robot (`field` is the robot's), 1 elsewhere.
-    pub fn territory(
-        &self,
-        trav: &Traversability,
-        field: &DistanceField,
-        choice: &TargetChoice,
-    ) -> Result<Vec<f64>, TeamError> {
-        let mut factors = vec![1.0; self.grid.len()];
-        if choice.territory_factor >= 1.0 {
-            return Ok(factors);
-        }
-        for cell in self.teammates.values().filter_map(|m| m.cell) {
-            if !trav.is_traversable(cell) {
-                continue;
-            }
-            let mate = DistanceField::new(trav, cell)?;
-            for (j, f) in factors.iter_mut().enumerate() {
-                if mate.get(j) < field.get(j) {
-                    *f = choice.territory_factor;
-                }
-            }
-        }
-        Ok(factors)
-    }
-
-    /// The score of target `i` under Eq. 15 traded off against travel, from the robot's distance `field`:
-    /// max_j B_i(j) · t_j / (1 + d_A*(robot, j))^γ_t (the Eq. 9b discount, t the [`TeamState::territory`]
-    /// factors; γ_t = 0 and t = 1 give the paper's plain Eq. 15), times `teammate_factor` when a teammate
-    /// with precedence pursues target i (see [`TargetChoice::teammate_factor`]). Returns the score and the best cell; `None` for a
-    /// discovered target or one with no reachable cell.
-    pub fn target_score(
-        &self,
-        i: usize,
-        trav: &Traversability,
-        field: &DistanceField,
-        territory: &[f64],
-        choice: &TargetChoice,
-    ) -> Option<(f64, usize)> {
-        if self.discovered[i] {
-            return None;
-        }
-        let (score, peak) =
-            best_discounted(self.beliefs[i].probs(), territory, field, choice.gamma)?;
-        let factor = if self.contested(i, trav, peak, field.get(peak)) {
-            choice.teammate_factor
-        } else {
-            1.0
-        };
-        Some((score * factor, peak))
-    }
-
-    /// Eq. 15: among undiscovered targets, the one with the best [`TeamState::target_score`]; ties (within a
-    /// relative 1e-9) go by the robot's preference order. `None` when every target is discovered or out of reach.
-    pub fn choose_target(
-        &self,
-        trav: &Traversability,
-        field: &DistanceField,
-        territory: &[f64],
-        choice: &TargetChoice,
-    ) -> Option<usize> {
-        let k = self.targets.len();
-        let mut best: Option<(usize, f64)> = None;
-        for r in 0..k {
-            let i = (self.preference + r) % k;
-            if let Some((s, _)) = self.target_score(i, trav, field, territory, choice) {
-                if best.is_none_or(|(_, b)| s > b * (1.0 + 1e-9)) {
-                    best = Some((i, s));
-                }
-            }
-        }
-        best.map(|(i, _)| i)
-    }
-
-    /// The cell where the robot verifies target `i` when its belief peak reaches
-    /// [`TargetChoice::verify_level`]: the reachable cell of the best belief × [`TeamState::territory`]
-    /// factor / (1 + d_A*)^γ_t, the cell [`TeamState::target_score`] scores the target by. `None` below the
-    /// level or when no cell with belief is reachable.
-    pub fn verify_cell(
-        &self,
-        i: usize,
-        field: &DistanceField,
-        territory: &[f64],
-        choice: &TargetChoice,
-    ) -> Option<usize> {
-        let b = &self.beliefs[i];
-        if b.get(b.argmax()) < choice.verify_level {
-            return None;
-        }
-        best_discounted(b.probs(), territory, field, choice.gamma).map(|(_, cell)| cell)
-    }
-
-    /// True when some teammate pursues target `i` and has precedence: it is nearer than this robot's `d` to
-    /// the target's `peak` cell, or as near and its id sorts first. The order is total, so of two robots
-    /// that agree on the distances exactly one yields.
-    fn contested(&self, i: usize, trav: &Traversability, peak: usize, d: f64) -> bool {
-        self.teammates.iter().any(|(id, m)| {
-            m.current_target == Some(i)
-                && m.cell.and_then(|c| trav.astar(c, peak)).is_some_and(|dm| {
-                    dm < d - 1e-9 || (dm <= d + 1e-9 && id.as_str() < self.robot_id.as_str())
-                })
-        })
-    }
-}
-
-/// Eq. 13 for target `target` (see [`TeamState::receive`]): the robot's belief `own` with visit counts
-/// `own_map` merged with the teammates' packets `heard` (those covering the target); `None` when no mass is
-/// left.
-fn merge<'h>(
-    grid: &SearchGrid,
-    own: &Belief,
-    own_map: &[f64],
-    heard: impl Iterator<Item = &'h Heard>,
-    target: usize,
-) -> Option<Belief> {
-    let own = own.probs();
-    let mates: Vec<(&[f64], &[f64])> = heard
-        .filter_map(|h| Some((h.beliefs[target].as_deref()?, h.action_map.as_slice())))
-        .collect();
-    let n = own.len();
-    let unseen: Vec<usize> = (0..n)
-        .filter(|&j| {
-            !grid.is_blocked(j) && own_map[j] == 0.0 && mates.iter().all(|(_, m)| m[j] == 0.0)
-        })
-        .collect();
-    let own_unseen: f64 = unseen.iter().map(|&j| own[j]).sum();
-    let scales: Vec<f64> = mates
-        .iter()
-        .map(|(b, _)| {
-            let comm_unseen: f64 = unseen.iter().map(|&j| b[j]).sum();
-            if own_unseen > 0.0 && comm_unseen > 0.0 {
-                own_unseen / comm_unseen
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    let mut values: Vec<f64> = (0..n)
-        .map(|j| {
-            if grid.is_blocked(j) {
-                return 0.0;
-            }
-            let (mut num, mut den) = (own[j] * own_map[j], own_map[j]);
-            for ((b, m), s) in mates.iter().zip(&scales) {
-                num += b[j] * s * m[j];
-                den += m[j];
-            }
-            if den > 0.0 {
-                num / den
-            } else {
-                own[j]
-            }
-        })
-        .collect();
-    let sum: f64 = values.iter().sum();
-    if !(sum > 0.0 && sum.is_finite()) {
-        return None;
-    }
-    values.iter_mut().for_each(|v| *v /= sum);
-    Belief::from_prior(grid, values).ok()
-}
-
-/// The best belief weighted by `factors` and discounted by travel, max_j b_j t_j / (1 + d_j)^γ, and its cell
-/// (the lowest index among ties); `None` when no cell with belief is reachable.
-fn best_discounted(
-    probs: &[f64],
-    factors: &[f64],
-    field: &DistanceField,
-    gamma: f64,
-) -> Option<(f64, usize)> {
-    let mut best: Option<(f64, usize)> = None;
-    for (j, (&b, &d)) in probs.iter().zip(field.distances()).enumerate() {
-        if b > 0.0 && d.is_finite() {
-            let s = b * factors[j] / (1.0 + d).powf(gamma);
-            if best.is_none_or(|(bs, _)| s > bs) {
-                best = Some((s, j));
-            }
-        }
-    }
-    best
 }
 
 #[cfg(test)]
@@ -1070,72 +701,5 @@ mod tests {
         }
         // Nothing was recorded from the rejected packets: the good one is still new.
         assert!(matches!(a.receive(&good), Ok(Receipt::Merged { .. })));
-    }
-
-    #[test]
-    fn eq15_prefers_the_certain_near_target_and_leaves_a_teammates_target() {
-        let g = SearchGrid::open(9, 1).unwrap();
-        let trav = Traversability::from_search_grid(&g);
-        let model = ObservationModel::default();
-        let names = vec!["coke".to_string(), "cereal".to_string()];
-        let make = |id: &str, pref: usize| {
-            TeamState::new(
-                id,
-                &g,
-                GridInfo::of(&g),
-                names.clone(),
-                vec![Belief::uniform(&g), Belief::uniform(&g)],
-                1.0,
-                pref,
-            )
-            .unwrap()
-        };
-        let mut a = make("robot_0", 0);
-        let field = DistanceField::new(&trav, 0).unwrap();
-        let ones = vec![1.0; 9];
-        let choice = TargetChoice::default();
-        // Uniform beliefs: a tie, settled by the preference.
-        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
-        assert_eq!(
-            make("robot_1", 1).choose_target(&trav, &field, &ones, &choice),
-            Some(1)
-        );
-        // Cereal seen at cell 1 (near), coke at cell 8 (far): cereal wins.
-        a.observe_located(&model, View::at(1), 1, 1).unwrap();
-        a.observe_located(&model, View::at(8), 0, 8).unwrap();
-        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(1));
-        // Once cereal is discovered, coke is the only choice; with both discovered, none.
-        a.discovered[1] = true;
-        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), Some(0));
-        a.discovered[0] = true;
-        assert_eq!(a.choose_target(&trav, &field, &ones, &choice), None);
-        // A teammate with precedence (sorts first) pursuing target 0: robot_1 takes target 1 instead.
-        let mut b = make("robot_1", 0);
-        let mut c = make("robot_0", 0);
-        c.set_current_target(Some(0));
-        b.receive(&c.packet(0.0, Pose2::default())).unwrap();
-        assert_eq!(b.choose_target(&trav, &field, &ones, &choice), Some(1));
-        // The order is total: robot_0, as near as robot_1 pursuing target 0, keeps target 0 (exactly one
-        // of the two yields).
-        b.set_current_target(Some(0));
-        c.receive(&b.packet(0.0, Pose2::default())).unwrap();
-        assert_eq!(c.choose_target(&trav, &field, &ones, &choice), Some(0));
-        // Verifying: nothing below the level; above it the peak.
-        let strict = TargetChoice {
-            verify_level: 0.5,
-            ..choice
-        };
-        let mut d = make("robot_2", 0);
-        assert_eq!(d.verify_cell(0, &field, &ones, &strict), None);
-        for _ in 0..8 {
-            d.observe_located(&model, View::at(6), 0, 6).unwrap();
-        }
-        assert!(d.belief(0).get(6) > 0.5);
-        assert_eq!(d.verify_cell(0, &field, &ones, &strict), Some(6));
-        // Territory: the cells nearer robot_0 (at x = 0) get the factor, robot_1 standing at x = 8.
-        let far = DistanceField::new(&trav, 8).unwrap();
-        let t = b.territory(&trav, &far, &choice).unwrap();
-        assert_eq!(t[0], choice.territory_factor);
-        assert_eq!(t[8], 1.0);
     }
 }

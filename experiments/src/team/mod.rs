@@ -12,7 +12,7 @@ use crate::grid::{self, TrainArgs};
 use crate::output::progress;
 use std::path::Path;
 use std::time::Instant;
-use team::{Method, PriorSpec, Summary, TargetChoice, TeamConfig, TeamError, World};
+use team::{Method, PriorSpec, Summary, TargetChoice, TeamConfig, World};
 use vsearch::{ConvPolicy, HotSpotParams, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
 /// Flags common to the team experiments.
@@ -189,7 +189,7 @@ impl Baseline {
     }
 
     /// The world on `grid`: the kernel (at most the map's size) extended to it.
-    pub fn world(&self, grid: SearchGrid) -> Result<World, TeamError> {
+    pub fn world(&self, grid: SearchGrid) -> Result<World, team::Error> {
         let fit = grid.width().min(grid.height()).min(self.kernel_side);
         let side = if fit.is_multiple_of(2) { fit - 1 } else { fit };
         let kernel = Kernel::extract(&self.policy, side.max(1), true)?;
