@@ -10,43 +10,26 @@
 //!   [`run_trial_with_changes`] with doors that close during a trial ([`MapChange`]).
 //!
 //! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
-//! - Sensing: Eq. 3 with the team world's calibrated constants [`TEAM_SENSOR`] (η = 0.96, σ = 6.8 cells,
-//!   range 8 cells, 360°, β_block = 0.05, false positives 0.002) both to simulate and to update. An action
-//!   is "move to and analyse cell i": a robot analyses the scene at the end of each action
-//!   ([`LOOK_INTERVAL`] = 0), for every target (targets are distinguishable, observations independent); a
-//!   miss updates by Eq. 4, a detection, located near the target (σ_loc = 0.5 cells), by Eq. 16 made exact
-//!   (`vsearch::Belief::update_located`).
+//! - Sensing (`docs/models-sensing.md`): one protocol for every method, an analysis at the end of each
+//!   action and every [`LOOK_INTERVAL`] cells on the way, each charged [`ANALYSIS_COST`]; Eq. 3 with the
+//!   world's constants ([`SensorWorld`], default [`TEAM_SENSOR`]: range 5 cells, 360°, location noise
+//!   growing with range) both to simulate and to update; a miss updates by Eq. 4, a located detection by
+//!   Eq. 16 made exact (`vsearch::Belief::update_located`).
+//! - The world was fixed by a rule written down (and committed) before the paper's Proposed method ran in
+//!   it: from the paper's text and a plausible camera, no constant chosen by looking at Table 1.
 //! - Prior ([`PriorSpec`]): Fig. 5's "Gaussian bias (20 %) ... in a 3×3 area around every target" is a 3×3
 //!   Gaussian bump of mass 0.2 (relative to the uniform part's 1) on each target's own cell in that target's
 //!   belief, then normalised; Table 1's "prior belief was assigned to multiple areas in the map (including
-//!   the target location)" adds the same bump on [`TABLE1_DECOYS`] = 4 random decoy cells (five areas, one
+//!   the target location)" adds the same bump on [`TABLE1_DECOYS`] = 2 random decoy cells (three areas, one
 //!   true).
-//! - Distance: all robots move at the same speed, one cell per tick (diagonals √2, a look in place costs
-//!   one cell); normalised covered distance = the robots' mean travelled distance / map side.
-//! - Accuracy: the fraction of targets localised, i.e. discovered (belief > [`FOUND_THRESHOLD`] = 0.9 in a
+//! - Distance: all robots move at the same speed, one cell per tick (diagonals √2, a tick without a move
+//!   one cell, every analysis [`ANALYSIS_COST`]); normalised covered distance = the robots' mean charged
+//!   distance / map side.
+//! - Accuracy: the fraction of targets localised, i.e. discovered (belief > [`FOUND_THRESHOLD`] = 0.8 in a
 //!   cell) by some robot at the true cell, by the last tick within the distance.
-//! - Baselines: see [`Method`] (Random: uniformly random reachable goal cells; Heuristic: the most probable
-//!   cell of the target with the highest peak). CSR 0.5 in Table 1; CSR = 0 makes every robot search exactly
-//!   as it would alone (tested), so "the team with CSR 0" is "independent robots".
-//!
-//! # Calibration of the simulated world
-//! The paper gives none of its sensing constants (range, σ, η, location noise, found-threshold), nor how
-//! often a robot analyses or how many prior areas Table 1 has. They were calibrated on the paper's two
-//! baseline rows of Table 1, Random and Heuristic, which depend on no design choice of the Proposed
-//! method, by least squares over their eight numbers (seeds 1–3), before Proposed was run with them; see
-//! [`TEAM_SENSOR`] for the search, the rounds and `scripts/calibrate-team-world.sh`. The pick leaves, mean
-//! of seeds 1–3 at distance 0.5 / 1.0 / 1.5 / 2.0, Random 0.033 / 0.197 / 0.375 / 0.541 and Heuristic
-//! 0.088 / 0.346 / 0.571 / 0.763 against the paper's 0.033 / 0.171 / 0.382 / 0.537 and 0.079 / 0.334 /
-//! 0.549 / 0.817 (mean squared-gap sum 0.0055).
-//!
-//! Proposed, in that world (`objsearch experiment team-table1 --seed S`, mean of seeds 1–3): 0.536 / 0.810
-//! / 0.938 / 0.964 (the paper 0.153 / 0.544 / 0.825 / 0.957), above the paper and Heuristic at every
-//! distance on each seed (lowest at 2.0: 0.961 on seed 1). Its settings were chosen afterwards, on other
-//! seeds (11–13): a strong travel discount in target choice and verification ([`TargetChoice::gamma`] = 5),
-//! a teammate's target ranked last ([`TargetChoice::teammate_factor`] = 0) by a total precedence order,
-//! and verification of belief peaks as soon as the belief is no longer uniform
-//! ([`TargetChoice::verify_level`]). 3 % of its targets (Heuristic 3 %, Random 2 %) are declared at a
-//! neighbouring cell, after which nobody looks for them again: that caps every row near 0.97.
+//! - Methods: see [`Method`]: Random, Heuristic, the paper's Proposed (convolutional policy, Eq. 9b, hot
+//!   spots, Eq. 13–15, packets {B, f, M}) and, as a separate row, Proposed + extensions. CSR 0.5 in Table
+//!   1; CSR = 0 makes every robot search exactly as it would alone (tested).
 
 mod error;
 mod merge;
@@ -57,6 +40,7 @@ mod scenario;
 mod sim;
 mod state;
 mod summary;
+mod world;
 
 pub use error::{Error, PacketError};
 pub use merge::Sharing;
@@ -65,7 +49,9 @@ pub use path::{first_step, neighbours};
 pub use scenario::{PriorSpec, Scenario, World};
 pub use sim::{
     derive_seed, run_trial, run_trial_with_changes, MapChange, Method, TeamConfig, TrialOutcome,
-    FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS, TEAM_SENSOR,
 };
 pub use state::{Receipt, TargetChoice, TeamState, Teammate};
 pub use summary::{run_trials, Summary};
+pub use world::{
+    SensorWorld, ANALYSIS_COST, FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS, TEAM_SENSOR,
+};

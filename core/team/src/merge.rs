@@ -16,6 +16,9 @@ pub enum Sharing {
     /// its own evidence only. An ablation: evidence of two robots about one cell is then always averaged by
     /// Eq. 13, never compounded, so the CSR only sets how fresh the merge is (see `experiment team-fig5`).
     OwnEvidence,
+    /// An ablation ("no merge"): packets are sent and received as usual, but a receiver takes only the
+    /// discovery flags (Eq. 14) and the sender's target and pose; its beliefs stay its own (no Eq. 13).
+    FlagsOnly,
 }
 
 /// One teammate's packet as Eq. 13 uses it: its beliefs per target (by the receiver's target index; `None`

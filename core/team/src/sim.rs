@@ -18,93 +18,63 @@ use crate::merge::Sharing;
 use crate::packet::GridInfo;
 use crate::path::{first_step, neighbours};
 use crate::scenario::{PriorSpec, Scenario, World};
+use crate::world::{ANALYSIS_COST, FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS};
 use crate::state::{TargetChoice, TeamState};
 use gridmap::Pose2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vsearch::{
-    DistanceField, HotSpotParams, HotSpotPlanner, Observation, ObservationModel, Policy, Sensed,
-    View,
+    discount_by_distance, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
+    Policy, SearchGrid, Sensed, Traversability, View,
 };
 
-/// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
-/// both to simulate detections and for the robots' belief updates: η = 0.96, σ = 6.8 cells, range 8 cells,
-/// 360° field of view, β_block = 0.05, false positives 0.002, located detections spread by σ_loc = 0.5
-/// cells; with [`FOUND_THRESHOLD`] (0.9), [`LOOK_INTERVAL`] (0) and [`TABLE1_DECOYS`] (4) they are the
-/// settings the paper leaves open. (The single-robot experiments keep vsearch's defaults.) A wide but
-/// imprecise sensor: a look sees a target almost anywhere on a 15×15 map, yet it reports the target's own
-/// cell only 65 % of the time (a neighbour otherwise), so a target is declared after several detections.
-///
-/// **Calibrated on the paper's two baseline rows of Table 1, Random and Heuristic.** Neither depends on
-/// the trained policy or on any choice made for the Proposed method, only on the simulated world, so they
-/// are the rows to fit the world on; Proposed was never run while choosing. Each candidate ran both rows
-/// (`objsearch experiment team-table1 --methods random,heuristic --iterations 1 --seed S --decoys …
-/// --look-interval … --sigma … --range … --eta … --false-positive … --locate-sigma … --threshold …`, 1000
-/// trials each) and was scored by the sum of squared gaps to the paper's eight numbers; the pick has the
-/// least mean over seeds 1–3. Searched: decoys ∈ {2, 3, 4, 5, 6, 8}, look interval ∈ {0, 1, 2, 3}, σ ∈
-/// [1, 7], range ∈ {2, 3, 4, 6, 8, 10, 12}, η ∈ [0.3, 1], σ_loc ∈ {0, 0.25, 0.5, 0.75, 1}, threshold ∈
-/// {0.8, 0.9, 0.95}; fixed beforehand: false positives 0.002 (models.md: "rare"), the prior bumps' mass 0.2
-/// (the paper's 20 %), 360°, β_block 0.05. Rounds (`scripts/calibrate-team-world.sh`, every candidate's
-/// numbers in `core/team/data/calibration_baseline_rows.csv`): (1) 300 random candidates on seed 1, (2) 34
-/// perturbations of each of its best 3 on seed 1, (3) the best 10 of both on seeds 2 and 3. The pick's mean
-/// squared-gap sum is 0.0055 (the next 0.0080, 0.0086); with it, the mean of seeds 1–3 at distance 0.5 /
-/// 1.0 / 1.5 / 2.0 is Random 0.033 / 0.197 / 0.375 / 0.541 (the paper 0.033 / 0.171 / 0.382 / 0.537) and
-/// Heuristic 0.088 / 0.346 / 0.571 / 0.763 (0.079 / 0.334 / 0.549 / 0.817). **What it costs:** 2–3 % of the
-/// targets (every method) are declared at a neighbouring cell (`Summary::wrong`), which caps every row.
-pub const TEAM_SENSOR: ObservationModel = ObservationModel {
-    eta: 0.96,
-    sigma: 6.8,
-    range: 8.0,
-    fov: std::f64::consts::TAU,
-    beta_block: 0.05,
-    false_positive: 0.002,
-    locate_sigma: 0.5,
-};
-
-/// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
-/// interpretation): calibrated with [`TEAM_SENSOR`], see there.
-pub const FOUND_THRESHOLD: f64 = 0.9;
-
-/// Cells between analyses on the way to a goal, calibrated with [`TEAM_SENSOR`]: 0, a robot analyses the
-/// scene only at the end of each action ([`TeamConfig::look_interval`]), as the VS-POMDP's "move to and
-/// analyse cell i" reads.
-pub const LOOK_INTERVAL: usize = 0;
-
-/// Prior bumps besides the true cell's in Table 1 ([`PriorSpec::decoys`]), calibrated with [`TEAM_SENSOR`]:
-/// the paper's "prior belief was assigned to multiple areas in the map (including the target location)"
-/// says neither how many areas nor how strong; the bumps have Fig. 5's mass 0.2.
-pub const TABLE1_DECOYS: usize = 4;
-
-/// How robots choose targets and cells (the rows of the paper's Table 1).
+/// How robots choose targets and cells (the rows of the paper's Table 1, and our extended method).
 ///
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
 /// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
-/// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All three methods share the
-/// same sensing, belief updates, packets and merging, and the same rule for when the scene is analysed (at
-/// the end of every action, [`TeamConfig::look_interval`]); they differ only in how a robot picks its target
-/// and its goal cell, the cell it walks to along the A* path, one cell per tick, and analyses.
+/// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All methods share the
+/// same sensing protocol (`docs/models-sensing.md` §1: an analysis at the end of every action and every
+/// [`TeamConfig::look_interval`] cells on the way, each charged [`TeamConfig::analysis_cost`]), belief
+/// updates, packets and merging; they differ only in how a robot picks its target and its goal cell, the
+/// cell it walks to along the A* path, one cell per tick.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// A target assigned at random among the undiscovered ones (when the robot has none or its target was
-    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own).
+    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own),
+    /// kept until reached.
     Random,
     /// The target whose belief peak is highest (Eq. 15 without distance; the lowest index among ties, so
     /// robots with equal beliefs pick the same target) and the most probable reachable cell of its belief as
     /// goal, ties broken uniformly at random (as the greedy search of `experiment cc-vs-heuristic`). No
     /// motion costs, no regard for teammates beyond the shared beliefs.
     Heuristic,
-    /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
-    /// the convolutional policy's action weights (less near teammates, none on the robot's own cell),
-    /// discounted by travel distance (Eq. 9b), through the hot-spot planner (Eq. 10), until the target's
-    /// belief peaks above [`TargetChoice::verify_level`]; then the best peak cell by the same discount
-    /// ([`TeamState::verify_cell`]), to verify it.
+    /// The paper's method and nothing else: target choice by Eq. 15 with the paper's "additional cost ...
+    /// to trade-off distance of travel ... similar to Equation 9" ([`TargetChoice::paper`]: the Eq. 9b
+    /// discount with exponent [`HotSpotParams::gamma`]); the goal from the convolutional policy's action
+    /// weights (Eq. 7–9′) for that target's belief, discounted by travel distance (Eq. 9b), through the
+    /// hot-spot planner (Eq. 10), replanned after every analysis; beliefs merged by Eq. 13–14. Teammates'
+    /// poses and targets in the packets are not used: the paper's packets are {B, f, M}.
     Proposed,
+    /// Proposed with our extensions, a separate row never compared with the paper's: target choice and
+    /// verification by [`TeamConfig::choice`] (a strong travel exponent γ_t, a teammate's target ranked last,
+    /// teammates' surroundings down-weighted, verification of belief peaks above
+    /// [`TargetChoice::verify_level`] at the best peak cell, [`TeamState::verify_cell`]), and no second look
+    /// from the robot's own cell while exploring.
+    ProposedExtensions,
 }
 
 impl Method {
-    /// All methods, in the order of the paper's Table 1.
+    /// The paper's three rows, in the order of its Table 1.
     pub const ALL: [Method; 3] = [Method::Random, Method::Heuristic, Method::Proposed];
+
+    /// The paper's rows and the extensions row.
+    pub const WITH_EXTENSIONS: [Method; 4] = [
+        Method::Random,
+        Method::Heuristic,
+        Method::Proposed,
+        Method::ProposedExtensions,
+    ];
 
     /// The name used in tables and files.
     pub fn name(self) -> &'static str {
@@ -112,6 +82,7 @@ impl Method {
             Method::Random => "Random",
             Method::Heuristic => "Heuristic",
             Method::Proposed => "Proposed",
+            Method::ProposedExtensions => "Proposed + extensions",
         }
     }
 }
@@ -134,17 +105,25 @@ pub struct TeamConfig {
     pub checkpoints: Vec<f64>,
     /// A cell holds a target when its belief exceeds this (default [`FOUND_THRESHOLD`]).
     pub threshold: f64,
-    /// Distance charged for a tick spent looking again from the same cell (cells).
+    /// `c_stay`: distance charged for a tick in which the robot does not move (it looks again from its
+    /// cell): one cell of travel time (`docs/models-sensing.md` §1).
     pub look_cost: f64,
-    /// A moving robot also analyses the scene after every `look_interval` cells on the way to its goal; 0
-    /// (the calibrated [`LOOK_INTERVAL`]): only at the goal, each action being "move to and analyse cell i".
+    /// `c_a`: distance-equivalent charged for every analysis, the same for every method (default
+    /// [`ANALYSIS_COST`]).
+    pub analysis_cost: f64,
+    /// `k`: a moving robot also analyses the scene after every `look_interval` cells on the way to its goal,
+    /// the same for every method (default [`LOOK_INTERVAL`] = 1); 0: only at the end of each action.
     pub look_interval: usize,
     /// The targets' prior.
     pub prior: PriorSpec,
-    /// Target choice of [`Method::Proposed`].
+    /// Target choice and verification of [`Method::ProposedExtensions`] ([`Method::Proposed`] uses
+    /// [`TargetChoice::paper`]).
     pub choice: TargetChoice,
-    /// Hot-spot planning of [`Method::Proposed`].
+    /// Hot-spot planning of [`Method::Proposed`] and [`Method::ProposedExtensions`].
     pub hot_spots: HotSpotParams,
+    /// False (an ablation): the Proposed methods go straight to the cell of the highest Eq. 9b-discounted
+    /// action weight instead of through the hot-spot planner (Eq. 10).
+    pub hot_spots_enabled: bool,
     /// Action-map decay per tick (1 for static targets).
     pub decay: f64,
     /// Ticks after which a trial stops whatever the distance (a guard for robots that stay put).
@@ -152,13 +131,11 @@ pub struct TeamConfig {
 }
 
 impl Default for TeamConfig {
-    /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
-    /// 2.0, the calibrated [`FOUND_THRESHOLD`] and [`LOOK_INTERVAL`], prior bumps of 0.2 on the true cell and
-    /// [`TABLE1_DECOYS`] decoys
-    /// ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: with
-    /// the pre-calibration sensing (σ = 1, range 2, threshold 0.8) the Eq. 10 path through 4 hot spots
-    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot
-    /// is often not the best one to visit next when every look can change the belief.
+    /// Table 1's setting in the world of `docs/models-sensing.md`: 2 robots, 2 targets, CSR 0.5, packets
+    /// with the current beliefs, checkpoints 0.5 … 2.0, [`FOUND_THRESHOLD`], [`LOOK_INTERVAL`],
+    /// [`ANALYSIS_COST`], prior bumps of 0.2 on the true cell and [`TABLE1_DECOYS`] decoys ([`PriorSpec`]).
+    /// The hot-spot planner climbs from 60 seeds and searches the best Eq. 10 path through up to 3 hot
+    /// spots (the size of the paper's Fig. 2 example), with the Eq. 9b exponent γ = 1.
     fn default() -> Self {
         TeamConfig {
             robots: 2,
@@ -169,6 +146,7 @@ impl Default for TeamConfig {
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
             threshold: FOUND_THRESHOLD,
             look_cost: 1.0,
+            analysis_cost: ANALYSIS_COST,
             look_interval: LOOK_INTERVAL,
             prior: PriorSpec {
                 bias: 0.2,
@@ -177,9 +155,10 @@ impl Default for TeamConfig {
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
                 seeds: 60,
-                max_hot_spots: 1,
+                max_hot_spots: 3,
                 gamma: 1.0,
             },
+            hot_spots_enabled: true,
             decay: 1.0,
             max_ticks: 10_000,
         }
@@ -217,6 +196,11 @@ impl TeamConfig {
             || format!("must be positive, got {}", self.look_cost),
         )?;
         check(
+            self.analysis_cost.is_finite() && self.analysis_cost >= 0.0,
+            "analysis cost",
+            || format!("must be non-negative, got {}", self.analysis_cost),
+        )?;
+        check(
             self.prior.bias.is_finite() && self.prior.bias >= 0.0,
             "prior bias",
             || format!("must be non-negative, got {}", self.prior.bias),
@@ -240,10 +224,16 @@ pub struct TrialOutcome {
     pub localised: Vec<usize>,
     /// Cells each robot stood in after each tick (its start not included).
     pub paths: Vec<Vec<usize>>,
-    /// Distance each robot travelled (cells; looks in place count `look_cost`).
+    /// Distance each robot was charged (cells travelled, ticks without a move at `look_cost`, analyses at
+    /// `analysis_cost`).
     pub distance: Vec<f64>,
     /// Scene analyses each robot ran.
     pub analyses: Vec<usize>,
+    /// How often each robot asked the convolutional policy for action weights.
+    pub policy_calls: Vec<usize>,
+    /// Ticks at whose end every robot (R ≥ 2) was pursuing the same undiscovered target: Fig. 6's "both
+    /// robots chase the same target", measured over the whole trial.
+    pub same_target_ticks: usize,
     /// Per target: the cell where it was first discovered, if it was.
     pub discovered_at: Vec<Option<usize>>,
     /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
@@ -262,6 +252,7 @@ struct Robot {
     goal: Option<usize>,
     since_look: usize,
     analyses: usize,
+    policy_calls: usize,
     rng: ChaCha8Rng,
     inbox: Vec<crate::TeamPacket>,
     path: Vec<usize>,
@@ -358,6 +349,7 @@ pub fn run_trial_with_changes(
                 goal: None,
                 since_look: 0,
                 analyses: 0,
+                policy_calls: 0,
                 rng: ChaCha8Rng::seed_from_u64(derive_seed(seed, 1 + cell as u64)),
                 inbox: Vec::new(),
                 path: Vec::new(),
@@ -372,6 +364,7 @@ pub fn run_trial_with_changes(
     let mut discovered_at: Vec<Option<usize>> = vec![None; config.targets];
     let mut correct = vec![false; config.targets];
     let mut all_chased_first_found = false;
+    let mut same_target_ticks = 0;
     let mut weights = vec![0.0; grid.len()];
     let mut ticks = 0;
     let mut world = world;
@@ -431,6 +424,13 @@ pub fn run_trial_with_changes(
                 }
             }
         }
+        let first = robots[0].state.current_target();
+        if config.robots >= 2
+            && first.is_some_and(|t| discovered_at[t].is_none())
+            && robots.iter().all(|q| q.state.current_target() == first)
+        {
+            same_target_ticks += 1;
+        }
         let mean = mean_distance(&robots);
         let count = correct.iter().filter(|&&c| c).count();
         for (slot, &c) in localised.iter_mut().zip(&config.checkpoints) {
@@ -447,6 +447,8 @@ pub fn run_trial_with_changes(
             .collect(),
         distance: robots.iter().map(|r| r.distance).collect(),
         analyses: robots.iter().map(|r| r.analyses).collect(),
+        policy_calls: robots.iter().map(|r| r.policy_calls).collect(),
+        same_target_ticks,
         discovered_at,
         all_chased_first_found,
         targets: scenario.targets.clone(),
@@ -500,7 +502,13 @@ fn step_robot(
     }
     robot.since_look = 0;
     robot.analyses += 1;
-    robot.goal = None;
+    robot.distance += config.analysis_cost;
+    // The action ends at its goal; an analysis on the way ends it too for the methods that choose by the
+    // belief (§3.3: "replan after every observation"); Random's choice ignores the belief, so its action
+    // runs to its goal.
+    if next == goal || config.method != Method::Random {
+        robot.goal = None;
+    }
     let state = &mut robot.state;
     let view = View::at(next);
     for (i, &t) in truth.iter().enumerate() {
@@ -549,6 +557,11 @@ fn choose_action(
                 })
         }
         Method::Proposed => {
+            territory = vec![1.0; grid.len()];
+            let paper = TargetChoice::paper(config.hot_spots.gamma);
+            state.choose_target(trav, field, &territory, &paper)
+        }
+        Method::ProposedExtensions => {
             territory = state.territory(trav, field, &config.choice)?;
             state.choose_target(trav, field, &territory, &config.choice)
         }
@@ -580,20 +593,56 @@ fn choose_action(
             }
             best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
         }
-        Method::Proposed => match state.verify_cell(target, field, &territory, &config.choice) {
-            Some(cell) => cell,
-            None => {
-                world.policy.action_weights(state.belief(target), weights);
-                weights
-                    .iter_mut()
-                    .zip(&territory)
-                    .for_each(|(w, t)| *w *= t);
-                // Exploring, a second look from where the robot stands is worth little.
-                weights[robot.cell] = 0.0;
-                let path = planner.plan_with_field(grid, trav, weights, field, &mut robot.rng)?;
-                path.next().unwrap_or(robot.cell)
+        Method::Proposed => {
+            world.policy.action_weights(state.belief(target), weights);
+            robot.policy_calls += 1;
+            explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
+        }
+        Method::ProposedExtensions => {
+            match state.verify_cell(target, field, &territory, &config.choice) {
+                Some(cell) => cell,
+                None => {
+                    world.policy.action_weights(state.belief(target), weights);
+                    robot.policy_calls += 1;
+                    weights
+                        .iter_mut()
+                        .zip(&territory)
+                        .for_each(|(w, t)| *w *= t);
+                    // Exploring, a second look from where the robot stands is worth little.
+                    weights[robot.cell] = 0.0;
+                    explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
+                }
             }
-        },
+        }
     };
     Ok(Some(goal))
+}
+
+/// The goal from the policy's action `weights`: the first hot spot of the best Eq. 10 path, or, with
+/// [`TeamConfig::hot_spots_enabled`] off (an ablation), the reachable cell of the highest Eq. 9b-discounted
+/// weight (the lowest index among ties); the robot's own cell when no reachable cell has weight.
+fn explore(
+    grid: &SearchGrid,
+    trav: &Traversability,
+    config: &TeamConfig,
+    planner: &HotSpotPlanner,
+    weights: &[f64],
+    field: &DistanceField,
+    rng: &mut ChaCha8Rng,
+) -> Result<usize, Error> {
+    let robot = field.source();
+    if !config.hot_spots_enabled {
+        let discounted = discount_by_distance(weights, field, config.hot_spots.gamma);
+        let best = discounted
+            .iter()
+            .enumerate()
+            .filter(|&(_, &w)| w > 0.0)
+            .fold(None, |best: Option<(usize, f64)>, (j, &w)| match best {
+                Some((_, b)) if b >= w => best,
+                _ => Some((j, w)),
+            });
+        return Ok(best.map_or(robot, |(j, _)| j));
+    }
+    let path = planner.plan_with_field(grid, trav, weights, field, rng)?;
+    Ok(path.next().unwrap_or(robot))
 }

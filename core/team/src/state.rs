@@ -182,7 +182,7 @@ impl TeamState {
     /// own observations only); with [`Sharing::Current`], [`TeamState::belief`].
     pub fn own_evidence(&self, i: usize) -> &Belief {
         match self.sharing {
-            Sharing::Current => &self.beliefs[i],
+            Sharing::Current | Sharing::FlagsOnly => &self.beliefs[i],
             Sharing::OwnEvidence => &self.evidence[i],
         }
     }
@@ -227,7 +227,9 @@ impl TeamState {
         obs: Observation,
     ) -> f64 {
         match self.sharing {
-            Sharing::Current => self.beliefs[target].update(&self.grid, model, view, obs),
+            Sharing::Current | Sharing::FlagsOnly => {
+                self.beliefs[target].update(&self.grid, model, view, obs)
+            }
             Sharing::OwnEvidence => {
                 let p = self.evidence[target].update(&self.grid, model, view, obs);
                 self.remerge(target);
@@ -246,7 +248,7 @@ impl TeamState {
         at: usize,
     ) -> Result<f64, Error> {
         match self.sharing {
-            Sharing::Current => {
+            Sharing::Current | Sharing::FlagsOnly => {
                 Ok(self.beliefs[target].update_located(&self.grid, model, view, at)?)
             }
             Sharing::OwnEvidence => {
@@ -276,7 +278,7 @@ impl TeamState {
     /// With [`Sharing::OwnEvidence`], recomputes the merged belief of `target` from the own evidence and
     /// every teammate's newest packet.
     fn remerge(&mut self, target: usize) {
-        if self.sharing == Sharing::Current {
+        if self.sharing != Sharing::OwnEvidence {
             return;
         }
         if self.heard.is_empty() {
@@ -361,6 +363,7 @@ impl TeamState {
     ///   each one's evidence is averaged rather than multiplied: the merge under-counts there (tested against
     ///   the exact team posterior), and the more often packets arrive, the more of each robot's updates act on
     ///   a belief that already holds its teammates' evidence, which is why accuracy still grows with the CSR.
+    /// - With [`Sharing::FlagsOnly`] (an ablation) the beliefs are left as they are.
     /// - Eq. 14: f_i ← f_i ∨ f_i^comm.
     /// - The sender's current target and cell are remembered for target choice.
     ///
@@ -382,6 +385,7 @@ impl TeamState {
         let mut merged = Vec::with_capacity(index.len());
         for (k, &i) in index.iter().enumerate() {
             let b = match self.sharing {
+                Sharing::FlagsOnly => Some(self.beliefs[i].clone()),
                 Sharing::Current => merge(
                     &self.grid,
                     &self.beliefs[i],

@@ -20,6 +20,17 @@ pub struct Summary {
     pub visits: Vec<Vec<u64>>,
     /// Fraction of trials in which every robot was pursuing the first target found when it was found.
     pub all_chased_first_found: f64,
+    /// Over all trials' ticks, the fraction at whose end every robot (R ≥ 2) pursued the same undiscovered
+    /// target (Fig. 6's "both robots chase the same target", over whole trials).
+    pub same_target: f64,
+    /// Fraction of trials in which every robot pursued the same undiscovered target in more than half of
+    /// the trial's ticks.
+    pub same_target_trials: f64,
+    /// Per trial (in trial order), the fraction of targets localised at each checkpoint: trial t of two
+    /// methods run with the same seed has the same scenario, so these pair up for paired tests.
+    pub localised: Vec<Vec<f64>>,
+    /// Calls of the convolutional policy over all trials and robots.
+    pub policy_calls: usize,
     /// Fraction of trials in which every target was discovered.
     pub completed: f64,
     /// Fraction of targets first discovered at a wrong cell (belief over the threshold where the target is
@@ -57,6 +68,7 @@ pub fn run_trials(
     let mut square = vec![0.0; config.checkpoints.len()];
     let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
     let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
+    let (mut same_ticks, mut ticks, mut same_trials) = (0usize, 0usize, 0usize);
     for o in &outcomes {
         wrong += o
             .discovered_at
@@ -75,6 +87,9 @@ pub fn run_trials(
             }
         }
         chased += o.all_chased_first_found as usize;
+        same_ticks += o.same_target_ticks;
+        ticks += o.ticks;
+        same_trials += (2 * o.same_target_ticks > o.ticks) as usize;
         completed += o.discovered_at.iter().all(|d| d.is_some()) as usize;
     }
     let accuracy_se = accuracy
@@ -88,6 +103,18 @@ pub fn run_trials(
         accuracy_se,
         visits,
         all_chased_first_found: chased as f64 / n,
+        same_target: same_ticks as f64 / ticks.max(1) as f64,
+        same_target_trials: same_trials as f64 / n,
+        localised: outcomes
+            .iter()
+            .map(|o| {
+                o.localised
+                    .iter()
+                    .map(|&l| l as f64 / config.targets as f64)
+                    .collect()
+            })
+            .collect(),
+        policy_calls: outcomes.iter().flat_map(|o| &o.policy_calls).sum(),
         completed: completed as f64 / n,
         wrong: wrong as f64 / (config.targets as f64 * n),
     })

@@ -1,6 +1,6 @@
 //! Team simulator properties, on few trials (release build): determinism, CSR = 0 equals independent robots,
 //! obstacles never visited, Table 1's ordering, Fig. 5(c)'s shape, Fig. 6's spread over targets, the priors,
-//! the calibration's pick.
+//! the convolutional policy used by the Proposed row.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -256,58 +256,4 @@ fn each_prior_points_at_its_own_target_and_its_decoys() {
             "target {i}: {p:?}"
         );
     }
-}
-
-/// The world's constants are the calibration's pick: of the candidates in
-/// `data/calibration_baseline_rows.csv` run on seeds 1–3, the one with the least mean squared-gap sum to the
-/// paper's Random and Heuristic rows (see [`TEAM_SENSOR`]).
-#[test]
-fn team_world_is_the_best_calibration_candidate() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/calibration_baseline_rows.csv"
-    );
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(
-        lines.next(),
-        Some("round,seed,decoys,look_interval,sigma,range,eta,fp,locate_sigma,threshold,r05,r10,r15,r20,h05,h10,h15,h20,sse,max_gap")
-    );
-    // Per candidate (decoys … threshold): its (seed, sse) runs.
-    type Runs = Vec<(u64, f64)>;
-    let mut runs: Vec<([f64; 8], Runs)> = Vec::new();
-    for (n, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 20, "{path}:{}: {line}", n + 2);
-        let num = |k: usize| f[k].parse::<f64>().unwrap();
-        let key: [f64; 8] = std::array::from_fn(|k| num(k + 2));
-        let seed: u64 = f[1].parse().unwrap();
-        match runs.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, seeds)) if seeds.iter().any(|&(s, _)| s == seed) => {}
-            Some((_, seeds)) => seeds.push((seed, num(18))),
-            None => runs.push((key, vec![(seed, num(18))])),
-        }
-    }
-    let best = runs
-        .iter()
-        .filter(|(_, seeds)| (1..=3).all(|s| seeds.iter().any(|&(t, _)| t == s)))
-        .map(|(k, seeds)| {
-            (
-                k,
-                seeds.iter().map(|s| s.1).sum::<f64>() / seeds.len() as f64,
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap();
-    let ours = [
-        team::TABLE1_DECOYS as f64,
-        team::LOOK_INTERVAL as f64,
-        TEAM_SENSOR.sigma,
-        TEAM_SENSOR.range,
-        TEAM_SENSOR.eta,
-        TEAM_SENSOR.false_positive,
-        TEAM_SENSOR.locate_sigma,
-        team::FOUND_THRESHOLD,
-    ];
-    assert_eq!(*best.0, ours, "best mean squared-gap sum {}", best.1);
 }

@@ -196,7 +196,7 @@ impl Belief {
             .iter()
             .map(|&(j, p)| {
                 let l = if grid.line_of_sight(view.cell, j) {
-                    p * model.location_probability(grid, j, at)
+                    p * model.location_probability(grid, view.cell, j, at)
                 } else {
                     model.beta_block * spread
                 };
@@ -323,45 +323,50 @@ mod tests {
         let mut blocked = vec![false; 49];
         blocked[3 * 7 + 4] = true;
         let g = SearchGrid::from_blocked(7, 7, blocked).unwrap();
-        let m = ObservationModel {
-            eta: 0.8,
-            sigma: 2.0,
-            range: 2.5,
-            false_positive: 0.2,
-            beta_block: 0.1,
-            locate_sigma: 0.8,
-            ..Default::default()
-        };
-        let view = View::at(g.index(2, 3));
-        let at = g.index(3, 3);
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let n = 40_000;
-        let freq: Vec<f64> = (0..g.len())
-            .map(|s| {
-                if g.is_blocked(s) {
-                    return 0.0;
-                }
-                let hits = (0..n)
-                    .filter(|_| m.sample_located(&g, view, s, &mut rng) == Sensed::DetectedAt(at))
-                    .count();
-                hits as f64 / n as f64
-            })
-            .collect();
-        let total: f64 = freq.iter().sum();
-        let mut b = Belief::uniform(&g);
-        let evidence = b.update_located(&g, &m, view, at).unwrap();
-        assert!((evidence - total / g.free_count() as f64).abs() < 0.002);
-        for s in g.free_cells() {
-            let expect = freq[s] / total;
-            assert!(
-                (b.get(s) - expect).abs() < 0.01,
-                "cell {:?}: posterior {} vs sampled {expect}",
-                g.coords(s),
-                b.get(s)
-            );
+        // A constant location spread, and one that grows with range (σ_loc = 0.2 + 0.4·d).
+        for (locate_sigma, locate_growth) in [(0.8, 0.0), (0.2, 0.4)] {
+            let m = ObservationModel {
+                eta: 0.8,
+                sigma: 2.0,
+                range: 2.5,
+                false_positive: 0.2,
+                beta_block: 0.1,
+                locate_sigma,
+                locate_growth,
+                ..Default::default()
+            };
+            let view = View::at(g.index(2, 3));
+            let at = g.index(3, 3);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let n = 40_000;
+            let freq: Vec<f64> = (0..g.len())
+                .map(|s| {
+                    if g.is_blocked(s) {
+                        return 0.0;
+                    }
+                    let hits = (0..n)
+                        .filter(|_| m.sample_located(&g, view, s, &mut rng) == Sensed::DetectedAt(at))
+                        .count();
+                    hits as f64 / n as f64
+                })
+                .collect();
+            let total: f64 = freq.iter().sum();
+            let mut b = Belief::uniform(&g);
+            let evidence = b.update_located(&g, &m, view, at).unwrap();
+            assert!((evidence - total / g.free_count() as f64).abs() < 0.002);
+            for s in g.free_cells() {
+                let expect = freq[s] / total;
+                assert!(
+                    (b.get(s) - expect).abs() < 0.01,
+                    "cell {:?}: posterior {} vs sampled {expect}",
+                    g.coords(s),
+                    b.get(s)
+                );
+            }
+            // Behind the obstacle, (6, 3) is in range only of false positives: its posterior is the
+            // out-of-view one.
+            assert!(b.get(g.index(5, 3)) > 0.0 && b.get(g.index(5, 3)) < b.get(at) / 10.0);
         }
-        // Behind the obstacle, (6, 3) is in range only of false positives: its posterior is the out-of-view one.
-        assert!(b.get(g.index(5, 3)) > 0.0 && b.get(g.index(5, 3)) < b.get(at) / 10.0);
     }
 
     #[test]

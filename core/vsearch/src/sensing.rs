@@ -64,8 +64,12 @@ pub struct ObservationModel {
     pub false_positive: f64,
     /// Spread of a true detection's reported location around the target's cell (σ_loc, cells; 0: the
     /// target's own cell). Range and bearing are noisy, so a located detection lands in a cell near the
-    /// target with weight exp(−d² / 2σ_loc²) over the free cells within 3σ_loc.
+    /// target with weight exp(−d² / 2σ_loc²) over the free cells within 3σ_loc. The spread at range r (the
+    /// distance from the analysed cell to the target) is `locate_sigma + locate_growth · r`.
     pub locate_sigma: f64,
+    /// Growth of the location spread with range (cells of σ_loc per cell of range; 0: the same at every
+    /// range): a camera's range and bearing errors put far detections farther off.
+    pub locate_growth: f64,
 }
 
 impl Default for ObservationModel {
@@ -78,6 +82,7 @@ impl Default for ObservationModel {
             beta_block: 0.05,
             false_positive: 0.01,
             locate_sigma: 0.0,
+            locate_growth: 0.0,
         }
     }
 }
@@ -117,23 +122,39 @@ impl ObservationModel {
                     self.locate_sigma
                 )
             },
+        )?;
+        check(
+            self.locate_growth.is_finite() && self.locate_growth >= 0.0,
+            "locate_growth",
+            || format!("must be non-negative, got {}", self.locate_growth),
         )
     }
 
-    /// Calls `f(cell, weight)` for every free cell where a true detection of a target in `target` may be
-    /// located, with its unnormalised weight exp(−d² / 2σ_loc²) (only `target` itself, weight 1, when σ_loc
-    /// is 0).
+    /// The spread σ_loc of a true detection's location, the target in `target` seen from `view_cell`:
+    /// `locate_sigma + locate_growth · d(view_cell, target)`.
+    pub fn locate_spread(&self, grid: &SearchGrid, view_cell: usize, target: usize) -> f64 {
+        if self.locate_growth == 0.0 {
+            return self.locate_sigma;
+        }
+        self.locate_sigma + self.locate_growth * grid.cell_distance(view_cell, target)
+    }
+
+    /// Calls `f(cell, weight)` for every free cell where a true detection of a target in `target`, seen from
+    /// `view_cell`, may be located, with its unnormalised weight exp(−d² / 2σ_loc²), σ_loc the
+    /// [`ObservationModel::locate_spread`] (only `target` itself, weight 1, when σ_loc is 0).
     pub fn for_each_location(
         &self,
         grid: &SearchGrid,
+        view_cell: usize,
         target: usize,
         mut f: impl FnMut(usize, f64),
     ) {
-        if self.locate_sigma == 0.0 {
+        let sigma = self.locate_spread(grid, view_cell, target);
+        if sigma == 0.0 {
             f(target, 1.0);
             return;
         }
-        let r = (3.0 * self.locate_sigma).floor() as i64;
+        let r = (3.0 * sigma).floor() as i64;
         let (cx, cy) = grid.coords(target);
         let (cx, cy) = (cx as i64, cy as i64);
         for y in (cy - r).max(0)..=(cy + r).min(grid.height() as i64 - 1) {
@@ -143,18 +164,24 @@ impl ObservationModel {
                 if !grid.is_blocked(j) && d2 <= (r * r) as f64 {
                     f(
                         j,
-                        (-d2 / (2.0 * self.locate_sigma * self.locate_sigma)).exp(),
+                        (-d2 / (2.0 * sigma * sigma)).exp(),
                     );
                 }
             }
         }
     }
 
-    /// P(a true detection of a target in `target` is located in `at`): [`ObservationModel::for_each_location`]'s
-    /// weights normalised.
-    pub fn location_probability(&self, grid: &SearchGrid, target: usize, at: usize) -> f64 {
+    /// P(a true detection of a target in `target`, seen from `view_cell`, is located in `at`):
+    /// [`ObservationModel::for_each_location`]'s weights normalised.
+    pub fn location_probability(
+        &self,
+        grid: &SearchGrid,
+        view_cell: usize,
+        target: usize,
+        at: usize,
+    ) -> f64 {
         let (mut total, mut hit) = (0.0, 0.0);
-        self.for_each_location(grid, target, |j, w| {
+        self.for_each_location(grid, view_cell, target, |j, w| {
             total += w;
             if j == at {
                 hit = w;
@@ -262,7 +289,7 @@ impl ObservationModel {
             && grid.line_of_sight(view.cell, target)
         {
             let mut cells = Vec::new();
-            self.for_each_location(grid, target, |j, w| cells.push((j, w)));
+            self.for_each_location(grid, view.cell, target, |j, w| cells.push((j, w)));
             let total: f64 = cells.iter().map(|c| c.1).sum();
             let mut u = rng.gen::<f64>() * total;
             for &(j, w) in &cells {

@@ -52,6 +52,18 @@ impl Default for TargetChoice {
 }
 
 impl TargetChoice {
+    /// The paper's target choice (Eq. 15 with "an additional cost ... to trade-off distance of travel ...
+    /// similar to Equation 9"): every target scored by max_j B_i(j) / (1 + d_A*(robot, j))^γ, γ the Eq. 9b
+    /// exponent `gamma`; no teammate factor, no territory, no verification.
+    pub fn paper(gamma: f64) -> Self {
+        TargetChoice {
+            gamma,
+            teammate_factor: 1.0,
+            territory_factor: 1.0,
+            verify_level: 1.0,
+        }
+    }
+
     /// Checks the parameters, naming the first out of range.
     pub fn validate(&self) -> Result<(), Error> {
         check(
@@ -122,7 +134,7 @@ impl TeamState {
         }
         let (score, peak) =
             best_discounted(self.beliefs[i].probs(), territory, field, choice.gamma)?;
-        let factor = if self.contested(i, trav, peak, field.get(peak)) {
+        let factor = if choice.teammate_factor < 1.0 && self.contested(i, trav, peak, field.get(peak)) {
             choice.teammate_factor
         } else {
             1.0
