@@ -48,7 +48,8 @@ pub use packet::{GridInfo, TeamPacket};
 pub use path::{first_step, neighbours};
 pub use scenario::{PriorSpec, Scenario, World};
 pub use sim::{
-    derive_seed, run_trial, run_trial_with_changes, MapChange, Method, TeamConfig, TrialOutcome,
+    derive_seed, run_trial, run_trial_with_changes, Ablation, MapChange, Method, TeamConfig,
+    TrialOutcome,
 };
 pub use state::{Receipt, TargetChoice, TeamState, Teammate};
 pub use summary::{run_trials, Summary};

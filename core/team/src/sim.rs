@@ -18,15 +18,15 @@ use crate::merge::Sharing;
 use crate::packet::GridInfo;
 use crate::path::{first_step, neighbours};
 use crate::scenario::{PriorSpec, Scenario, World};
-use crate::world::{ANALYSIS_COST, FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS};
 use crate::state::{TargetChoice, TeamState};
+use crate::world::{ANALYSIS_COST, FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS};
 use gridmap::Pose2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vsearch::{
-    discount_by_distance, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
-    Policy, SearchGrid, Sensed, Traversability, View,
+    discount_by_distance, DistanceField, HotSpotParams, HotSpotPlanner, Observation, Policy,
+    SearchGrid, Sensed, Traversability, View,
 };
 
 /// How robots choose targets and cells (the rows of the paper's Table 1, and our extended method).
@@ -87,6 +87,21 @@ impl Method {
     }
 }
 
+/// A component of the Proposed methods left out, to see what each contributes (the other ablations of
+/// Table 1 are settings: "no merge" is [`Sharing::FlagsOnly`], "CSR 1" is [`TeamConfig::csr`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Ablation {
+    /// The method as it is.
+    #[default]
+    None,
+    /// No hot spots: the goal is the reachable cell of the highest Eq. 9b-discounted action weight, not the
+    /// first hot spot of the best Eq. 10 path.
+    NoHotSpots,
+    /// No second look from where the robot stands: its own cell's action weight is set to 0 before the goal
+    /// is chosen (what [`Method::ProposedExtensions`] always does).
+    NoSecondLook,
+}
+
 /// Everything about a team search but the layout.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TeamConfig {
@@ -121,9 +136,8 @@ pub struct TeamConfig {
     pub choice: TargetChoice,
     /// Hot-spot planning of [`Method::Proposed`] and [`Method::ProposedExtensions`].
     pub hot_spots: HotSpotParams,
-    /// False (an ablation): the Proposed methods go straight to the cell of the highest Eq. 9b-discounted
-    /// action weight instead of through the hot-spot planner (Eq. 10).
-    pub hot_spots_enabled: bool,
+    /// A component of [`Method::Proposed`] left out (Table 1's ablation); [`Ablation::None`] by default.
+    pub ablation: Ablation,
     /// Action-map decay per tick (1 for static targets).
     pub decay: f64,
     /// Ticks after which a trial stops whatever the distance (a guard for robots that stay put).
@@ -158,7 +172,7 @@ impl Default for TeamConfig {
                 max_hot_spots: 3,
                 gamma: 1.0,
             },
-            hot_spots_enabled: true,
+            ablation: Ablation::None,
             decay: 1.0,
             max_ticks: 10_000,
         }
@@ -596,6 +610,9 @@ fn choose_action(
         Method::Proposed => {
             world.policy.action_weights(state.belief(target), weights);
             robot.policy_calls += 1;
+            if config.ablation == Ablation::NoSecondLook {
+                weights[robot.cell] = 0.0;
+            }
             explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
         }
         Method::ProposedExtensions => {
@@ -619,7 +636,7 @@ fn choose_action(
 }
 
 /// The goal from the policy's action `weights`: the first hot spot of the best Eq. 10 path, or, with
-/// [`TeamConfig::hot_spots_enabled`] off (an ablation), the reachable cell of the highest Eq. 9b-discounted
+/// [`Ablation::NoHotSpots`], the reachable cell of the highest Eq. 9b-discounted
 /// weight (the lowest index among ties); the robot's own cell when no reachable cell has weight.
 fn explore(
     grid: &SearchGrid,
@@ -631,7 +648,7 @@ fn explore(
     rng: &mut ChaCha8Rng,
 ) -> Result<usize, Error> {
     let robot = field.source();
-    if !config.hot_spots_enabled {
+    if config.ablation == Ablation::NoHotSpots {
         let discounted = discount_by_distance(weights, field, config.hot_spots.gamma);
         let best = discounted
             .iter()

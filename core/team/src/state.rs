@@ -630,6 +630,21 @@ mod tests {
     }
 
     #[test]
+    fn flags_only_sharing_takes_the_flags_and_keeps_the_beliefs() {
+        let model = ObservationModel::default();
+        let mut a = robot("robot_0", 0).with_sharing(Sharing::FlagsOnly);
+        let mut b = robot("robot_1", 1);
+        b.observe(&model, View::at(15), 0, Observation::Absent);
+        b.record_view(&model, View::at(15));
+        let mut p = b.packet(1.0, Pose2::default());
+        p.discovered[1] = true;
+        let before = beliefs(&a);
+        assert_eq!(a.receive(&p), Ok(Receipt::Merged { targets: 2 }));
+        assert_eq!(beliefs(&a), before);
+        assert_eq!(a.discovered(), &[false, true]);
+    }
+
+    #[test]
     fn duplicate_and_out_of_order_packets_are_ignored() {
         let mut a = robot("robot_0", 0);
         let mut b = robot("robot_1", 1);

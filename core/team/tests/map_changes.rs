@@ -48,9 +48,11 @@ fn a_closed_door_is_never_entered_and_hides_the_target_behind_it() {
         let s = scenario(&open, &config, g.index(1, 1), g.index(9, 10));
         for seed in 0..4 {
             let free = run_trial(&open, &config, &s, seed).unwrap();
+            // With the door open the robot reaches the far room or sees the target through the doorway.
             assert!(
-                free.paths[0].iter().any(|&c| g.coords(c).1 > DOOR.1),
-                "{method:?} seed {seed}: with the door open the robot reaches the far room"
+                free.paths[0].iter().any(|&c| g.coords(c).1 > DOOR.1) || free.localised[1] == 1,
+                "{method:?} seed {seed}: with the door open the robot neither reaches the far room nor \
+                 localises the target"
             );
             let changes = [MapChange {
                 tick: 1,

@@ -345,7 +345,9 @@ mod tests {
                         return 0.0;
                     }
                     let hits = (0..n)
-                        .filter(|_| m.sample_located(&g, view, s, &mut rng) == Sensed::DetectedAt(at))
+                        .filter(|_| {
+                            m.sample_located(&g, view, s, &mut rng) == Sensed::DetectedAt(at)
+                        })
                         .count();
                     hits as f64 / n as f64
                 })

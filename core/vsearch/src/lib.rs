@@ -13,6 +13,8 @@
 //!   inflated by the robot radius; [`discount_by_distance`] (Eq. 9b); [`hot_spots`] and [`best_hot_spot_path`]
 //!   (Eq. 10); [`HotSpotPlanner`] ties them together and replans after every observation.
 //!
+//! - [`stats`]: 95 % intervals, paired tests, TOST equivalence and the sign test the experiments report.
+//!
 //! Every piece takes cell indices `y * width + x` (row 0 at the bottom, as in `nav_msgs/OccupancyGrid`), so a
 //! team of robots can share one grid, one observation model and one policy and keep one [`Belief`] per target.
 
@@ -25,6 +27,7 @@ mod hotspot;
 mod motion;
 mod policy;
 mod sensing;
+pub mod stats;
 pub mod trial;
 
 pub use baseline::{train_baseline, TrainConfig, TrainReport};

@@ -162,10 +162,7 @@ impl ObservationModel {
                 let j = grid.index(x as usize, y as usize);
                 let d2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) as f64;
                 if !grid.is_blocked(j) && d2 <= (r * r) as f64 {
-                    f(
-                        j,
-                        (-d2 / (2.0 * sigma * sigma)).exp(),
-                    );
+                    f(j, (-d2 / (2.0 * sigma * sigma)).exp());
                 }
             }
         }

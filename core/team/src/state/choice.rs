@@ -134,11 +134,12 @@ impl TeamState {
         }
         let (score, peak) =
             best_discounted(self.beliefs[i].probs(), territory, field, choice.gamma)?;
-        let factor = if choice.teammate_factor < 1.0 && self.contested(i, trav, peak, field.get(peak)) {
-            choice.teammate_factor
-        } else {
-            1.0
-        };
+        let factor =
+            if choice.teammate_factor < 1.0 && self.contested(i, trav, peak, field.get(peak)) {
+                choice.teammate_factor
+            } else {
+                1.0
+            };
         Some((score * factor, peak))
     }
 
