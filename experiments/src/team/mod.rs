@@ -12,7 +12,7 @@ use crate::grid::{self, TrainArgs};
 use crate::output::progress;
 use std::path::Path;
 use std::time::Instant;
-use team::{Method, PriorSpec, Summary, TargetChoice, TeamConfig, World};
+use team::{Method, PriorSpec, SensorWorld, Summary, TargetChoice, TeamConfig, World};
 use vsearch::{ConvPolicy, HotSpotParams, Kernel, ObservationModel, SearchGrid, TabularPolicy};
 
 /// Flags common to the team experiments.
@@ -27,14 +27,17 @@ pub struct TeamArgs {
     /// Communication success rate (fraction of broadcasts received).
     #[arg(long, default_value_t = 0.5)]
     pub csr: f64,
-    /// A cell holds a target when its belief exceeds this (calibrated, see `team::TEAM_SENSOR`).
+    /// A cell holds a target when its belief exceeds this (see docs/models-sensing.md).
     #[arg(long, default_value_t = TeamConfig::default().threshold)]
     pub threshold: f64,
-    /// Distance charged for looking again from the same cell.
-    #[arg(long, default_value_t = 1.0)]
+    /// Distance charged for a tick without a move (looking again from the same cell).
+    #[arg(long, default_value_t = TeamConfig::default().look_cost)]
     pub look_cost: f64,
-    /// A moving robot also analyses the scene every this many cells on the way to its goal (0: only at the
-    /// goal; calibrated, see `team::TEAM_SENSOR`).
+    /// Distance-equivalent charged for every analysis, the same for every method (c_a).
+    #[arg(long, default_value_t = TeamConfig::default().analysis_cost)]
+    pub analysis_cost: f64,
+    /// A moving robot also analyses the scene every this many cells on the way to its goal, the same for
+    /// every method (k; 0: only at the end of each action; see docs/models-sensing.md).
     #[arg(long, default_value_t = TeamConfig::default().look_interval)]
     pub look_interval: usize,
     /// Mass of each prior bump (a 3x3 Gaussian on a target's true cell and on each decoy), relative to the
@@ -42,11 +45,12 @@ pub struct TeamArgs {
     #[arg(long, default_value_t = 0.2)]
     pub bias: f64,
     /// Prior bumps on random cells besides the one on the target's true cell [default: team-table1 and
-    /// bench team the calibrated `team::TABLE1_DECOYS` ("prior belief assigned to multiple areas"),
-    /// team-fig5 and team-fig6 0].
+    /// bench team `team::TABLE1_DECOYS` ("prior belief assigned to multiple areas"), team-fig5 and
+    /// team-fig6 0].
     #[arg(long)]
     pub decoys: Option<usize>,
-    /// Exponent of the travel discount in target choice (Eq. 15 traded off against distance).
+    /// Proposed + extensions: exponent of the travel discount in target choice (Eq. 15 traded off against
+    /// distance; the paper's Proposed uses the Eq. 9b exponent --gamma).
     #[arg(long, default_value_t = TargetChoice::default().gamma)]
     pub target_gamma: f64,
     /// Factor on a target a teammate pursues from closer by.
@@ -101,6 +105,7 @@ impl TeamArgs {
             checkpoints,
             threshold: self.threshold,
             look_cost: self.look_cost,
+            analysis_cost: self.analysis_cost,
             look_interval: self.look_interval,
             prior: PriorSpec {
                 bias: self.bias,
@@ -124,46 +129,63 @@ impl TeamArgs {
     }
 }
 
-/// The team experiments' Eq. 3 constants, as flags. Their defaults are the team's calibrated simulated
-/// world ([`team::TEAM_SENSOR`]), not the single-robot experiments' ([`grid::SensorArgs`]), so that
-/// calibrating the team world leaves Figs. 3–4 as they are.
+/// The team experiments' sensor: one of the worlds of docs/models-sensing.md (`--world`), each Eq. 3
+/// constant overridable by its flag. (The single-robot experiments keep vsearch's defaults,
+/// `grid::SensorArgs`.)
 #[derive(clap::Args, Clone, Debug)]
 pub struct TeamSensorArgs {
-    /// Detection rate at distance zero (η).
-    #[arg(long, default_value_t = team::TEAM_SENSOR.eta)]
-    pub eta: f64,
-    /// Spread of detection with distance (σ, cells).
-    #[arg(long, default_value_t = team::TEAM_SENSOR.sigma)]
-    pub sigma: f64,
-    /// Sensor range (cells).
-    #[arg(long, default_value_t = team::TEAM_SENSOR.range)]
-    pub range: f64,
-    /// P(present) through an obstacle (β_block).
-    #[arg(long, default_value_t = team::TEAM_SENSOR.beta_block)]
-    pub beta_block: f64,
-    /// False-positive rate outside the view.
-    #[arg(long, default_value_t = team::TEAM_SENSOR.false_positive)]
-    pub false_positive: f64,
-    /// Spread of a detection's reported location around the target (σ_loc, cells; 0: exact).
-    #[arg(long, default_value_t = team::TEAM_SENSOR.locate_sigma)]
-    pub locate_sigma: f64,
+    /// The sensitivity world: sensor range 3 (short), 5 (medium) or 8 (long) cells, the other constants by
+    /// the rule of docs/models-sensing.md.
+    #[arg(long, default_value = "medium", value_parser = parse_world)]
+    pub world: SensorWorld,
+    /// Detection rate at distance zero (η) [default: the world's].
+    #[arg(long)]
+    pub eta: Option<f64>,
+    /// Spread of detection with distance (σ, cells) [default: the world's].
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Sensor range (cells) [default: the world's].
+    #[arg(long)]
+    pub range: Option<f64>,
+    /// P(present) through an obstacle (β_block) [default: the world's].
+    #[arg(long)]
+    pub beta_block: Option<f64>,
+    /// False-positive rate outside the view [default: the world's].
+    #[arg(long)]
+    pub false_positive: Option<f64>,
+    /// Spread of a detection's reported location at range 0 (σ_0, cells) [default: the world's].
+    #[arg(long)]
+    pub locate_sigma: Option<f64>,
+    /// Growth of the location spread per cell of range (g) [default: the world's].
+    #[arg(long)]
+    pub locate_growth: Option<f64>,
 }
 
 impl TeamSensorArgs {
     /// The observation model these flags describe (360° field of view), checked.
     pub fn model(&self) -> Result<ObservationModel, String> {
-        let flags = grid::SensorArgs {
-            eta: self.eta,
-            sigma: self.sigma,
-            range: self.range,
-            beta_block: self.beta_block,
-            false_positive: self.false_positive,
+        let w = self.world.model();
+        let m = ObservationModel {
+            eta: self.eta.unwrap_or(w.eta),
+            sigma: self.sigma.unwrap_or(w.sigma),
+            range: self.range.unwrap_or(w.range),
+            beta_block: self.beta_block.unwrap_or(w.beta_block),
+            false_positive: self.false_positive.unwrap_or(w.false_positive),
+            locate_sigma: self.locate_sigma.unwrap_or(w.locate_sigma),
+            locate_growth: self.locate_growth.unwrap_or(w.locate_growth),
+            ..w
         };
-        flags.model_over(ObservationModel {
-            locate_sigma: self.locate_sigma,
-            ..team::TEAM_SENSOR
-        })
+        m.validate().map_err(|e| e.to_string())?;
+        Ok(m)
     }
+}
+
+/// Parses a world name (short, medium, long).
+fn parse_world(name: &str) -> Result<SensorWorld, String> {
+    SensorWorld::ALL
+        .into_iter()
+        .find(|w| w.name().eq_ignore_ascii_case(name))
+        .ok_or_else(|| format!("unknown world '{name}' (short, medium, long)"))
 }
 
 /// The trained baseline policy and the observation model every world of an experiment shares.

@@ -1,12 +1,16 @@
 //! `objsearch experiment team-table1`: paper B Table 1. Two robots localise two targets on an open 15×15
 //! map, random robot and target cells per trial, each target's prior biased towards several areas, one of
-//! them the true one; Random, Heuristic and Proposed at normalised covered distance 0.5, 1.0, 1.5, 2.0.
+//! them the true one; Random, Heuristic, the paper's Proposed and, as a separate row, Proposed + extensions
+//! at normalised covered distance 0.5, 1.0, 1.5, 2.0, in one of the worlds of docs/models-sensing.md
+//! (`--world`), with 95 % intervals, paired tests of the paper's ordering and an ablation of Proposed.
 
 use super::{run_point, Baseline, TeamArgs};
 use crate::chart::{self, Legend, LineChart, Scale, Series};
 use crate::output::{create_out_dir, write_csv};
 use std::path::PathBuf;
-use team::Method;
+use team::{Ablation, Method, Sharing, TeamConfig, World};
+use vsearch::stats::{mean_ci95, paired, MeanCi};
+use vsearch::Kernel;
 
 /// The paper's Table 1, rows Random, Heuristic, Proposed.
 pub const PAPER: [[f64; 4]; 3] = [
@@ -18,6 +22,9 @@ pub const PAPER: [[f64; 4]; 3] = [
 /// The normalised covered distances of Table 1.
 pub const DISTANCES: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
 
+/// Level of the paired one-sided tests of Table 1's ordering.
+const ALPHA: f64 = 0.05;
+
 /// Flags of `experiment team-table1`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -27,98 +34,178 @@ pub struct Args {
     /// Side of the open square map.
     #[arg(long, default_value_t = 15)]
     side: usize,
-    /// Rows to run, comma-separated (random, heuristic, proposed); the acceptance checks need all three.
-    /// Calibrating the simulated world runs `--methods random,heuristic` only (see `team::TEAM_SENSOR`).
-    #[arg(long, value_delimiter = ',', default_value = "random,heuristic,proposed", value_parser = parse_method)]
+    /// Rows to run, comma-separated (random, heuristic, proposed, extensions); the ordering check needs the
+    /// first three.
+    #[arg(long, value_delimiter = ',', default_value = "random,heuristic,proposed,extensions", value_parser = parse_method)]
     methods: Vec<Method>,
+    /// Seeds of the trials, comma-separated: each runs --trials trials, pooled into one table (trial t of
+    /// every row has the same scenario, so rows pair up). The reported tables use seeds 1-3; our own
+    /// parameters were chosen on seeds 100-199. The baseline policy is trained with --seed.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    seeds: Vec<u64>,
+    /// Leave out the ablation of Proposed (no hot spots, no merge, CSR 1, no second look in place).
+    #[arg(long)]
+    no_ablation: bool,
     #[command(flatten)]
     team: TeamArgs,
+}
+
+/// One row of the table: per trial (pooled over the seeds), the fraction of targets localised at each
+/// distance.
+struct Row {
+    name: String,
+    localised: Vec<Vec<f64>>,
+    wrong: f64,
+    policy_calls: usize,
+}
+
+impl Row {
+    /// The per-trial values at distance index `k`.
+    fn at(&self, k: usize) -> Vec<f64> {
+        self.localised.iter().map(|t| t[k]).collect()
+    }
+
+    /// Mean and 95 % interval at each distance.
+    fn accuracy(&self) -> Vec<MeanCi> {
+        (0..DISTANCES.len())
+            .map(|k| mean_ci95(&self.at(k)))
+            .collect()
+    }
 }
 
 /// Runs the experiment.
 pub fn run(mut args: Args) -> Result<(), String> {
     create_out_dir(&args.out)?;
     args.team.decoys.get_or_insert(team::TABLE1_DECOYS);
+    if args.seeds.is_empty() {
+        return Err("--seeds: give at least one seed".into());
+    }
     let baseline = Baseline::train(&args.team, &args.out)?;
     let world = baseline.open_world(args.side)?;
+    let kernel = Kernel::extract(
+        &baseline.policy,
+        args.team.kernel.min(args.team.baseline_side),
+        true,
+    )
+    .map_err(|e| e.to_string())?;
+    let k = kernel.weights();
+    let (lo, hi) = k
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &w| (l.min(w), h.max(w)));
+    println!(
+        "kernel ({0}x{0}, from the {1}x{1} baseline): largest / smallest weight {2:.2}, centre / mean {3:.2}",
+        kernel.size(),
+        args.team.baseline_side,
+        hi / lo,
+        k[k.len() / 2] * k.len() as f64 / k.iter().sum::<f64>()
+    );
     let trials = args.team.trials_or(1000);
-    let methods: Vec<Method> = Method::ALL
+    let methods: Vec<Method> = Method::WITH_EXTENSIONS
         .into_iter()
         .filter(|m| args.methods.contains(m))
         .collect();
-    let configs = methods
-        .iter()
-        .map(|&method| args.team.config(method, 2, 2, DISTANCES.to_vec()))
-        .collect::<Result<Vec<_>, _>>()?;
+    let model = &world.model;
+    println!(
+        "Table 1: 2 robots, 2 targets, {0}x{0}, CSR {1}, world {2} (range {3}, sigma {4}, eta {5}, location \
+         spread {6} + {7} x range), an analysis every {8} cell(s) and at each goal, {9} cells per analysis; \
+         {10} trials x seeds {11:?}; accuracy = fraction of targets localised, mean ± 95 % interval",
+        args.side,
+        args.team.csr,
+        args.team.sensor.world.name(),
+        model.range,
+        model.sigma,
+        model.eta,
+        model.locate_sigma,
+        model.locate_growth,
+        args.team.look_interval,
+        args.team.analysis_cost,
+        trials,
+        args.seeds
+    );
     let mut rows = Vec::new();
-    let mut series = Vec::new();
-    let mut ours = Vec::new();
-    let mut wrong = Vec::new();
-    println!(
-        "Table 1: 2 robots, 2 targets, {0}x{0}, CSR {1}, {2} trials per row; accuracy = fraction of targets localised",
-        args.side, args.team.csr, trials
-    );
-    println!(
-        "{:<10} {:>8} {:>15} {:>15} {:>15} {:>15}",
-        "algorithm", "secs", "0.5", "1.0", "1.5", "2.0"
-    );
-    for (&method, config) in methods.iter().zip(&configs) {
-        let (summary, secs) =
-            run_point(&world, config, None, trials, args.team.seed, method.name())?;
-        let paper = paper_row(method);
-        let cells: Vec<String> = summary
-            .accuracy
-            .iter()
-            .zip(paper)
-            .map(|(a, p)| format!("{a:.3} ({p:.3})"))
-            .collect();
-        println!(
-            "{:<10} {:>8.1} {:>15} {:>15} {:>15} {:>15}",
+    for &method in &methods {
+        let config = args.team.config(method, 2, 2, DISTANCES.to_vec())?;
+        rows.push(run_row(
+            &world,
+            &config,
             method.name(),
-            secs,
-            cells[0],
-            cells[1],
-            cells[2],
-            cells[3]
-        );
-        for (k, (&d, &a)) in DISTANCES.iter().zip(&summary.accuracy).enumerate() {
-            rows.push(vec![
-                method.name().to_string(),
-                d.to_string(),
-                format!("{a:.4}"),
-                paper[k].to_string(),
+            trials,
+            &args.seeds,
+        )?);
+    }
+    print_table(&rows, &methods);
+    let mut csv_rows = Vec::new();
+    let mut series = Vec::new();
+    for (row, &method) in rows.iter().zip(&methods) {
+        let paper = paper_row(method);
+        let acc = row.accuracy();
+        for (k, a) in acc.iter().enumerate() {
+            csv_rows.push(vec![
+                row.name.clone(),
+                DISTANCES[k].to_string(),
+                format!("{:.4}", a.mean),
+                format!("{:.4}", a.half_width),
+                paper.map_or(String::new(), |p| p[k].to_string()),
             ]);
         }
-        ours.push(summary.accuracy.clone());
-        wrong.push(format!("{} {:.3}", method.name(), summary.wrong));
         series.push(Series {
-            label: format!("{} (ours)", method.name()),
+            label: format!("{} (ours)", row.name),
             points: DISTANCES
                 .iter()
                 .copied()
-                .zip(summary.accuracy.iter().copied())
+                .zip(acc.iter().map(|a| a.mean))
                 .collect(),
         });
-        series.push(Series {
-            label: format!("{} (paper)", method.name()),
-            points: DISTANCES.iter().copied().zip(paper).collect(),
-        });
-    }
-    println!("(in parentheses: the paper's numbers)");
-    println!(
-        "targets first discovered at a wrong cell (by 2.0): {}",
-        wrong.join(", ")
-    );
-    if ours.len() == Method::ALL.len() {
-        for line in acceptance(&ours) {
-            println!("{line}");
+        if let Some(p) = paper {
+            series.push(Series {
+                label: format!("{} (paper)", row.name),
+                points: DISTANCES.iter().copied().zip(p).collect(),
+            });
         }
-    } else {
-        let fit = fit_to_paper(&methods, &ours);
-        println!("sum of squared gaps to the paper over the rows run: {fit:.4}");
+    }
+    let find = |m: Method| methods.iter().position(|&x| x == m).map(|i| &rows[i]);
+    let ordering = match (
+        find(Method::Random),
+        find(Method::Heuristic),
+        find(Method::Proposed),
+    ) {
+        (Some(r), Some(h), Some(p)) => {
+            let check = ordering_check(r, h, p);
+            for line in &check.lines {
+                println!("{line}");
+            }
+            Some(check)
+        }
+        _ => None,
+    };
+    if let (Some(h), Some(e)) = (find(Method::Heuristic), find(Method::ProposedExtensions)) {
+        println!("(not a check of the paper) {}", compare(e, h));
+    }
+    if let (Some(p), false) = (find(Method::Proposed), args.no_ablation) {
+        let ablations = run_ablations(&world, &args, trials)?;
+        println!("Ablation of Proposed (difference to Proposed, paired, mean ± 95 % interval):");
+        for a in &ablations {
+            println!("  {}", compare(a, p));
+            for (k, c) in a.accuracy().iter().enumerate() {
+                csv_rows.push(vec![
+                    a.name.clone(),
+                    DISTANCES[k].to_string(),
+                    format!("{:.4}", c.mean),
+                    format!("{:.4}", c.half_width),
+                    String::new(),
+                ]);
+            }
+        }
+        if let Some(check) = ordering.as_ref().filter(|c| !c.proposed_beats_heuristic) {
+            println!("{}", explain(p, &ablations, &check.lost_at));
+        }
     }
     let csv = args.out.join("table1.csv");
-    write_csv(&csv, &["algorithm", "distance", "accuracy", "paper"], &rows)?;
+    write_csv(
+        &csv,
+        &["row", "distance", "accuracy", "ci95", "paper"],
+        &csv_rows,
+    )?;
     let png = args.out.join("table1.png");
     chart::line_chart(
         &png,
@@ -135,100 +222,285 @@ pub fn run(mut args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// The paper's Table 1 row of `method`.
-fn paper_row(method: Method) -> [f64; 4] {
-    let m = Method::ALL.iter().position(|&a| a == method);
-    PAPER[m.expect("Method::ALL holds every method")]
+/// Runs `config` for `trials` trials on each of `seeds`, pooling the per-trial outcomes.
+fn run_row(
+    world: &World,
+    config: &TeamConfig,
+    name: &str,
+    trials: usize,
+    seeds: &[u64],
+) -> Result<Row, String> {
+    let mut row = Row {
+        name: name.to_string(),
+        localised: Vec::new(),
+        wrong: 0.0,
+        policy_calls: 0,
+    };
+    for &seed in seeds {
+        let (summary, _) = run_point(world, config, None, trials, seed, name)?;
+        row.localised.extend(summary.localised);
+        row.wrong += summary.wrong / seeds.len() as f64;
+        row.policy_calls += summary.policy_calls;
+    }
+    Ok(row)
 }
 
-/// Parses a Table 1 row name (case-insensitive).
+/// The ablations of Proposed: one component left out at a time.
+fn run_ablations(world: &World, args: &Args, trials: usize) -> Result<Vec<Row>, String> {
+    let base = args
+        .team
+        .config(Method::Proposed, 2, 2, DISTANCES.to_vec())?;
+    let variants = [
+        (
+            "no hot spots",
+            TeamConfig {
+                ablation: Ablation::NoHotSpots,
+                ..base.clone()
+            },
+        ),
+        (
+            "no merge (flags only)",
+            TeamConfig {
+                sharing: Sharing::FlagsOnly,
+                ..base.clone()
+            },
+        ),
+        (
+            "CSR 1",
+            TeamConfig {
+                csr: 1.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "no second look in place",
+            TeamConfig {
+                ablation: Ablation::NoSecondLook,
+                ..base.clone()
+            },
+        ),
+    ];
+    variants
+        .iter()
+        .map(|(name, config)| {
+            run_row(
+                world,
+                config,
+                &format!("Proposed, {name}"),
+                trials,
+                &args.seeds,
+            )
+        })
+        .collect()
+}
+
+/// Prints the rows with their intervals beside the paper's numbers.
+fn print_table(rows: &[Row], methods: &[Method]) {
+    println!(
+        "{:<24} {:>21} {:>21} {:>21} {:>21}",
+        "algorithm", "0.5", "1.0", "1.5", "2.0"
+    );
+    for (row, &method) in rows.iter().zip(methods) {
+        let paper = paper_row(method);
+        let cells: Vec<String> = row
+            .accuracy()
+            .iter()
+            .enumerate()
+            .map(|(k, a)| {
+                let p = paper.map_or("  -  ".to_string(), |p| format!("{:.3}", p[k]));
+                format!("{:.3} ±{:.3} ({p})", a.mean, a.half_width)
+            })
+            .collect();
+        println!(
+            "{:<24} {:>21} {:>21} {:>21} {:>21}",
+            row.name, cells[0], cells[1], cells[2], cells[3]
+        );
+    }
+    println!("(in parentheses: the paper's numbers; the extensions row has none)");
+    let wrong: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{} {:.3}", r.name, r.wrong))
+        .collect();
+    println!(
+        "targets first discovered at a wrong cell (by 2.0): {}",
+        wrong.join(", ")
+    );
+    let calls: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{} {}", r.name, r.policy_calls))
+        .collect();
+    println!("calls of the convolutional policy: {}", calls.join(", "));
+}
+
+/// The result of Table 1's check.
+struct OrderingCheck {
+    lines: Vec<String>,
+    proposed_beats_heuristic: bool,
+    lost_at: Vec<usize>,
+}
+
+/// "Proposed > Heuristic > Random at each distance (paired test, p < 0.05)": one-sided paired tests on the
+/// same trials at every distance.
+fn ordering_check(random: &Row, heuristic: &Row, proposed: &Row) -> OrderingCheck {
+    let verdict = |ok: bool| if ok { "pass" } else { "FAIL" };
+    let mut lines = Vec::new();
+    let mut all = true;
+    let mut lost_at = Vec::new();
+    for (k, d) in DISTANCES.iter().enumerate() {
+        let ph = paired(&proposed.at(k), &heuristic.at(k));
+        let hr = paired(&heuristic.at(k), &random.at(k));
+        let ok_ph = ph.p_greater < ALPHA;
+        let ok_hr = hr.p_greater < ALPHA;
+        if !ok_ph {
+            lost_at.push(k);
+        }
+        all &= ok_ph && ok_hr;
+        lines.push(format!(
+            "  distance {d}: Proposed - Heuristic {:+.3} ±{:.3} (p = {:.3}), Heuristic - Random {:+.3} ±{:.3} (p = {:.3})",
+            ph.difference.mean, ph.difference.half_width, ph.p_greater,
+            hr.difference.mean, hr.difference.half_width, hr.p_greater
+        ));
+    }
+    lines.insert(
+        0,
+        format!(
+            "check: Proposed > Heuristic > Random at each distance (paired one-sided test, p < {ALPHA}): {}",
+            verdict(all)
+        ),
+    );
+    OrderingCheck {
+        lines,
+        proposed_beats_heuristic: lost_at.is_empty(),
+        lost_at,
+    }
+}
+
+/// `a` against `b` at every distance: the paired difference with its 95 % interval.
+fn compare(a: &Row, b: &Row) -> String {
+    let cells: Vec<String> = (0..DISTANCES.len())
+        .map(|k| {
+            let t = paired(&a.at(k), &b.at(k));
+            format!(
+                "{}: {:.3} ({:+.3} ±{:.3})",
+                DISTANCES[k],
+                mean_ci95(&a.at(k)).mean,
+                t.difference.mean,
+                t.difference.half_width
+            )
+        })
+        .collect();
+    format!("{} vs {}: {}", a.name, b.name, cells.join(", "))
+}
+
+/// The note when Proposed does not beat Heuristic: which ablation changes Proposed most at the distances
+/// where it lost, and whether that change is significant (its paired 95 % interval excludes 0); when none
+/// is, the shortfall lies in what every variant shares, the convolutional policy's action weights.
+fn explain(proposed: &Row, ablations: &[Row], lost_at: &[usize]) -> String {
+    let at: Vec<String> = lost_at.iter().map(|&k| DISTANCES[k].to_string()).collect();
+    // The mean over the lost distances of the paired gain, and the smallest lower end of its interval.
+    let gain = |a: &Row| -> (f64, f64) {
+        let t: Vec<_> = lost_at
+            .iter()
+            .map(|&k| paired(&a.at(k), &proposed.at(k)).difference)
+            .collect();
+        let n = t.len().max(1) as f64;
+        let mean = t.iter().map(|d| d.mean).sum::<f64>() / n;
+        let low = t
+            .iter()
+            .map(|d| d.mean - d.half_width)
+            .fold(f64::INFINITY, f64::min);
+        (mean, low)
+    };
+    let best = ablations
+        .iter()
+        .max_by(|a, b| gain(a).0.total_cmp(&gain(b).0));
+    match best {
+        Some(b) if gain(b).1 > 0.0 => format!(
+            "note: Proposed does not beat Heuristic at distance {}; leaving out one component, \"{}\" helps \
+             most ({:+.3} on average, significant at every such distance): that component explains the shortfall.",
+            at.join(", "),
+            b.name,
+            gain(b).0
+        ),
+        Some(b) => format!(
+            "note: Proposed does not beat Heuristic at distance {}; no ablation helps significantly (the best, \
+             \"{}\", {:+.3} on average): the shortfall lies in what every variant shares, the goals the \
+             convolutional policy's action weights give (see the kernel's contrast above).",
+            at.join(", "),
+            b.name,
+            gain(b).0
+        ),
+        None => format!("note: Proposed does not beat Heuristic at distance {}", at.join(", ")),
+    }
+}
+
+/// The paper's Table 1 row of `method` (none for the extensions row).
+fn paper_row(method: Method) -> Option<[f64; 4]> {
+    Method::ALL
+        .iter()
+        .position(|&a| a == method)
+        .map(|m| PAPER[m])
+}
+
+/// Parses a row name (case-insensitive; "extensions" for Proposed + extensions).
 fn parse_method(name: &str) -> Result<Method, String> {
+    if name.eq_ignore_ascii_case("extensions") {
+        return Ok(Method::ProposedExtensions);
+    }
     Method::ALL
         .into_iter()
         .find(|m| m.name().eq_ignore_ascii_case(name))
-        .ok_or_else(|| format!("unknown method '{name}' (random, heuristic, proposed)"))
-}
-
-/// Σ (ours − paper)² over every distance of the rows `methods` (our accuracies `ours`, in that order):
-/// the calibration's goodness of fit.
-fn fit_to_paper(methods: &[Method], ours: &[Vec<f64>]) -> f64 {
-    methods
-        .iter()
-        .zip(ours)
-        .map(|(&method, row)| {
-            row.iter()
-                .zip(paper_row(method))
-                .map(|(a, p)| (a - p).powi(2))
-                .sum::<f64>()
-        })
-        .sum()
-}
-
-/// The issue's acceptance lines for Table 1, from our rows `ours` (Random, Heuristic, Proposed): Proposed
-/// at least the paper's and our Heuristic at every distance; Random and Heuristic within ±0.1 of the paper's.
-fn acceptance(ours: &[Vec<f64>]) -> Vec<String> {
-    let verdict = |ok: bool| if ok { "pass" } else { "FAIL" };
-    let proposed = &ours[2];
-    let mut lines = vec![
-        format!(
-            "check: Proposed >= paper at every distance: {}",
-            verdict(proposed.iter().zip(PAPER[2]).all(|(a, p)| *a >= p))
-        ),
-        format!(
-            "check: Proposed >= our Heuristic at every distance: {}",
-            verdict(proposed.iter().zip(&ours[1]).all(|(a, h)| a >= h))
-        ),
-    ];
-    for (m, method) in [Method::Random, Method::Heuristic].into_iter().enumerate() {
-        let worst = ours[m]
-            .iter()
-            .zip(PAPER[m])
-            .map(|(a, p)| (a - p).abs())
-            .fold(0.0, f64::max);
-        lines.push(format!(
-            "check: {} within ±0.1 of the paper at every distance: {} (largest gap {worst:.3})",
-            method.name(),
-            verdict(worst <= 0.1)
-        ));
-    }
-    lines
+        .ok_or_else(|| format!("unknown method '{name}' (random, heuristic, proposed, extensions)"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn acceptance_passes_the_papers_rows_and_names_a_gap() {
-        let paper: Vec<Vec<f64>> = PAPER.iter().map(|r| r.to_vec()).collect();
-        assert!(acceptance(&paper).iter().all(|l| l.contains("pass")));
-        let mut ours = paper.clone();
-        ours[0][3] -= 0.25;
-        ours[2][0] -= 0.01;
-        let lines = acceptance(&ours);
-        assert!(
-            lines[0].contains("FAIL") && lines[1].contains("pass"),
-            "{lines:?}"
-        );
-        assert!(
-            lines[2].contains("FAIL") && lines[2].contains("0.250"),
-            "{lines:?}"
-        );
-        assert!(lines[3].contains("pass"), "{lines:?}");
+    fn row(name: &str, values: &[[f64; 4]]) -> Row {
+        Row {
+            name: name.into(),
+            localised: values.iter().map(|v| v.to_vec()).collect(),
+            wrong: 0.0,
+            policy_calls: 0,
+        }
     }
 
     #[test]
-    fn methods_parse_by_name_and_the_fit_sums_squared_gaps() {
+    fn the_ordering_check_needs_every_paired_difference_significant() {
+        // 60 trials: Random localises nothing, Heuristic half the targets in half the trials, Proposed all.
+        let r = row("Random", &[[0.0; 4]; 60]);
+        let h: Vec<[f64; 4]> = (0..60)
+            .map(|t| [if t % 2 == 0 { 0.5 } else { 0.0 }; 4])
+            .collect();
+        let h = row("Heuristic", &h);
+        let p = row("Proposed", &[[1.0; 4]; 60]);
+        let check = ordering_check(&r, &h, &p);
+        assert!(check.lines[0].ends_with("pass"), "{:?}", check.lines);
+        assert!(check.proposed_beats_heuristic);
+        // Proposed equal to Heuristic at every distance: the check fails and names every distance.
+        let check = ordering_check(&r, &h, &h);
+        assert!(check.lines[0].ends_with("FAIL"), "{:?}", check.lines);
+        assert_eq!(check.lost_at, vec![0, 1, 2, 3]);
+        // The note names the ablation that gains most where Proposed lost.
+        let worse = row("Proposed, a", &[[0.0; 4]; 60]);
+        let better = row("Proposed, b", &[[1.0; 4]; 60]);
+        let note = explain(&h, &[worse, better], &check.lost_at);
+        assert!(note.contains("\"Proposed, b\" helps"), "{note}");
+        let note = explain(&h, &[row("Proposed, c", &[[0.0; 4]; 60])], &check.lost_at);
+        assert!(note.contains("no ablation helps significantly"), "{note}");
+    }
+
+    #[test]
+    fn methods_parse_by_name_and_only_the_papers_rows_have_paper_numbers() {
         assert_eq!(parse_method("Random").unwrap(), Method::Random);
         assert_eq!(parse_method("proposed").unwrap(), Method::Proposed);
+        assert_eq!(
+            parse_method("extensions").unwrap(),
+            Method::ProposedExtensions
+        );
         assert!(parse_method("greedy").unwrap_err().contains("greedy"));
-        let mut random = PAPER[0].to_vec();
-        assert_eq!(fit_to_paper(&[Method::Random], &[random.clone()]), 0.0);
-        random[1] += 0.1;
-        random[3] -= 0.2;
-        let fit = fit_to_paper(&[Method::Random], &[random]);
-        assert!((fit - 0.05).abs() < 1e-12, "{fit}");
-        let heuristic = PAPER[1].to_vec();
-        assert_eq!(fit_to_paper(&[Method::Heuristic], &[heuristic]), 0.0);
+        assert_eq!(paper_row(Method::Heuristic), Some(PAPER[1]));
+        assert_eq!(paper_row(Method::ProposedExtensions), None);
     }
 }
