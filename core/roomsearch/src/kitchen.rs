@@ -52,11 +52,12 @@ impl KitchenExperiment {
         }
     }
 
-    /// The experiment's staged occlusions, (viewpoint, hidden object), the same in both runs: the scenes the
-    /// paper reports. In Exp. A the coke stands behind the cereal box seen from the entrance side ("at
-    /// Table 1 it first detects only the cereal box and then moves to the opposite side of the table,
-    /// predicting a possible occlusion that indeed is happening"); the paper reports no occlusion in the
-    /// others. The robot does not know the scene: its model has the map's occlusion prior only.
+    /// The experiment's staged occlusions, (viewpoint, hidden object), the same in both runs, on top of the
+    /// occlusions the world draws by the model's own process: the scene the paper reports. In Exp. A the
+    /// coke stands behind the cereal box seen from the entrance side ("at Table 1 it first detects only the
+    /// cereal box and then moves to the opposite side of the table, predicting a possible occlusion that
+    /// indeed is happening"); the paper stages nothing in the others. The robot does not know the scene:
+    /// its model has the map's occlusion prior only.
     pub fn occlusions(self) -> &'static [(&'static str, &'static str)] {
         match self {
             Self::A => &[("table_1_south", "coke")],
@@ -119,12 +120,14 @@ pub fn run_once(
     };
     kb.set_now(run as i64 * cfg.run_interval)?;
     // The detector noise of each run has its own seed, so a run does not depend on the process that ran
-    // the others; the occlusions are the experiment's staged scene.
+    // the others. The occlusions are drawn by the model's process from the experiment's seed, so they
+    // persist across the two runs while the objects stay (the map's hides/3 has no time), plus the
+    // experiment's staged scene.
     let mut world = World::new(
         &exp.truth(run),
         seed.wrapping_mul(2).wrapping_add(run as u64),
     )
-    .with_staged_occlusions(exp.occlusions());
+    .with_occlusions(seed, exp.occlusions());
     let (record, joint) = run_room(&mut kb, KITCHEN, &mut world, &cfg.planner, cache)?;
     let map = kb.joint_location_posterior(KITCHEN, &record.objects, &record.locations, kb.now())?;
     let gap = map
@@ -160,6 +163,70 @@ pub fn run_experiment(
         runs,
         map_vs_controller: agreement,
         checks,
+    })
+}
+
+/// Exp. D with and without evidence ageing: what run 2 starts from and how it ends.
+#[derive(Clone, Debug, Serialize)]
+pub struct AgeingComparison {
+    /// The location values (the kitchen's places, then `none`).
+    pub locations: Vec<String>,
+    /// The coke's belief at the start of run 2 with run 1's evidence aged by the run interval (the map's
+    /// `seen/4` with T1 − T2 and the coke's mobility).
+    pub aged: Vec<f64>,
+    /// The same without ageing: run 1's evidence taken as fresh at run 2 (run interval 0).
+    pub fresh: Vec<f64>,
+    /// Exp. D's records with ageing.
+    pub aged_record: ExperimentRecord,
+    /// Exp. D's records without ageing.
+    pub fresh_record: ExperimentRecord,
+}
+
+/// Runs Exp. D twice from `seed`, with `cfg`'s run interval (ageing) and with interval 0 (no ageing), the
+/// knowledge bases in `kb_dir`, and returns the coke's belief at the start of run 2 in both.
+pub fn ageing_comparison(
+    map_program: &str,
+    seed: u64,
+    kb_dir: &Path,
+    cfg: &ExperimentConfig,
+    cache: &PlanCache,
+) -> Result<AgeingComparison, Error> {
+    let exp = KitchenExperiment::D;
+    let aged_record = run_experiment(
+        exp,
+        map_program,
+        seed,
+        &kb_dir.join("kb_D_aged.pl"),
+        cfg,
+        cache,
+    )?;
+    let fresh_cfg = ExperimentConfig {
+        run_interval: 0,
+        ..cfg.clone()
+    };
+    let fresh_record = run_experiment(
+        exp,
+        map_program,
+        seed,
+        &kb_dir.join("kb_D_fresh.pl"),
+        &fresh_cfg,
+        cache,
+    )?;
+    let coke = |r: &ExperimentRecord| -> Result<Vec<f64>, Error> {
+        let run = &r.runs[1];
+        let i = run
+            .objects
+            .iter()
+            .position(|o| o == "coke")
+            .ok_or_else(|| Error::Room("Exp. D's kitchen has no coke".into()))?;
+        Ok(run.initial_beliefs[i].clone())
+    };
+    Ok(AgeingComparison {
+        locations: aged_record.runs[1].locations.clone(),
+        aged: coke(&aged_record)?,
+        fresh: coke(&fresh_record)?,
+        aged_record,
+        fresh_record,
     })
 }
 

@@ -1,8 +1,11 @@
-//! A simulated house for the search: where the objects really are, a noisy detector, and occlusion that
-//! persists per viewpoint (a property of the arrangement: the same in every run while the objects stay, a
-//! separate draw for the opposite side; or a staged scene). A view's detector result persists within a run (the same view shows
-//! the same thing) and is drawn afresh in the next run. Objects can be moved between runs. Deterministic
-//! under its seeds.
+//! A simulated house for the search: where the objects really are, a noisy detector with the knowledge
+//! base's rates (the room model's `true_positive` / `false_positive`, from `detection/4` at age 0), and
+//! occlusion drawn by the model's own process: a smaller object behind a larger one at the same place is
+//! hidden from a viewpoint with the map's occlusion probability, one draw per (viewpoint, objects, place),
+//! the same in every run while the objects stay (the map's `hides/3` has no time), a separate draw for the
+//! opposite side; a staged scene can add views that hide an object on top. A view's detector result
+//! persists within a run (the same view shows the same thing) and is drawn afresh in the next run. Objects
+//! can be moved between runs. Deterministic under its seeds.
 
 use std::collections::HashMap;
 
@@ -51,13 +54,13 @@ pub struct World {
 
 /// Which views hide a smaller object behind a larger one at the same place.
 #[derive(Clone, Debug)]
-enum Occlusion {
+struct Occlusion {
     /// Drawn from this seed with the room model's occlusion probabilities: one fixed draw per (viewpoint,
-    /// objects, place).
-    Drawn(u64),
-    /// A staged scene: exactly these (viewpoint, hidden object) pairs, whenever an object that can hide it
-    /// shares the place that viewpoint views.
-    Staged(Vec<(String, String)>),
+    /// objects, place). `None`: only the staged views hide anything.
+    seed: Option<u64>,
+    /// A staged scene: these (viewpoint, hidden object) pairs hide the object whenever an object that can
+    /// hide it shares the place that viewpoint views.
+    staged: Vec<(String, String)>,
 }
 
 impl World {
@@ -69,7 +72,10 @@ impl World {
             objects: placement.iter().map(|p| p.0.to_string()).collect(),
             at: placement.iter().map(|p| p.1.map(str::to_string)).collect(),
             rng: ChaCha8Rng::seed_from_u64(seed),
-            occlusion: Occlusion::Drawn(seed),
+            occlusion: Occlusion {
+                seed: Some(seed),
+                staged: Vec::new(),
+            },
             views: HashMap::new(),
         }
     }
@@ -78,29 +84,44 @@ impl World {
     /// hidden whenever an object that can hide it shares the place that viewpoint views; no other view hides
     /// anything.
     pub fn with_staged_occlusions(mut self, hidden: &[(&str, &str)]) -> World {
-        self.occlusion = Occlusion::Staged(
-            hidden
-                .iter()
-                .map(|&(w, o)| (w.to_string(), o.to_string()))
-                .collect(),
-        );
+        self.occlusion = Occlusion {
+            seed: None,
+            staged: staged(hidden),
+        };
         self
     }
 
-    /// Whether `large` hides `small` at `place` seen from viewpoint `w` (prior probability `p`): one fixed draw
-    /// per (viewpoint, objects, place) and world seed, or what the staged scene says.
+    /// Occlusions drawn by the model's process from `seed` (independent of the detector's seed, so that they
+    /// persist across runs whose detector noise differs), plus the staged views `hidden` on top: from
+    /// viewpoint `hidden[k].0`, object `hidden[k].1` is always hidden when an object that can hide it
+    /// shares the place.
+    pub fn with_occlusions(mut self, seed: u64, hidden: &[(&str, &str)]) -> World {
+        self.occlusion = Occlusion {
+            seed: Some(seed),
+            staged: staged(hidden),
+        };
+        self
+    }
+
+    /// Whether `large` hides `small` at `place` seen from viewpoint `w` (prior probability `p`): hidden when
+    /// the staged scene says so, else one fixed draw per (viewpoint, objects, place) and occlusion seed.
     fn hides(&self, w: &str, large: &str, small: &str, place: &str, p: f64) -> bool {
-        match &self.occlusion {
-            Occlusion::Drawn(seed) => {
-                // FNV-1a over the names: a stable key, so the draw does not depend on the order of views.
-                let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-                for b in [w, large, small, place].join("\u{1f}").bytes() {
-                    h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
-                }
-                ChaCha8Rng::seed_from_u64(seed ^ h).gen::<f64>() < p
-            }
-            Occlusion::Staged(hidden) => hidden.iter().any(|(v, o)| v == w && o == small),
+        if self
+            .occlusion
+            .staged
+            .iter()
+            .any(|(v, o)| v == w && o == small)
+        {
+            return true;
         }
+        self.occlusion.seed.is_some_and(|seed| {
+            // FNV-1a over the names: a stable key, so the draw does not depend on the order of views.
+            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+            for b in [w, large, small, place].join("\u{1f}").bytes() {
+                h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+            }
+            ChaCha8Rng::seed_from_u64(seed ^ h).gen::<f64>() < p
+        })
     }
 
     /// Moves `object` to `place` (`None` = out of the house); takes effect from the next run.
@@ -159,4 +180,12 @@ impl World {
                 .collect(),
         )
     }
+}
+
+/// The staged pairs as owned strings.
+fn staged(hidden: &[(&str, &str)]) -> Vec<(String, String)> {
+    hidden
+        .iter()
+        .map(|&(w, o)| (w.to_string(), o.to_string()))
+        .collect()
 }

@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use roomsearch::kitchen::{
-    run_experiment, run_once, ExperimentConfig, ExperimentRecord, KitchenExperiment,
+    ageing_comparison, run_experiment, run_once, AgeingComparison, ExperimentConfig,
+    ExperimentRecord, KitchenExperiment,
 };
-use roomsearch::PlanCache;
+use roomsearch::{KnowledgeBase, PlanCache, RoomModel};
 
 use super::RoomArgs;
 use crate::chart;
@@ -101,6 +102,7 @@ pub fn run(args: Args) -> Result<(), String> {
         println!("saved {}", kb.display());
         return Ok(());
     }
+    print_world(&map)?;
     match args.seeds {
         None => {
             // The experiments are independent: run them in parallel, then print them in order.
@@ -135,6 +137,14 @@ pub fn run(args: Args) -> Result<(), String> {
                     kb.display()
                 );
             }
+            if exps.contains(&KitchenExperiment::D) {
+                let ageing = ageing_comparison(&map, args.room.seed, &args.out, &cfg, &cache)
+                    .map_err(|e| e.to_string())?;
+                print_ageing(&ageing, cfg.run_interval);
+                let json = args.out.join("ageing_D.json");
+                write_json(&json, &ageing)?;
+                println!("wrote {}", json.display());
+            }
             println!("total {:.2} s", started.elapsed().as_secs_f64());
         }
         Some(n) => {
@@ -160,10 +170,12 @@ pub fn run(args: Args) -> Result<(), String> {
                 let mut rates = Vec::new();
                 for (k, what) in checks.iter().enumerate() {
                     let pass = recs.iter().filter(|r| r.checks[k].1).count();
+                    let rate = pass as f64 / n as f64;
                     println!(
-                        "  {:<48} {pass:>3}/{n} ({:.0} %)",
+                        "  {:<48} {pass:>3}/{n} ({:.0} %){}",
                         what,
-                        100.0 * pass as f64 / n as f64
+                        100.0 * rate,
+                        if rate < 0.9 { "  BELOW 90 %" } else { "" }
                     );
                     rates.push(serde_json::json!({"check": what, "passed": pass, "seeds": n}));
                 }
@@ -295,4 +307,66 @@ fn print_run(exp: KitchenExperiment, k: usize, run: &roomsearch::RunRecord, gap:
         "  answer: {}; |map − controller| = {gap:.1e}",
         answer.join(", ")
     );
+}
+
+/// States the simulated world once: the detector's rates are the knowledge base's (fresh observation), and
+/// occlusion is the model's own process with the map's probabilities.
+fn print_world(map: &str) -> Result<(), String> {
+    let kb = KnowledgeBase::from_program(map).map_err(|e| e.to_string())?;
+    let room = RoomModel::from_kb(&kb, roomsearch::kitchen::KITCHEN).map_err(|e| e.to_string())?;
+    let rates: Vec<String> = room
+        .objects
+        .iter()
+        .map(|o| format!("{} TP {} FP {}", o.name, o.true_positive, o.false_positive))
+        .collect();
+    let occ: Vec<String> = room
+        .occlusions
+        .iter()
+        .map(|&(z, x, p)| {
+            format!(
+                "{} behind {} {p:.3}",
+                room.objects[x].name, room.objects[z].name
+            )
+        })
+        .collect();
+    println!(
+        "world: detector rates = the knowledge base's ({}); occlusion drawn by the model's process, once \
+         per (viewpoint, objects, place) and kept across runs while the objects stay ({}); plus each \
+         experiment's staged scene (Exp. A: coke hidden from table_1_south)",
+        rates.join("; "),
+        occ.join("; ")
+    );
+    Ok(())
+}
+
+/// Exp. D's belief about the coke at the start of run 2, with and without evidence ageing.
+fn print_ageing(a: &AgeingComparison, interval: i64) {
+    let line = |b: &[f64]| -> String {
+        a.locations
+            .iter()
+            .zip(b)
+            .map(|(l, p)| format!("{l} {p:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let end = |r: &ExperimentRecord| {
+        let run = &r.runs[1];
+        format!(
+            "run 2: {} steps, path {}, ends with P(coke = table_1) = {:.3}",
+            run.steps.len(),
+            run.path.join(" > "),
+            run.final_probability("coke", "table_1")
+        )
+    };
+    println!("Exp. D, the coke's belief at the start of run 2 (it moved from table_2 to table_1):");
+    println!(
+        "  with ageing (run 1's evidence {interval} time units old): {}",
+        line(&a.aged)
+    );
+    println!("    {}", end(&a.aged_record));
+    println!(
+        "  without ageing (the same evidence taken as fresh):      {}",
+        line(&a.fresh)
+    );
+    println!("    {}", end(&a.fresh_record));
 }
