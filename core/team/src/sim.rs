@@ -250,8 +250,6 @@ pub struct TrialOutcome {
     pub same_target_ticks: usize,
     /// Per target: the cell where it was first discovered, if it was.
     pub discovered_at: Vec<Option<usize>>,
-    /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
-    pub all_chased_first_found: bool,
     /// True cell of each target.
     pub targets: Vec<usize>,
     /// Ticks run.
@@ -377,7 +375,6 @@ pub fn run_trial_with_changes(
     let mut localised = vec![0; config.checkpoints.len()];
     let mut discovered_at: Vec<Option<usize>> = vec![None; config.targets];
     let mut correct = vec![false; config.targets];
-    let mut all_chased_first_found = false;
     let mut same_target_ticks = 0;
     let mut weights = vec![0.0; grid.len()];
     let mut ticks = 0;
@@ -420,14 +417,9 @@ pub fn run_trial_with_changes(
                 )?;
                 events.extend(robot.state.update_discoveries(config.threshold));
             }
-            let first_found = discovered_at.iter().all(|d| d.is_none()) && !events.is_empty();
             for &(i, cell) in &events {
                 discovered_at[i].get_or_insert(cell);
                 correct[i] |= cell == scenario.targets[i];
-            }
-            if first_found && config.robots >= 2 {
-                let i = events[0].0;
-                all_chased_first_found = robots.iter().all(|q| q.state.current_target() == Some(i));
             }
             let robot = &mut robots[r];
             let (x, y) = grid.cell_centre_world(robot.cell);
@@ -464,7 +456,6 @@ pub fn run_trial_with_changes(
         policy_calls: robots.iter().map(|r| r.policy_calls).collect(),
         same_target_ticks,
         discovered_at,
-        all_chased_first_found,
         targets: scenario.targets.clone(),
         ticks,
     })

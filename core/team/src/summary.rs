@@ -18,8 +18,6 @@ pub struct Summary {
     pub accuracy_se: Vec<f64>,
     /// Per robot, per cell: how many ticks the robot ended in that cell, over all trials.
     pub visits: Vec<Vec<u64>>,
-    /// Fraction of trials in which every robot was pursuing the first target found when it was found.
-    pub all_chased_first_found: f64,
     /// Over all trials' ticks, the fraction at whose end every robot (R ≥ 2) pursued the same undiscovered
     /// target (Fig. 6's "both robots chase the same target", over whole trials).
     pub same_target: f64,
@@ -67,7 +65,7 @@ pub fn run_trials(
     let mut accuracy = vec![0.0; config.checkpoints.len()];
     let mut square = vec![0.0; config.checkpoints.len()];
     let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
-    let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
+    let (mut completed, mut wrong) = (0usize, 0usize);
     let (mut same_ticks, mut ticks, mut same_trials) = (0usize, 0usize, 0usize);
     for o in &outcomes {
         wrong += o
@@ -86,7 +84,6 @@ pub fn run_trials(
                 v[c] += 1;
             }
         }
-        chased += o.all_chased_first_found as usize;
         same_ticks += o.same_target_ticks;
         ticks += o.ticks;
         same_trials += (2 * o.same_target_ticks > o.ticks) as usize;
@@ -102,7 +99,6 @@ pub fn run_trials(
         accuracy,
         accuracy_se,
         visits,
-        all_chased_first_found: chased as f64 / n,
         same_target: same_ticks as f64 / ticks.max(1) as f64,
         same_target_trials: same_trials as f64 / n,
         localised: outcomes

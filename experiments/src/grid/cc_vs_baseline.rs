@@ -10,6 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::path::PathBuf;
+use vsearch::stats::{sign_test, tost_proportions, Tost};
 use vsearch::{
     select_action, Belief, ConvPolicy, Kernel, ObservationModel, Policy, SearchGrid, Selection,
     View,
@@ -38,9 +39,13 @@ pub struct Args {
     /// Take the heaviest action instead of sampling the stochastic policies.
     #[arg(long)]
     argmax: bool,
-    /// Significance level of the per-point tests (after Holm's correction).
+    /// Significance level of the per-point tests (Holm-corrected difference tests, and each one-sided test
+    /// of the equivalence tests).
     #[arg(long, default_value_t = 0.05)]
     alpha: f64,
+    /// Equivalence margin of the two one-sided tests (TOST), in fractions (0.03 = ±3 percentage points).
+    #[arg(long, default_value_t = 0.03)]
+    margin: f64,
 }
 
 /// The fractions of the number of states at which accuracy is measured.
@@ -98,6 +103,11 @@ pub fn run(args: Args) -> Result<(), String> {
         .map(|k| two_proportion_z_test(hits[0][k], hits[1][k], trials))
         .collect();
     let p_holm = holm(&tests.iter().map(|t| t.1).collect::<Vec<_>>());
+    // Equivalence, CC − baseline within ±margin, by two one-sided tests at every point (independent trials:
+    // the two policies draw from different streams).
+    let equivalence: Vec<Tost> = (0..checkpoints.len())
+        .map(|k| tost_proportions(hits[1][k], trials, hits[0][k], trials, args.margin))
+        .collect();
     println!(
         "Fig. 3: CC policy (kernel {k}x{k} from the {s}x{s} baseline) vs the {b}x{b} baseline, {trials} trials per policy",
         k = args.kernel,
@@ -110,8 +120,8 @@ pub fn run(args: Args) -> Result<(), String> {
         b = args.side
     );
     println!(
-        "{:>8} {:>6} {:>9} {:>9} {:>8} {:>7} {:>8} {:>8}",
-        "fraction", "calls", "baseline", "CC", "diff", "z", "p", "p_holm"
+        "{:>8} {:>6} {:>9} {:>9} {:>8} {:>7} {:>8} {:>8} {:>8} {:>6}",
+        "fraction", "calls", "baseline", "CC", "diff", "z", "p", "p_holm", "p_tost", "equiv"
     );
     let mut rows = Vec::new();
     for (k, &f) in FRACTIONS.iter().enumerate() {
@@ -120,11 +130,18 @@ pub fn run(args: Args) -> Result<(), String> {
             hits[1][k] as f64 / trials as f64,
         );
         let (z, p) = tests[k];
+        let t = &equivalence[k];
         println!(
-            "{f:>8.1} {:>6} {a:>9.3} {c:>9.3} {:>+8.3} {z:>7.2} {p:>8.3} {:>8.3}",
+            "{f:>8.1} {:>6} {a:>9.3} {c:>9.3} {:>+8.3} {z:>7.2} {p:>8.3} {:>8.3} {:>8.3} {:>6}",
             checkpoints[k],
             c - a,
-            p_holm[k]
+            p_holm[k],
+            t.p(),
+            if t.equivalent(args.alpha) {
+                "yes"
+            } else {
+                "no"
+            }
         );
         rows.push(vec![
             format!("{f}"),
@@ -134,18 +151,40 @@ pub fn run(args: Args) -> Result<(), String> {
             format!("{z:.4}"),
             format!("{p:.5}"),
             format!("{:.5}", p_holm[k]),
+            format!("{:.5}", t.p()),
         ]);
     }
     let significant = p_holm.iter().filter(|&&p| p < args.alpha).count();
     println!(
-        "two-proportion z-tests with Holm's correction over {} points: {significant} significant at alpha = {} ({})",
+        "difference tests (two-proportion z, Holm-corrected) over {} points: {significant} significant at alpha = {} \
+         (not rejecting a difference does not show equivalence)",
         FRACTIONS.len(),
+        args.alpha
+    );
+    let shown = equivalence
+        .iter()
+        .filter(|t| t.equivalent(args.alpha))
+        .count();
+    println!(
+        "equivalence (TOST, margin ±{:.1} percentage points, each one-sided test at alpha = {}): shown at {shown} of {} points; {}",
+        100.0 * args.margin,
         args.alpha,
-        if significant == 0 {
-            "no statistically significant difference, as in the paper"
+        FRACTIONS.len(),
+        if shown == FRACTIONS.len() {
+            "equivalence IS shown at every point".to_string()
         } else {
-            "the curves differ"
+            format!("equivalence is NOT shown at {} point(s)", FRACTIONS.len() - shown)
         }
+    );
+    let above = (0..checkpoints.len())
+        .filter(|&k| hits[1][k] > hits[0][k])
+        .count();
+    let below = (0..checkpoints.len())
+        .filter(|&k| hits[1][k] < hits[0][k])
+        .count();
+    println!(
+        "sign test across points: CC above the baseline at {above}, below at {below} (ties left out), two-sided p = {:.3}",
+        sign_test(above, below)
     );
     write_csv(
         &args.out.join("fig3.csv"),
@@ -157,6 +196,7 @@ pub fn run(args: Args) -> Result<(), String> {
             "z",
             "p",
             "p_holm",
+            "p_tost",
         ],
         &rows,
     )?;

@@ -67,8 +67,10 @@ pub struct Fig6Stats {
     pub obstacle_visits: u64,
     /// Mean visits per free cell within 2 cells of a target over the mean of the other free cells.
     pub near_target_ratio: f64,
-    /// Fraction of trials in which both robots were pursuing the first target found when it was found.
+    /// Over the whole of every trial, the share of ticks in which both robots pursued the same target.
     pub same_target: f64,
+    /// Share of trials in which both robots pursued the same target in more than half of the ticks.
+    pub same_target_trials: f64,
 }
 
 /// Computes the Fig. 6 properties.
@@ -91,7 +93,8 @@ pub fn stats(layout: &Fig6Layout, summary: &Summary) -> Fig6Stats {
     Fig6Stats {
         obstacle_visits,
         near_target_ratio: near_mean / far_mean.max(1e-12),
-        same_target: summary.all_chased_first_found,
+        same_target: summary.same_target,
+        same_target_trials: summary.same_target_trials,
     }
 }
 
@@ -134,8 +137,9 @@ pub fn run(args: Args) -> Result<(), String> {
         s.near_target_ratio
     );
     println!(
-        "  trials where both robots chased the first target found: {:.3} (paper: hardly any)",
-        s.same_target
+        "  both robots chasing the same target, over whole trials: {:.3} of the ticks; in {:.3} of the trials \
+         for more than half of the ticks (paper: \"hardly any trials when they both go for the same target\")",
+        s.same_target, s.same_target_trials
     );
     let g = &layout.grid;
     let mut rows = Vec::new();
