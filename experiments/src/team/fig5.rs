@@ -34,9 +34,8 @@ pub struct Args {
     /// Robots of (c): communication matters most when several robots split an unknown map.
     #[arg(long, default_value_t = 3)]
     csr_robots: usize,
-    /// Side of the open square map of (c). The calibrated sensor (`team::TEAM_SENSOR`, range 8) sees most of
-    /// a 15×15 map from anywhere, so there each of 3 robots localises both targets alone and the CSR shows
-    /// only early on; on 25×25 the robots need each other's beliefs.
+    /// Side of the open square map of (c). On 25×25 no robot sees much of the map from one cell
+    /// (`team::TEAM_SENSOR`, range 5), so the robots need each other's beliefs.
     #[arg(long, default_value_t = 25)]
     csr_side: usize,
     /// Prior bias of (c) (0: no prior knowledge).

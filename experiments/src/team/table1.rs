@@ -416,8 +416,9 @@ fn explain(proposed: &Row, ablations: &[Row], lost_at: &[usize]) -> String {
         .max_by(|a, b| gain(a).0.total_cmp(&gain(b).0));
     match best {
         Some(b) if gain(b).1 > 0.0 => format!(
-            "note: Proposed does not beat Heuristic at distance {}; leaving out one component, \"{}\" helps \
-             most ({:+.3} on average, significant at every such distance): that component explains the shortfall.",
+            "note: Proposed does not beat Heuristic at distance {}; of the ablations, \"{}\" helps most \
+             ({:+.3} on average, significant at every such distance): the component it changes explains the \
+             shortfall.",
             at.join(", "),
             b.name,
             gain(b).0

@@ -32,11 +32,10 @@ pub struct TargetChoice {
     /// ([`TeamState::verify_cell`]) instead of following the action weights. 1 never does. The default,
     /// 0.003, lies just above the uniform belief of Fig. 6's map (1/359), so an uninformed robot explores by
     /// the action weights only until its first looks have lowered the cells it saw, and below Table 1's
-    /// prior peaks, so a robot with prior knowledge checks the likely places first. In the calibrated world
-    /// ([`crate::TEAM_SENSOR`]) a look sees most of the 7×7 map the baseline policy is trained on, so the
-    /// trained kernel carries little, and robots that explored by it for long wandered near their start:
-    /// Fig. 6 (seed 1) put 0.50 as many visits per cell near the targets as elsewhere with level 0.01, 1.65
-    /// with 0.003; Table 1 is the same with both (its peaks lie above 0.01).
+    /// prior peaks, so a robot with prior knowledge checks the likely places first. Chosen in the former
+    /// calibrated world (range 8, seeds 11–13), not re-tuned in the world of `docs/models-sensing.md`: a
+    /// look there too sees most of the 7×7 map the baseline policy is trained on, so the trained kernel
+    /// carries little, and robots that explore by it for long stay near their start.
     pub verify_level: f64,
 }
 
