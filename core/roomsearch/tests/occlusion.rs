@@ -54,6 +54,48 @@ fn the_simulator_keeps_an_arrangements_occlusions_across_runs() {
     assert!(patterns.len() >= 3, "{patterns:?}");
 }
 
+/// The kitchen experiments' world: occlusions drawn by the model's process from the occlusion seed (the
+/// same whatever the detector's seed, so both runs of an experiment see the same ones, at about the map's
+/// rate) and the staged views hidden on top.
+#[test]
+fn drawn_occlusions_follow_the_occlusion_seed_and_the_staged_scene_adds_to_them() {
+    let room = kitchen_with_perfect_detector();
+    let coke = room.objects.iter().position(|o| o.name == "coke").unwrap();
+    let truth = [("cereal", Some("table_1")), ("coke", Some("table_1"))];
+    let name = |w: usize| room.waypoints[w].name.clone();
+    let views: Vec<usize> = room
+        .viewpoints()
+        .into_iter()
+        .filter(|&w| name(w).starts_with("table_1"))
+        .collect();
+    let hidden = |world: &mut World| -> Vec<bool> {
+        views
+            .iter()
+            .map(|&w| !world.view(&room, w).unwrap()[coke])
+            .collect()
+    };
+    let (mut count, n) = (0, 400u64);
+    for seed in 0..n {
+        let a = hidden(&mut World::new(&truth, 2 * seed).with_occlusions(seed, &[]));
+        let b = hidden(&mut World::new(&truth, 2 * seed + 1).with_occlusions(seed, &[]));
+        assert_eq!(
+            a, b,
+            "occlusion seed {seed}: another detector seed, the same occlusions"
+        );
+        count += a.iter().filter(|&&h| h).count();
+        let staged = hidden(
+            &mut World::new(&truth, 2 * seed).with_occlusions(seed, &[("table_1_south", "coke")]),
+        );
+        for (k, &w) in views.iter().enumerate() {
+            let expect = a[k] || name(w) == "table_1_south";
+            assert_eq!(staged[k], expect, "seed {seed}, view {}", name(w));
+        }
+    }
+    // The map's occlusion probability: 0.2 · (1 − 6.6/16.6) = 0.120.
+    let rate = count as f64 / (n as f64 * views.len() as f64);
+    assert!((rate - 0.12).abs() < 0.03, "hidden in {rate} of the views");
+}
+
 #[test]
 fn the_map_learns_which_view_hides_the_coke() {
     let mut kb = kitchen();
