@@ -8,7 +8,8 @@ use roomsearch::kitchen::{
     ageing_comparison, run_experiment, run_once, AgeingComparison, ExperimentConfig,
     ExperimentRecord, KitchenExperiment,
 };
-use roomsearch::{KnowledgeBase, PlanCache, RoomModel};
+use roomsearch::PlanCache;
+use semanticmap::{KnowledgeBase, RoomModel};
 
 use super::RoomArgs;
 use crate::chart;
