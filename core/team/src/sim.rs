@@ -13,97 +13,68 @@
 //! covered distance d is the fraction of targets localised by the last tick at which the robots' mean
 //! travelled distance was at most d × map side.
 
-use crate::error::{check, TeamError};
+use crate::error::{check, Error};
+use crate::merge::Sharing;
 use crate::packet::GridInfo;
 use crate::path::{first_step, neighbours};
-use crate::state::{Sharing, TargetChoice, TeamState};
+use crate::scenario::{PriorSpec, Scenario, World};
+use crate::state::{TargetChoice, TeamState};
+use crate::world::{ANALYSIS_COST, FOUND_THRESHOLD, LOOK_INTERVAL, TABLE1_DECOYS};
 use gridmap::Pose2;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use vsearch::{
-    Belief, ConvPolicy, DistanceField, HotSpotParams, HotSpotPlanner, Observation,
-    ObservationModel, Policy, SearchGrid, Sensed, Traversability, View,
+    discount_by_distance, DistanceField, HotSpotParams, HotSpotPlanner, Observation, Policy,
+    SearchGrid, Sensed, Traversability, View,
 };
 
-/// The Eq. 3 constants of the team experiments' simulated world (Table 1, Figs. 5–6, `bench team`), used
-/// both to simulate detections and for the robots' belief updates: η = 0.96, σ = 6.8 cells, range 8 cells,
-/// 360° field of view, β_block = 0.05, false positives 0.002, located detections spread by σ_loc = 0.5
-/// cells; with [`FOUND_THRESHOLD`] (0.9), [`LOOK_INTERVAL`] (0) and [`TABLE1_DECOYS`] (4) they are the
-/// settings the paper leaves open. (The single-robot experiments keep vsearch's defaults.) A wide but
-/// imprecise sensor: a look sees a target almost anywhere on a 15×15 map, yet it reports the target's own
-/// cell only 65 % of the time (a neighbour otherwise), so a target is declared after several detections.
-///
-/// **Calibrated on the paper's two baseline rows of Table 1, Random and Heuristic.** Neither depends on
-/// the trained policy or on any choice made for the Proposed method, only on the simulated world, so they
-/// are the rows to fit the world on; Proposed was never run while choosing. Each candidate ran both rows
-/// (`objsearch experiment team-table1 --methods random,heuristic --iterations 1 --seed S --decoys …
-/// --look-interval … --sigma … --range … --eta … --false-positive … --locate-sigma … --threshold …`, 1000
-/// trials each) and was scored by the sum of squared gaps to the paper's eight numbers; the pick has the
-/// least mean over seeds 1–3. Searched: decoys ∈ {2, 3, 4, 5, 6, 8}, look interval ∈ {0, 1, 2, 3}, σ ∈
-/// [1, 7], range ∈ {2, 3, 4, 6, 8, 10, 12}, η ∈ [0.3, 1], σ_loc ∈ {0, 0.25, 0.5, 0.75, 1}, threshold ∈
-/// {0.8, 0.9, 0.95}; fixed beforehand: false positives 0.002 (models.md: "rare"), the prior bumps' mass 0.2
-/// (the paper's 20 %), 360°, β_block 0.05. Rounds (`scripts/calibrate-team-world.sh`, every candidate's
-/// numbers in `core/team/data/calibration_baseline_rows.csv`): (1) 300 random candidates on seed 1, (2) 34
-/// perturbations of each of its best 3 on seed 1, (3) the best 10 of both on seeds 2 and 3. The pick's mean
-/// squared-gap sum is 0.0055 (the next 0.0080, 0.0086); with it, the mean of seeds 1–3 at distance 0.5 /
-/// 1.0 / 1.5 / 2.0 is Random 0.033 / 0.197 / 0.375 / 0.541 (the paper 0.033 / 0.171 / 0.382 / 0.537) and
-/// Heuristic 0.088 / 0.346 / 0.571 / 0.763 (0.079 / 0.334 / 0.549 / 0.817). **What it costs:** 2–3 % of the
-/// targets (every method) are declared at a neighbouring cell (`Summary::wrong`), which caps every row.
-pub const TEAM_SENSOR: ObservationModel = ObservationModel {
-    eta: 0.96,
-    sigma: 6.8,
-    range: 8.0,
-    fov: std::f64::consts::TAU,
-    beta_block: 0.05,
-    false_positive: 0.002,
-    locate_sigma: 0.5,
-};
-
-/// A target counts as found when a robot's belief in one cell exceeds this (models.md §4's "e.g. 0.8" is an
-/// interpretation): calibrated with [`TEAM_SENSOR`], see there.
-pub const FOUND_THRESHOLD: f64 = 0.9;
-
-/// Cells between analyses on the way to a goal, calibrated with [`TEAM_SENSOR`]: 0, a robot analyses the
-/// scene only at the end of each action ([`TeamConfig::look_interval`]), as the VS-POMDP's "move to and
-/// analyse cell i" reads.
-pub const LOOK_INTERVAL: usize = 0;
-
-/// Prior bumps besides the true cell's in Table 1 ([`PriorSpec::decoys`]), calibrated with [`TEAM_SENSOR`]:
-/// the paper's "prior belief was assigned to multiple areas in the map (including the target location)"
-/// says neither how many areas nor how strong; the bumps have Fig. 5's mass 0.2.
-pub const TABLE1_DECOYS: usize = 4;
-
-/// How robots choose targets and cells (the rows of the paper's Table 1).
+/// How robots choose targets and cells (the rows of the paper's Table 1, and our extended method).
 ///
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
 /// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
-/// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All three methods share the
-/// same sensing, belief updates, packets and merging, and the same rule for when the scene is analysed (at
-/// the end of every action, [`TeamConfig::look_interval`]); they differ only in how a robot picks its target
-/// and its goal cell, the cell it walks to along the A* path, one cell per tick, and analyses.
+/// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All methods share the
+/// same sensing protocol (`docs/models-sensing.md` §1: an analysis at the end of every action and every
+/// [`TeamConfig::look_interval`] cells on the way, each charged [`TeamConfig::analysis_cost`]), belief
+/// updates, packets and merging; they differ only in how a robot picks its target and its goal cell, the
+/// cell it walks to along the A* path, one cell per tick.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// A target assigned at random among the undiscovered ones (when the robot has none or its target was
-    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own).
+    /// found); the goal a cell drawn uniformly from the free cells the robot can reach (other than its own),
+    /// kept until reached.
     Random,
     /// The target whose belief peak is highest (Eq. 15 without distance; the lowest index among ties, so
     /// robots with equal beliefs pick the same target) and the most probable reachable cell of its belief as
     /// goal, ties broken uniformly at random (as the greedy search of `experiment cc-vs-heuristic`). No
     /// motion costs, no regard for teammates beyond the shared beliefs.
     Heuristic,
-    /// The paper's: Eq. 15 traded off against A* distance, teammates' targets and surroundings; goal from
-    /// the convolutional policy's action weights (less near teammates, none on the robot's own cell),
-    /// discounted by travel distance (Eq. 9b), through the hot-spot planner (Eq. 10), until the target's
-    /// belief peaks above [`TargetChoice::verify_level`]; then the best peak cell by the same discount
-    /// ([`TeamState::verify_cell`]), to verify it.
+    /// The paper's method and nothing else: target choice by Eq. 15 with the paper's "additional cost ...
+    /// to trade-off distance of travel ... similar to Equation 9" ([`TargetChoice::paper`]: the Eq. 9b
+    /// discount with exponent [`HotSpotParams::gamma`]); the goal from the convolutional policy's action
+    /// weights (Eq. 7–9′) for that target's belief, discounted by travel distance (Eq. 9b), through the
+    /// hot-spot planner (Eq. 10), replanned after every analysis; beliefs merged by Eq. 13–14. Teammates'
+    /// poses and targets in the packets are not used: the paper's packets are {B, f, M}.
     Proposed,
+    /// Proposed with our extensions, a separate row never compared with the paper's: target choice and
+    /// verification by [`TeamConfig::choice`] (a strong travel exponent γ_t, a teammate's target ranked last,
+    /// teammates' surroundings down-weighted, verification of belief peaks above
+    /// [`TargetChoice::verify_level`] at the best peak cell, [`TeamState::verify_cell`]), and no second look
+    /// from the robot's own cell while exploring.
+    ProposedExtensions,
 }
 
 impl Method {
-    /// All methods, in the order of the paper's Table 1.
+    /// The paper's three rows, in the order of its Table 1.
     pub const ALL: [Method; 3] = [Method::Random, Method::Heuristic, Method::Proposed];
+
+    /// The paper's rows and the extensions row.
+    pub const WITH_EXTENSIONS: [Method; 4] = [
+        Method::Random,
+        Method::Heuristic,
+        Method::Proposed,
+        Method::ProposedExtensions,
+    ];
 
     /// The name used in tables and files.
     pub fn name(self) -> &'static str {
@@ -111,76 +82,24 @@ impl Method {
             Method::Random => "Random",
             Method::Heuristic => "Heuristic",
             Method::Proposed => "Proposed",
+            Method::ProposedExtensions => "Proposed + extensions",
         }
     }
 }
 
-/// The initial belief of every target (the same for every robot).
-///
-/// **Interpretation** of the paper's §4.2: for Fig. 5, "a Gaussian bias (20 %) was added to initial belief in a
-/// 3×3 area around every target — the belief vector was then normalized": each target's belief starts
-/// uniform over the free cells (total 1), a 3×3 Gaussian bump (σ = 1 cell, weights e^{−d²/2} on the free cells
-/// of the window) of total `bias` (0.2) is added around that target's true cell, and the belief is
-/// normalised. Each robot keeps one belief per target, so "every target" is read as "each target's belief
-/// around its own target". For Table 1, "prior belief was assigned to multiple areas in the map (including
-/// the target location)": the same bump on the true cell and on `decoys` further free cells drawn at random
-/// (not the true cell), so the prior points at several areas of which one holds the target. `bias = 0` is the
-/// uninformed (uniform) prior.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PriorSpec {
-    /// Mass added in each bump, relative to the uniform part's 1 (non-negative).
-    pub bias: f64,
-    /// Bumps on random free cells besides the one on the target's true cell.
-    pub decoys: usize,
-}
-
-impl PriorSpec {
-    /// The prior with bumps centred on the cells `areas`.
-    pub fn belief(&self, grid: &SearchGrid, areas: &[usize]) -> Result<Belief, TeamError> {
-        let u = 1.0 / grid.free_count() as f64;
-        let mut values: Vec<f64> = (0..grid.len())
-            .map(|j| if grid.is_blocked(j) { 0.0 } else { u })
-            .collect();
-        for &c in areas {
-            let (cx, cy) = grid.coords(c);
-            let mut bump = Vec::with_capacity(9);
-            for y in cy.saturating_sub(1)..=(cy + 1).min(grid.height() - 1) {
-                for x in cx.saturating_sub(1)..=(cx + 1).min(grid.width() - 1) {
-                    let j = grid.index(x, y);
-                    if !grid.is_blocked(j) {
-                        let d2 = grid.cell_distance(j, c).powi(2);
-                        bump.push((j, (-d2 / 2.0).exp()));
-                    }
-                }
-            }
-            let total: f64 = bump.iter().map(|b| b.1).sum();
-            for (j, w) in bump {
-                values[j] += self.bias * w / total;
-            }
-        }
-        let sum: f64 = values.iter().sum();
-        values.iter_mut().for_each(|v| *v /= sum);
-        Ok(Belief::from_prior(grid, values)?)
-    }
-
-    /// The priors of targets in cells `targets`: for each, a bump on its cell plus `decoys` bumps on other
-    /// free cells drawn from `rng` (one draw per target).
-    pub fn priors(
-        &self,
-        grid: &SearchGrid,
-        targets: &[usize],
-        rng: &mut impl Rng,
-    ) -> Result<Vec<Belief>, TeamError> {
-        targets
-            .iter()
-            .map(|&t| {
-                let others: Vec<usize> = grid.free_cells().filter(|&c| c != t).collect();
-                let mut areas = vec![t];
-                areas.extend(others.choose_multiple(rng, self.decoys));
-                self.belief(grid, &areas)
-            })
-            .collect()
-    }
+/// A component of the Proposed methods left out, to see what each contributes (the other ablations of
+/// Table 1 are settings: "no merge" is [`Sharing::FlagsOnly`], "CSR 1" is [`TeamConfig::csr`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Ablation {
+    /// The method as it is.
+    #[default]
+    None,
+    /// No hot spots: the goal is the reachable cell of the highest Eq. 9b-discounted action weight, not the
+    /// first hot spot of the best Eq. 10 path.
+    NoHotSpots,
+    /// No second look from where the robot stands: its own cell's action weight is set to 0 before the goal
+    /// is chosen (what [`Method::ProposedExtensions`] always does).
+    NoSecondLook,
 }
 
 /// Everything about a team search but the layout.
@@ -201,17 +120,24 @@ pub struct TeamConfig {
     pub checkpoints: Vec<f64>,
     /// A cell holds a target when its belief exceeds this (default [`FOUND_THRESHOLD`]).
     pub threshold: f64,
-    /// Distance charged for a tick spent looking again from the same cell (cells).
+    /// `c_stay`: distance charged for a tick in which the robot does not move (it looks again from its
+    /// cell): one cell of travel time (`docs/models-sensing.md` §1).
     pub look_cost: f64,
-    /// A moving robot also analyses the scene after every `look_interval` cells on the way to its goal; 0
-    /// (the calibrated [`LOOK_INTERVAL`]): only at the goal, each action being "move to and analyse cell i".
+    /// `c_a`: distance-equivalent charged for every analysis, the same for every method (default
+    /// [`ANALYSIS_COST`]).
+    pub analysis_cost: f64,
+    /// `k`: a moving robot also analyses the scene after every `look_interval` cells on the way to its goal,
+    /// the same for every method (default [`LOOK_INTERVAL`] = 1); 0: only at the end of each action.
     pub look_interval: usize,
     /// The targets' prior.
     pub prior: PriorSpec,
-    /// Target choice of [`Method::Proposed`].
+    /// Target choice and verification of [`Method::ProposedExtensions`] ([`Method::Proposed`] uses
+    /// [`TargetChoice::paper`]).
     pub choice: TargetChoice,
-    /// Hot-spot planning of [`Method::Proposed`].
+    /// Hot-spot planning of [`Method::Proposed`] and [`Method::ProposedExtensions`].
     pub hot_spots: HotSpotParams,
+    /// A component of [`Method::Proposed`] left out (Table 1's ablation); [`Ablation::None`] by default.
+    pub ablation: Ablation,
     /// Action-map decay per tick (1 for static targets).
     pub decay: f64,
     /// Ticks after which a trial stops whatever the distance (a guard for robots that stay put).
@@ -219,13 +145,11 @@ pub struct TeamConfig {
 }
 
 impl Default for TeamConfig {
-    /// Table 1's setting: 2 robots, 2 targets, CSR 0.5, packets with the current beliefs, checkpoints 0.5 …
-    /// 2.0, the calibrated [`FOUND_THRESHOLD`] and [`LOOK_INTERVAL`], prior bumps of 0.2 on the true cell and
-    /// [`TABLE1_DECOYS`] decoys
-    /// ([`PriorSpec`]). The hot-spot planner climbs from 60 seeds and goes to the single best hot spot: with
-    /// the pre-calibration sensing (σ = 1, range 2, threshold 0.8) the Eq. 10 path through 4 hot spots
-    /// localised fewer targets (0.835 instead of 0.868 at distance 2.0, seed 1), because its first hot spot
-    /// is often not the best one to visit next when every look can change the belief.
+    /// Table 1's setting in the world of `docs/models-sensing.md`: 2 robots, 2 targets, CSR 0.5, packets
+    /// with the current beliefs, checkpoints 0.5 … 2.0, [`FOUND_THRESHOLD`], [`LOOK_INTERVAL`],
+    /// [`ANALYSIS_COST`], prior bumps of 0.2 on the true cell and [`TABLE1_DECOYS`] decoys ([`PriorSpec`]).
+    /// The hot-spot planner climbs from 60 seeds and searches the best Eq. 10 path through up to 3 hot
+    /// spots (the size of the paper's Fig. 2 example), with the Eq. 9b exponent γ = 1.
     fn default() -> Self {
         TeamConfig {
             robots: 2,
@@ -236,6 +160,7 @@ impl Default for TeamConfig {
             checkpoints: vec![0.5, 1.0, 1.5, 2.0],
             threshold: FOUND_THRESHOLD,
             look_cost: 1.0,
+            analysis_cost: ANALYSIS_COST,
             look_interval: LOOK_INTERVAL,
             prior: PriorSpec {
                 bias: 0.2,
@@ -244,9 +169,10 @@ impl Default for TeamConfig {
             choice: TargetChoice::default(),
             hot_spots: HotSpotParams {
                 seeds: 60,
-                max_hot_spots: 1,
+                max_hot_spots: 3,
                 gamma: 1.0,
             },
+            ablation: Ablation::None,
             decay: 1.0,
             max_ticks: 10_000,
         }
@@ -255,7 +181,7 @@ impl Default for TeamConfig {
 
 impl TeamConfig {
     /// Checks the parameters, naming the first out of range.
-    pub fn validate(&self) -> Result<(), TeamError> {
+    pub fn validate(&self) -> Result<(), Error> {
         check(self.robots >= 1, "robots", || "need at least one".into())?;
         check(self.targets >= 1, "targets", || "need at least one".into())?;
         check((0.0..=1.0).contains(&self.csr), "csr", || {
@@ -284,6 +210,11 @@ impl TeamConfig {
             || format!("must be positive, got {}", self.look_cost),
         )?;
         check(
+            self.analysis_cost.is_finite() && self.analysis_cost >= 0.0,
+            "analysis cost",
+            || format!("must be non-negative, got {}", self.analysis_cost),
+        )?;
+        check(
             self.prior.bias.is_finite() && self.prior.bias >= 0.0,
             "prior bias",
             || format!("must be non-negative, got {}", self.prior.bias),
@@ -300,113 +231,6 @@ impl TeamConfig {
     }
 }
 
-/// The map, sensor and policy every robot shares.
-#[derive(Clone, Debug)]
-pub struct World {
-    /// The search grid (unit cells: one move = one cell).
-    pub grid: SearchGrid,
-    /// Where robots can drive.
-    pub trav: Traversability,
-    /// Eq. 3, both for simulating detections and for the robots' belief updates.
-    pub model: ObservationModel,
-    /// The convolutional policy on `grid`.
-    pub policy: ConvPolicy,
-}
-
-impl World {
-    /// A world on `grid` (robots drive on its free cells).
-    pub fn new(
-        grid: SearchGrid,
-        model: ObservationModel,
-        policy: ConvPolicy,
-    ) -> Result<Self, TeamError> {
-        model.validate()?;
-        let trav = Traversability::from_search_grid(&grid);
-        Ok(World {
-            grid,
-            trav,
-            model,
-            policy,
-        })
-    }
-}
-
-/// Where robots start and targets are, and the targets' priors.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scenario {
-    /// Start cell of each robot.
-    pub robots: Vec<usize>,
-    /// True cell of each target.
-    pub targets: Vec<usize>,
-    /// Prior belief of each target.
-    pub priors: Vec<Belief>,
-}
-
-impl Scenario {
-    /// Distinct random free cells for robots and targets (no two in one cell, all reachable from the first
-    /// robot), and priors per `config.prior`.
-    pub fn random(
-        world: &World,
-        config: &TeamConfig,
-        rng: &mut impl Rng,
-    ) -> Result<Self, TeamError> {
-        let free: Vec<usize> = world.grid.free_cells().collect();
-        let n = config.robots + config.targets;
-        check(free.len() >= n, "robots and targets", || {
-            format!("{n} do not fit in {} free cells", free.len())
-        })?;
-        let first = *free.choose(rng).expect("free cells exist");
-        let field = DistanceField::new(&world.trav, first)?;
-        let mut reachable: Vec<usize> = free
-            .into_iter()
-            .filter(|&c| c != first && field.get(c).is_finite())
-            .collect();
-        check(reachable.len() + 1 >= n, "robots and targets", || {
-            format!(
-                "{n} do not fit in the {} cells reachable from cell {first}",
-                reachable.len() + 1
-            )
-        })?;
-        reachable.shuffle(rng);
-        let mut cells = vec![first];
-        cells.extend_from_slice(&reachable[..n - 1]);
-        let targets = cells.split_off(config.robots);
-        let priors = config.prior.priors(&world.grid, &targets, rng)?;
-        Ok(Scenario {
-            robots: cells,
-            targets,
-            priors,
-        })
-    }
-
-    /// A fixed layout with priors per `config.prior` (extra areas drawn from `rng`).
-    pub fn fixed(
-        world: &World,
-        config: &TeamConfig,
-        robots: Vec<usize>,
-        targets: Vec<usize>,
-        rng: &mut impl Rng,
-    ) -> Result<Self, TeamError> {
-        let mut cells = robots.clone();
-        cells.extend(&targets);
-        for (k, &c) in cells.iter().enumerate() {
-            world.grid.check_cell(c)?;
-            check(world.trav.is_traversable(c), "layout", || {
-                format!("cell {c} is an obstacle")
-            })?;
-            check(!cells[..k].contains(&c), "layout", || {
-                format!("cell {c} holds two robots or targets")
-            })?;
-        }
-        let priors = config.prior.priors(&world.grid, &targets, rng)?;
-        Ok(Scenario {
-            robots,
-            targets,
-            priors,
-        })
-    }
-}
-
 /// What happened in one trial.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialOutcome {
@@ -414,14 +238,18 @@ pub struct TrialOutcome {
     pub localised: Vec<usize>,
     /// Cells each robot stood in after each tick (its start not included).
     pub paths: Vec<Vec<usize>>,
-    /// Distance each robot travelled (cells; looks in place count `look_cost`).
+    /// Distance each robot was charged (cells travelled, ticks without a move at `look_cost`, analyses at
+    /// `analysis_cost`).
     pub distance: Vec<f64>,
     /// Scene analyses each robot ran.
     pub analyses: Vec<usize>,
+    /// How often each robot asked the convolutional policy for action weights.
+    pub policy_calls: Vec<usize>,
+    /// Ticks at whose end every robot (R ≥ 2) was pursuing the same undiscovered target: Fig. 6's "both
+    /// robots chase the same target", measured over the whole trial.
+    pub same_target_ticks: usize,
     /// Per target: the cell where it was first discovered, if it was.
     pub discovered_at: Vec<Option<usize>>,
-    /// True when, at the first discovery, every robot was pursuing the discovered target (R ≥ 2).
-    pub all_chased_first_found: bool,
     /// True cell of each target.
     pub targets: Vec<usize>,
     /// Ticks run.
@@ -436,6 +264,7 @@ struct Robot {
     goal: Option<usize>,
     since_look: usize,
     analyses: usize,
+    policy_calls: usize,
     rng: ChaCha8Rng,
     inbox: Vec<crate::TeamPacket>,
     path: Vec<usize>,
@@ -460,7 +289,7 @@ pub fn run_trial(
     config: &TeamConfig,
     scenario: &Scenario,
     seed: u64,
-) -> Result<TrialOutcome, TeamError> {
+) -> Result<TrialOutcome, Error> {
     run_trial_with_changes(world, config, scenario, seed, &[])
 }
 
@@ -484,7 +313,7 @@ pub fn run_trial_with_changes(
     scenario: &Scenario,
     seed: u64,
     changes: &[MapChange],
-) -> Result<TrialOutcome, TeamError> {
+) -> Result<TrialOutcome, Error> {
     config.validate()?;
     check(
         changes.windows(2).all(|w| w[0].tick <= w[1].tick)
@@ -532,12 +361,13 @@ pub fn run_trial_with_changes(
                 goal: None,
                 since_look: 0,
                 analyses: 0,
+                policy_calls: 0,
                 rng: ChaCha8Rng::seed_from_u64(derive_seed(seed, 1 + cell as u64)),
                 inbox: Vec::new(),
                 path: Vec::new(),
             })
         })
-        .collect::<Result<Vec<_>, TeamError>>()?;
+        .collect::<Result<Vec<_>, Error>>()?;
     let mut link = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0));
     let planner = HotSpotPlanner::new(config.hot_spots)?;
     let side = grid.width().max(grid.height()) as f64;
@@ -545,7 +375,7 @@ pub fn run_trial_with_changes(
     let mut localised = vec![0; config.checkpoints.len()];
     let mut discovered_at: Vec<Option<usize>> = vec![None; config.targets];
     let mut correct = vec![false; config.targets];
-    let mut all_chased_first_found = false;
+    let mut same_target_ticks = 0;
     let mut weights = vec![0.0; grid.len()];
     let mut ticks = 0;
     let mut world = world;
@@ -587,14 +417,9 @@ pub fn run_trial_with_changes(
                 )?;
                 events.extend(robot.state.update_discoveries(config.threshold));
             }
-            let first_found = discovered_at.iter().all(|d| d.is_none()) && !events.is_empty();
             for &(i, cell) in &events {
                 discovered_at[i].get_or_insert(cell);
                 correct[i] |= cell == scenario.targets[i];
-            }
-            if first_found && config.robots >= 2 {
-                let i = events[0].0;
-                all_chased_first_found = robots.iter().all(|q| q.state.current_target() == Some(i));
             }
             let robot = &mut robots[r];
             let (x, y) = grid.cell_centre_world(robot.cell);
@@ -604,6 +429,13 @@ pub fn run_trial_with_changes(
                     mate.inbox.push(packet.clone());
                 }
             }
+        }
+        let first = robots[0].state.current_target();
+        if config.robots >= 2
+            && first.is_some_and(|t| discovered_at[t].is_none())
+            && robots.iter().all(|q| q.state.current_target() == first)
+        {
+            same_target_ticks += 1;
         }
         let mean = mean_distance(&robots);
         let count = correct.iter().filter(|&&c| c).count();
@@ -621,8 +453,9 @@ pub fn run_trial_with_changes(
             .collect(),
         distance: robots.iter().map(|r| r.distance).collect(),
         analyses: robots.iter().map(|r| r.analyses).collect(),
+        policy_calls: robots.iter().map(|r| r.policy_calls).collect(),
+        same_target_ticks,
         discovered_at,
-        all_chased_first_found,
         targets: scenario.targets.clone(),
         ticks,
     })
@@ -640,7 +473,7 @@ fn step_robot(
     robot: &mut Robot,
     weights: &mut [f64],
     truth: &[usize],
-) -> Result<(), TeamError> {
+) -> Result<(), Error> {
     let (grid, trav) = (&world.grid, &world.trav);
     let field = DistanceField::new(trav, robot.cell)?;
     let pursued = robot
@@ -674,7 +507,13 @@ fn step_robot(
     }
     robot.since_look = 0;
     robot.analyses += 1;
-    robot.goal = None;
+    robot.distance += config.analysis_cost;
+    // The action ends at its goal; an analysis on the way ends it too for the methods that choose by the
+    // belief (§3.3: "replan after every observation"); Random's choice ignores the belief, so its action
+    // runs to its goal.
+    if next == goal || config.method != Method::Random {
+        robot.goal = None;
+    }
     let state = &mut robot.state;
     let view = View::at(next);
     for (i, &t) in truth.iter().enumerate() {
@@ -701,7 +540,7 @@ fn choose_action(
     robot: &mut Robot,
     field: &DistanceField,
     weights: &mut [f64],
-) -> Result<Option<usize>, TeamError> {
+) -> Result<Option<usize>, Error> {
     let (grid, trav) = (&world.grid, &world.trav);
     let state = &mut robot.state;
     let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
@@ -723,6 +562,11 @@ fn choose_action(
                 })
         }
         Method::Proposed => {
+            territory = vec![1.0; grid.len()];
+            let paper = TargetChoice::paper(config.hot_spots.gamma);
+            state.choose_target(trav, field, &territory, &paper)
+        }
+        Method::ProposedExtensions => {
             territory = state.territory(trav, field, &config.choice)?;
             state.choose_target(trav, field, &territory, &config.choice)
         }
@@ -754,106 +598,59 @@ fn choose_action(
             }
             best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
         }
-        Method::Proposed => match state.verify_cell(target, field, &territory, &config.choice) {
-            Some(cell) => cell,
-            None => {
-                world.policy.action_weights(state.belief(target), weights);
-                weights
-                    .iter_mut()
-                    .zip(&territory)
-                    .for_each(|(w, t)| *w *= t);
-                // Exploring, a second look from where the robot stands is worth little.
+        Method::Proposed => {
+            world.policy.action_weights(state.belief(target), weights);
+            robot.policy_calls += 1;
+            if config.ablation == Ablation::NoSecondLook {
                 weights[robot.cell] = 0.0;
-                let path = planner.plan_with_field(grid, trav, weights, field, &mut robot.rng)?;
-                path.next().unwrap_or(robot.cell)
             }
-        },
+            explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
+        }
+        Method::ProposedExtensions => {
+            match state.verify_cell(target, field, &territory, &config.choice) {
+                Some(cell) => cell,
+                None => {
+                    world.policy.action_weights(state.belief(target), weights);
+                    robot.policy_calls += 1;
+                    weights
+                        .iter_mut()
+                        .zip(&territory)
+                        .for_each(|(w, t)| *w *= t);
+                    // Exploring, a second look from where the robot stands is worth little.
+                    weights[robot.cell] = 0.0;
+                    explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
+                }
+            }
+        }
     };
     Ok(Some(goal))
 }
 
-/// Totals over many trials.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Summary {
-    /// Trials run.
-    pub trials: usize,
-    /// Fraction of targets localised at each checkpoint.
-    pub accuracy: Vec<f64>,
-    /// Standard error of each `accuracy` (over trials, each trial's fraction of targets localised).
-    pub accuracy_se: Vec<f64>,
-    /// Per robot, per cell: how many ticks the robot ended in that cell, over all trials.
-    pub visits: Vec<Vec<u64>>,
-    /// Fraction of trials in which every robot was pursuing the first target found when it was found.
-    pub all_chased_first_found: f64,
-    /// Fraction of trials in which every target was discovered.
-    pub completed: f64,
-    /// Fraction of targets first discovered at a wrong cell (belief over the threshold where the target is
-    /// not): how often the team's merged evidence is overconfident.
-    pub wrong: f64,
-}
-
-/// Runs `trials` trials in parallel, trial t from seed `derive_seed(seed, t)`: random scenarios, or `fixed`
-/// robots and targets for every trial. Calls `progress` after each trial. Same seed, same summary.
-pub fn run_trials(
-    world: &World,
+/// The goal from the policy's action `weights`: the first hot spot of the best Eq. 10 path, or, with
+/// [`Ablation::NoHotSpots`], the reachable cell of the highest Eq. 9b-discounted
+/// weight (the lowest index among ties); the robot's own cell when no reachable cell has weight.
+fn explore(
+    grid: &SearchGrid,
+    trav: &Traversability,
     config: &TeamConfig,
-    fixed: Option<(&[usize], &[usize])>,
-    trials: usize,
-    seed: u64,
-    progress: impl Fn() + Sync,
-) -> Result<Summary, TeamError> {
-    config.validate()?;
-    let outcomes: Vec<TrialOutcome> = (0..trials as u64)
-        .into_par_iter()
-        .map(|t| {
-            let trial_seed = derive_seed(seed, t);
-            let mut rng = ChaCha8Rng::seed_from_u64(trial_seed);
-            let scenario = match fixed {
-                Some((r, k)) => Scenario::fixed(world, config, r.to_vec(), k.to_vec(), &mut rng)?,
-                None => Scenario::random(world, config, &mut rng)?,
-            };
-            let out = run_trial(world, config, &scenario, trial_seed);
-            progress();
-            out
-        })
-        .collect::<Result<_, _>>()?;
-    let n = outcomes.len().max(1) as f64;
-    let mut accuracy = vec![0.0; config.checkpoints.len()];
-    let mut square = vec![0.0; config.checkpoints.len()];
-    let mut visits = vec![vec![0u64; world.grid.len()]; config.robots];
-    let (mut chased, mut completed, mut wrong) = (0usize, 0usize, 0usize);
-    for o in &outcomes {
-        wrong += o
-            .discovered_at
+    planner: &HotSpotPlanner,
+    weights: &[f64],
+    field: &DistanceField,
+    rng: &mut ChaCha8Rng,
+) -> Result<usize, Error> {
+    let robot = field.source();
+    if config.ablation == Ablation::NoHotSpots {
+        let discounted = discount_by_distance(weights, field, config.hot_spots.gamma);
+        let best = discounted
             .iter()
-            .zip(&o.targets)
-            .filter(|(d, t)| d.is_some_and(|d| d != **t))
-            .count();
-        for ((a, q), &l) in accuracy.iter_mut().zip(&mut square).zip(&o.localised) {
-            let f = l as f64 / config.targets as f64;
-            *a += f / n;
-            *q += f * f / n;
-        }
-        for (v, path) in visits.iter_mut().zip(&o.paths) {
-            for &c in path {
-                v[c] += 1;
-            }
-        }
-        chased += o.all_chased_first_found as usize;
-        completed += o.discovered_at.iter().all(|d| d.is_some()) as usize;
+            .enumerate()
+            .filter(|&(_, &w)| w > 0.0)
+            .fold(None, |best: Option<(usize, f64)>, (j, &w)| match best {
+                Some((_, b)) if b >= w => best,
+                _ => Some((j, w)),
+            });
+        return Ok(best.map_or(robot, |(j, _)| j));
     }
-    let accuracy_se = accuracy
-        .iter()
-        .zip(&square)
-        .map(|(a, q)| ((q - a * a).max(0.0) / (n - 1.0).max(1.0)).sqrt())
-        .collect();
-    Ok(Summary {
-        trials: outcomes.len(),
-        accuracy,
-        accuracy_se,
-        visits,
-        all_chased_first_found: chased as f64 / n,
-        completed: completed as f64 / n,
-        wrong: wrong as f64 / (config.targets as f64 * n),
-    })
+    let path = planner.plan_with_field(grid, trav, weights, field, rng)?;
+    Ok(path.next().unwrap_or(robot))
 }
