@@ -30,7 +30,7 @@ occlusion(X,Y) :- object(X), object(Y), volume(X,VX), volume(Y,VY), VX>VY.
 detector(0.6, 0.38, 0.3, 0.29).
 detection(X, A, TP, FP) :- mobility(X,M), detector(TS,TB,FS,FD), E is exp(-A/(10*M)), TP is TS+TB*E, FP is FS-FD*E.
 % A smaller object is hidden behind a larger one at the same place with probability
-% occlusion_max * (1 - Vsmall/Vlarge) (interpretation, spec/models.md section 2), seen from a viewpoint: the
+% occlusion_max * (1 - Vsmall/Vlarge) (interpretation, docs/models.md section 2), seen from a viewpoint: the
 % occlusion is a property of the arrangement and the viewpoint, the same in every run (hides/3 has no time),
 % and seen from the opposite viewpoint it is another draw.
 occlusion_max(0.2).

@@ -1,4 +1,4 @@
-//! One POMDP-IR information variable (Spaan, Veiga, Lima 2015; models.md §2): a state variable with
+//! One POMDP-IR information variable (Spaan, Veiga, Lima 2015; docs/models.md §2): a state variable with
 //! commit/null information-reward actions, and the greedy choice among them at a belief. The model stores
 //! these ([`crate::Pomdp::with_info_variables`]); [`crate::ir`] builds on the model (joint actions, the
 //! flattened reference model).

@@ -1,4 +1,4 @@
-//! POMDP-IR: information-reward actions (Spaan, Veiga, Lima 2015; models.md §2).
+//! POMDP-IR: information-reward actions (Spaan, Veiga, Lima 2015; docs/models.md §2).
 //!
 //! Each tracked variable (for example an object's location) adds a factored action component
 //! A_i ∈ {commit(l) for each value l, null}. commit(l) earns +r_c if the variable has value l and −r_i otherwise;

@@ -1,5 +1,5 @@
 //! ρPOMDP: rewards that depend on the belief itself (Araya-López et al. 2010), e.g. negative entropy for
-//! active information gathering (the VS-POMDP's entropy-reduction reward, models.md §3).
+//! active information gathering (the VS-POMDP's entropy-reduction reward, docs/models.md §3).
 //!
 //! The solver lower-bounds a convex ρ by tangent α-vectors taken at each backed-up belief, and upper-bounds it
 //! by ρ's values at the simplex corners (convexity).

@@ -3,12 +3,12 @@
 //! `observations` seen/4 evidence atoms drawn from a hidden ground truth under a seed.
 //! The coupled variant adds occlusion: a larger object at the same place may hide a smaller
 //! one (probability `0.5 · (1 − V_small / V_large)`, the interpretation in the project's
-//! models.md), which ties every object's observations to the larger objects' locations.
+//! docs/models.md), which ties every object's observations to the larger objects' locations.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Paper A's Fig. 3 program (typos fixed, spec/models.md §1) with its evidence
+/// Paper A's Fig. 3 program (typos fixed, docs/models.md §1) with its evidence
 /// `seen(coke,table,10,5)` and queries over `is_in/2` and `occlusion/2`: the reference
 /// program of the paper tests, the differential tests and the benchmark.
 pub const PAPER_PROGRAM: &str = include_str!("../tests/programs/paper.pl");

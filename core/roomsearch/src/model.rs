@@ -1,4 +1,4 @@
-//! The per-room POMDP-IR (paper A §III-C; spec/models.md §2), built from a [`RoomModel`].
+//! The per-room POMDP-IR (paper A §III-C; docs/models.md §2), built from a [`RoomModel`].
 //!
 //! State: the robot's waypoint × which viewpoints were already looked from in this run × whether the last
 //! action was a new view × one location variable per object (the room's places ∪ {none}). Transitions are

@@ -1,4 +1,4 @@
-//! Multirobot visual search (paper B §3.5, `shared/spec/models.md` §4): each robot keeps a belief and a
+//! Multirobot visual search (paper B §3.5, docs/models.md §4): each robot keeps a belief and a
 //! discovery flag per target and an action map, broadcasts them over an unreliable link, and merges what it
 //! receives; a simulator runs robot teams on grids with obstacles for the paper's Table 1 and Figs. 5–6.
 //!
@@ -10,7 +10,7 @@
 //!   [`run_trial_with_changes`] with doors that close during a trial ([`MapChange`]).
 //!
 //! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
-//! - Sensing (`docs/models-sensing.md`): one protocol for every method, an analysis at the end of each
+//! - Sensing (docs/models.md §5): one protocol for every method, an analysis at the end of each
 //!   action and every [`LOOK_INTERVAL`] cells on the way, each charged [`ANALYSIS_COST`]; Eq. 3 with the
 //!   world's constants ([`SensorWorld`], default [`TEAM_SENSOR`]: range 5 cells, 360°, location noise
 //!   growing with range) both to simulate and to update; a miss updates by Eq. 4, a located detection by

@@ -34,7 +34,7 @@ use vsearch::{
 /// **Interpretation.** The paper compares "a policy that randomly selects actions and assigns targets to
 /// robots" and "a heuristic policy which selects targets and actions based on the grid cell with the largest
 /// belief". An action of the VS-POMDP is "move to and analyze grid cell i" (§3.1). All methods share the
-/// same sensing protocol (`docs/models-sensing.md` §1: an analysis at the end of every action and every
+/// same sensing protocol (docs/models.md §5.1: an analysis at the end of every action and every
 /// [`TeamConfig::look_interval`] cells on the way, each charged [`TeamConfig::analysis_cost`]), belief
 /// updates, packets and merging; they differ only in how a robot picks its target and its goal cell, the
 /// cell it walks to along the A* path, one cell per tick.
@@ -121,7 +121,7 @@ pub struct TeamConfig {
     /// A cell holds a target when its belief exceeds this (default [`FOUND_THRESHOLD`]).
     pub threshold: f64,
     /// `c_stay`: distance charged for a tick in which the robot does not move (it looks again from its
-    /// cell): one cell of travel time (`docs/models-sensing.md` §1).
+    /// cell): one cell of travel time (docs/models.md §5.1).
     pub look_cost: f64,
     /// `c_a`: distance-equivalent charged for every analysis, the same for every method (default
     /// [`ANALYSIS_COST`]).
@@ -145,7 +145,7 @@ pub struct TeamConfig {
 }
 
 impl Default for TeamConfig {
-    /// Table 1's setting in the world of `docs/models-sensing.md`: 2 robots, 2 targets, CSR 0.5, packets
+    /// Table 1's setting in the world of docs/models.md §5: 2 robots, 2 targets, CSR 0.5, packets
     /// with the current beliefs, checkpoints 0.5 … 2.0, [`FOUND_THRESHOLD`], [`LOOK_INTERVAL`],
     /// [`ANALYSIS_COST`], prior bumps of 0.2 on the true cell and [`TABLE1_DECOYS`] decoys ([`PriorSpec`]).
     /// The hot-spot planner climbs from 60 seeds and searches the best Eq. 10 path through up to 3 hot

@@ -1,11 +1,11 @@
-//! The team experiments' simulated world, fixed by the rule of `docs/models-sensing.md` §3 before the
+//! The team experiments' simulated world, fixed by the rule of docs/models.md §5.3 before the
 //! paper's Proposed method was run in it: the sensor's Eq. 3 constants in three sensitivity worlds
 //! ([`SensorWorld`]: range 3, 5, 8 cells), and the sensing protocol every method shares
 //! ([`LOOK_INTERVAL`], [`ANALYSIS_COST`]), the found threshold and Table 1's prior areas.
 
 use vsearch::ObservationModel;
 
-/// One of the three sensitivity worlds of `docs/models-sensing.md` §3: the same rule with sensor range R =
+/// One of the three sensitivity worlds of docs/models.md §5.3: the same rule with sensor range R =
 /// 3, 5 or 8 cells. Every constant follows from R: σ = R / √(2 ln 2) (detection halves at the range's edge),
 /// η = 0.9, p_fp = 0.002, β_block = 0.05, location spread σ_loc(d) = 0.1 · d, 360° (the paper draws what
 /// a robot observes as a disc, Fig. 6).
@@ -50,7 +50,7 @@ impl SensorWorld {
 /// The Eq. 3 constants of the medium world (the team experiments' default: Table 1, Figs. 5–6, `bench
 /// team`), used both to simulate detections and for the robots' belief updates: range R = 5 cells, σ =
 /// R / √(2 ln 2) = 4.247 cells, η = 0.9, 360°, β_block = 0.05, false positives 0.002, location spread
-/// σ_loc(d) = 0.1 · d cells at range d. Fixed by the rule of `docs/models-sensing.md` §3 (written before
+/// σ_loc(d) = 0.1 · d cells at range d. Fixed by the rule of docs/models.md §5.3 (written before
 /// any run of the paper's method in this world); no constant was chosen by looking at Table 1.
 pub const TEAM_SENSOR: ObservationModel = ObservationModel {
     eta: 0.9,
@@ -63,7 +63,7 @@ pub const TEAM_SENSOR: ObservationModel = ObservationModel {
     locate_growth: 0.1,
 };
 
-/// A target counts as found when a robot's belief in one cell exceeds this: spec/models.md §4's "e.g. 0.8".
+/// A target counts as found when a robot's belief in one cell exceeds this: docs/models.md §4's "e.g. 0.8".
 pub const FOUND_THRESHOLD: f64 = 0.8;
 
 /// `k`, the cells between analyses on the way to a goal, the same for every method: 1, one low-resolution

@@ -1,4 +1,4 @@
-//! Grid visual search: the VS-POMDP of paper B §3.1–3.3 (see `shared/spec/models.md` §3), in pure Rust.
+//! Grid visual search: the VS-POMDP of paper B §3.1–3.3 (see docs/models.md §3), in pure Rust.
 //!
 //! - [`SearchGrid`]: search cells over an occupancy grid, with line of sight by ray casting.
 //! - [`ObservationModel`]: Eq. 3 (β_block when the line of sight is blocked, η·exp(−d²/2σ²) in range and field

@@ -254,7 +254,7 @@ impl DistanceField {
 }
 
 /// Eq. 9b: w'(i) = w(i) / (1 + d(c, i))^γ, with d the travel distance from the robot's cell; unreachable cells
-/// get 0. **Interpretation** (models.md §3.2): the paper divides by a function of the distance; γ = 1 default.
+/// get 0. **Interpretation** (docs/models.md §3.2): the paper divides by a function of the distance; γ = 1 default.
 pub fn discount_by_distance(weights: &[f64], field: &DistanceField, gamma: f64) -> Vec<f64> {
     weights
         .iter()

@@ -9,7 +9,7 @@ use std::path::Path;
 /// A policy that scores every action (cell to analyse) at a belief.
 pub trait Policy: Sync {
     /// Writes the action weights Σ_s B(s) · W\[s\]\[a\] for every cell `a` into `out` (0 for obstacles).
-    /// Normalised, they are the action distribution p(a | B) (**interpretation**, models.md §3).
+    /// Normalised, they are the action distribution p(a | B) (**interpretation**, docs/models.md §3).
     fn action_weights(&self, belief: &Belief, out: &mut [f64]);
 }
 

@@ -45,7 +45,7 @@ impl View {
 /// - inside, when an obstacle blocks the line of sight from k to j: `beta_block`;
 /// - inside and visible: `eta · exp(−d² / 2σ²)`, d the distance between the cell centres in cells.
 ///
-/// **Interpretation** (models.md §3): d is measured in search cells, σ encodes how detection degrades with
+/// **Interpretation** (docs/models.md §3): d is measured in search cells, σ encodes how detection degrades with
 /// distance, η ≤ 1 is the detection rate at zero distance; the field of view is a cone of `fov` radians
 /// around the view's heading (the analysed cell itself is always in view).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

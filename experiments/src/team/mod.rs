@@ -27,7 +27,7 @@ pub struct TeamArgs {
     /// Communication success rate (fraction of broadcasts received).
     #[arg(long, default_value_t = 0.5)]
     pub csr: f64,
-    /// A cell holds a target when its belief exceeds this (see docs/models-sensing.md).
+    /// A cell holds a target when its belief exceeds this (see docs/models.md §5).
     #[arg(long, default_value_t = TeamConfig::default().threshold)]
     pub threshold: f64,
     /// Distance charged for a tick without a move (looking again from the same cell).
@@ -37,7 +37,7 @@ pub struct TeamArgs {
     #[arg(long, default_value_t = TeamConfig::default().analysis_cost)]
     pub analysis_cost: f64,
     /// A moving robot also analyses the scene every this many cells on the way to its goal, the same for
-    /// every method (k; 0: only at the end of each action; see docs/models-sensing.md).
+    /// every method (k; 0: only at the end of each action; see docs/models.md §5).
     #[arg(long, default_value_t = TeamConfig::default().look_interval)]
     pub look_interval: usize,
     /// Mass of each prior bump (a 3x3 Gaussian on a target's true cell and on each decoy), relative to the
@@ -129,13 +129,13 @@ impl TeamArgs {
     }
 }
 
-/// The team experiments' sensor: one of the worlds of docs/models-sensing.md (`--world`), each Eq. 3
+/// The team experiments' sensor: one of the worlds of docs/models.md §5 (`--world`), each Eq. 3
 /// constant overridable by its flag. (The single-robot experiments keep vsearch's defaults,
 /// `grid::SensorArgs`.)
 #[derive(clap::Args, Clone, Debug)]
 pub struct TeamSensorArgs {
     /// The sensitivity world: sensor range 3 (short), 5 (medium) or 8 (long) cells, the other constants by
-    /// the rule of docs/models-sensing.md.
+    /// the rule of docs/models.md §5.
     #[arg(long, default_value = "medium", value_parser = parse_world)]
     pub world: SensorWorld,
     /// Detection rate at distance zero (η) [default: the world's].

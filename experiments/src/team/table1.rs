@@ -1,7 +1,7 @@
 //! `objsearch experiment team-table1`: paper B Table 1. Two robots localise two targets on an open 15×15
 //! map, random robot and target cells per trial, each target's prior biased towards several areas, one of
 //! them the true one; Random, Heuristic, the paper's Proposed and, as a separate row, Proposed + extensions
-//! at normalised covered distance 0.5, 1.0, 1.5, 2.0, in one of the worlds of docs/models-sensing.md
+//! at normalised covered distance 0.5, 1.0, 1.5, 2.0, in one of the worlds of docs/models.md §5
 //! (`--world`), with 95 % intervals, paired tests of the paper's ordering and an ablation of Proposed.
 
 use super::{run_point, Baseline, TeamArgs};

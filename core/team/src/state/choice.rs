@@ -33,7 +33,7 @@ pub struct TargetChoice {
     /// 0.003, lies just above the uniform belief of Fig. 6's map (1/359), so an uninformed robot explores by
     /// the action weights only until its first looks have lowered the cells it saw, and below Table 1's
     /// prior peaks, so a robot with prior knowledge checks the likely places first. Chosen in the former
-    /// calibrated world (range 8, seeds 11–13), not re-tuned in the world of `docs/models-sensing.md`: a
+    /// calibrated world (range 8, seeds 11–13), not re-tuned in the world of docs/models.md §5: a
     /// look there too sees most of the 7×7 map the baseline policy is trained on, so the trained kernel
     /// carries little, and robots that explore by it for long stay near their start.
     pub verify_level: f64,

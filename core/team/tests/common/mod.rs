@@ -3,7 +3,7 @@
 use team::{World, TEAM_SENSOR};
 use vsearch::{ConvPolicy, Kernel, SearchGrid, TabularPolicy};
 
-/// The team experiments' default world ([`TEAM_SENSOR`], `docs/models-sensing.md`) with a convolutional policy from a hand-made 5×5
+/// The team experiments' default world ([`TEAM_SENSOR`], docs/models.md §5) with a convolutional policy from a hand-made 5×5
 /// baseline that looks where the belief is (W[s][a] falls off with the distance from s to a), so the tests
 /// need no policy training.
 pub fn world(grid: SearchGrid) -> World {
