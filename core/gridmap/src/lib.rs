@@ -5,11 +5,13 @@
 //! [`load_map`] reads a map_server YAML file and its image; [`save_map`] writes one back
 //! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts.
 
+mod bounds;
 pub mod layout;
 mod mapfile;
 mod pgm;
 mod plan;
 
+pub use bounds::{check_grid_geometry, MAX_CELLS, MAX_RESOLUTION, MIN_RESOLUTION};
 pub use mapfile::{load_map, save_map, MapMetadata, Mode};
 pub use pgm::{read_pgm, write_pgm, Gray};
 pub use plan::{CellClass, Costmap, PlanError, SmallestFirst, EIGHT_NEIGHBOURS};

@@ -99,6 +99,8 @@ pub fn load_map(yaml_path: &Path) -> Result<(OccupancyGrid, MapMetadata), MapErr
         .unwrap_or(Path::new("."))
         .join(&meta.image);
     let image = pgm::read_pgm(&image_path)?;
+    crate::bounds::check_grid_geometry(image.width, image.height, meta.resolution)
+        .map_err(yaml_error)?;
     Ok((grid_from_image(&image, &meta), meta))
 }
 

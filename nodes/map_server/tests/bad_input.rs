@@ -90,3 +90,20 @@ fn missing_yaml_and_missing_argument_are_reported() {
     assert_eq!(code, Some(1));
     assert!(err.contains("usage: map_server MAP.yaml"), "{err}");
 }
+
+#[test]
+fn a_map_with_tiny_cells_is_refused_with_the_bound() {
+    let d = scratch("tiny");
+    std::fs::write(d.join("m.pgm"), b"P5\n2 2\n255\n\xfe\xfe\xfe\x00").unwrap();
+    let yaml = write(
+        &d,
+        "tiny.yaml",
+        &format!("image: m.pgm\n{}", GOOD_META.replace("0.05", "1e-9")),
+    );
+    let (code, err) = run(&[&yaml]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("tiny.yaml") && err.contains("resolution 0.000000001"),
+        "{err}"
+    );
+}
