@@ -180,7 +180,8 @@ impl KnowledgeBase {
         })
     }
 
-    /// The knowledge base as one ProbLog program, its evidence evaluated at time `now`.
+    /// The knowledge base as one ProbLog program, its evidence evaluated at time `now`. Evidence newer than
+    /// `now` is evaluated at its own time (age 0: fresh), so the program is defined for any `now`.
     pub fn source(&self, now: i64) -> String {
         let mut s = self.program.clone();
         if !s.ends_with('\n') {
@@ -191,8 +192,12 @@ impl KnowledgeBase {
         s.push_str(&format!("now({now}).\n"));
         for o in &self.observations {
             s.push_str(&format!(
-                "evidence(seen({},{},{now},{}),{}).\n",
-                o.object, o.viewpoint, o.time, o.seen
+                "evidence(seen({},{},{},{}),{}).\n",
+                o.object,
+                o.viewpoint,
+                now.max(o.time),
+                o.time,
+                o.seen
             ));
         }
         s

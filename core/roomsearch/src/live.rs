@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::reading::ObjectClasses;
 use crate::{Error, KnowledgeBase, Observation, RoomModel};
 
 /// Where one object is, as seen from one room: a probability per place of the room, plus "none" (not in
@@ -29,6 +30,7 @@ pub struct Marginal {
 pub struct LiveMap {
     kb: KnowledgeBase,
     rooms: Vec<RoomModel>,
+    classes: ObjectClasses,
     path: PathBuf,
 }
 
@@ -47,11 +49,46 @@ impl LiveMap {
         };
         let rooms = RoomModel::all_from_kb(&kb)
             .map_err(|e| Error::Room(format!("{}: {e}", map.display())))?;
+        let classes = ObjectClasses::of(&kb)?;
         Ok(LiveMap {
             kb,
             rooms,
+            classes,
             path: kb_path.to_path_buf(),
         })
+    }
+
+    /// The class of every movable object of the map.
+    pub fn classes(&self) -> &ObjectClasses {
+        &self.classes
+    }
+
+    /// The room whose viewpoint (a waypoint that views a place) `viewpoint` is.
+    pub fn room_of_viewpoint(&self, viewpoint: &str) -> Option<&RoomModel> {
+        self.rooms.iter().find(|r| {
+            r.waypoints
+                .iter()
+                .any(|w| w.name == viewpoint && w.views.is_some())
+        })
+    }
+
+    /// The time a reading stamped `time` is recorded at, all in the knowledge base's units, with `present` the
+    /// reader's clock: the clock is monotonic and bounded. A reading more than `tolerance` after the present, or
+    /// more than `tolerance` before the newest evidence (the knowledge base's clock), is refused with the
+    /// reason; one within `tolerance` before the newest evidence is recorded at the newest evidence's time.
+    pub fn reading_time(&self, time: i64, present: i64, tolerance: i64) -> Result<i64, Error> {
+        let newest = self.kb.now();
+        if time > present.saturating_add(tolerance) {
+            return Err(Error::Room(format!(
+                "its time {time} is in the future: the present is {present} (tolerance {tolerance})"
+            )));
+        }
+        if time < newest.saturating_sub(tolerance) {
+            return Err(Error::Room(format!(
+                "its time {time} is before the newest evidence, at {newest} (tolerance {tolerance})"
+            )));
+        }
+        Ok(time.max(newest))
     }
 
     /// The rooms of the map.
@@ -73,17 +110,9 @@ impl LiveMap {
         results: &[(String, bool)],
         time: i64,
     ) -> Result<(), Error> {
-        let room = self
-            .rooms
-            .iter()
-            .find(|r| {
-                r.waypoints
-                    .iter()
-                    .any(|w| w.name == viewpoint && w.views.is_some())
-            })
-            .ok_or_else(|| {
-                Error::Room(format!("{viewpoint} is not a waypoint that views a place"))
-            })?;
+        let room = self.room_of_viewpoint(viewpoint).ok_or_else(|| {
+            Error::Room(format!("{viewpoint} is not a waypoint that views a place"))
+        })?;
         for (object, _) in results {
             if !room.objects.iter().any(|o| &o.name == object) {
                 return Err(Error::Room(format!(
@@ -242,6 +271,44 @@ mod tests {
         assert!(map.marginals("kitchen", &["spoon".into()], 1).is_err());
         assert_eq!(map.kb().observations().len(), 0);
         assert_eq!(std::fs::read_to_string(&kb_path).unwrap(), saved);
+    }
+
+    #[test]
+    fn the_clock_refuses_the_far_future_and_the_far_past_and_the_prior_is_defined_at_any_time() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut map = LiveMap::open(&kitchen(), &dir.path().join("kb.pl")).unwrap();
+        // A DetectionArray stamped 4e9 s is 66_666_666 minutes; the present is ~28_000_000 minutes.
+        let err = map.reading_time(66_666_666, 28_000_000, 1).unwrap_err();
+        assert!(err.to_string().contains("in the future"), "{err}");
+        assert_eq!(
+            map.reading_time(28_000_001, 28_000_000, 1).unwrap(),
+            28_000_001
+        );
+        map.record("table_1_south", &[("coke".into(), true)], 28_000_000)
+            .unwrap();
+        let err = map.reading_time(27_999_990, 28_000_000, 1).unwrap_err();
+        assert!(
+            err.to_string().contains("before the newest evidence"),
+            "{err}"
+        );
+        assert_eq!(
+            map.reading_time(27_999_999, 28_000_000, 1).unwrap(),
+            28_000_000
+        );
+        // The prior before the newest evidence: the evidence counts as fresh, never as "negative age".
+        let at_evidence = map.marginals("kitchen", &[], 28_000_000).unwrap();
+        for t in [0, 27_999_999, i64::MIN / 2] {
+            assert_eq!(
+                map.marginals("kitchen", &[], t).unwrap(),
+                at_evidence,
+                "at {t}"
+            );
+        }
+        let much_later = map.marginals("kitchen", &[], i64::MAX / 2).unwrap();
+        assert!(
+            much_later.iter().all(|m| m.p_none.is_finite()),
+            "{much_later:?}"
+        );
     }
 
     #[test]
