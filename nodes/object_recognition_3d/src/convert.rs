@@ -37,19 +37,21 @@ pub fn cloud_from_msg(msg: &sensor_msgs::PointCloud2) -> Result<PointCloud, Stri
     let offsets = [offset("x")?, offset("y")?, offset("z")?];
     let (width, height) = (msg.width as usize, msg.height as usize);
     let (point_step, row_step) = (msg.point_step as usize, msg.row_step as usize);
-    if width > 0 && height > 0 {
-        if row_step < width * point_step {
-            return Err(format!(
-                "row_step {row_step} is shorter than width {width} x point_step {point_step}"
-            ));
-        }
-        let needed = (height - 1) * row_step + width * point_step;
-        if msg.data.len() < needed {
-            return Err(format!(
-                "the cloud holds {} bytes of data, its {width} x {height} points need {needed}",
-                msg.data.len()
-            ));
-        }
+    // Exactly height x row_step bytes (sensor_msgs/PointCloud2), each row holding its width x point_step.
+    let row_bytes = width.checked_mul(point_step);
+    if row_bytes.is_none_or(|b| row_step < b) {
+        return Err(format!(
+            "row_step {row_step} is shorter than width {width} x point_step {point_step}"
+        ));
+    }
+    let needed = height.checked_mul(row_step).ok_or_else(|| {
+        format!("height {height} x row_step {row_step} bytes is more than memory holds")
+    })?;
+    if msg.data.len() != needed {
+        return Err(format!(
+            "the cloud holds {} bytes of data, its {width} x {height} points need {needed}",
+            msg.data.len()
+        ));
     }
     let mut xyz = Vec::with_capacity(3 * width * height);
     for row in 0..height {
@@ -268,8 +270,23 @@ mod tests {
         m.data.truncate(50);
         assert_eq!(
             cloud_from_msg(&m).unwrap_err(),
-            "the cloud holds 50 bytes of data, its 2 x 2 points need 68"
+            "the cloud holds 50 bytes of data, its 2 x 2 points need 72"
         );
+
+        // Data longer than height x row_step is refused too (it used to be read as a prefix).
+        let mut m = cloud_msg();
+        m.data.extend_from_slice(&[0; 16]);
+        assert_eq!(
+            cloud_from_msg(&m).unwrap_err(),
+            "the cloud holds 88 bytes of data, its 2 x 2 points need 72"
+        );
+        let mut m = cloud_msg();
+        (m.width, m.height, m.row_step) = (u32::MAX, u32::MAX, u32::MAX);
+        m.point_step = 1;
+        m.fields.iter_mut().for_each(|f| f.offset = 0);
+        assert!(cloud_from_msg(&m).unwrap_err().contains("does not fit"));
+        m.point_step = 16;
+        assert!(cloud_from_msg(&m).unwrap_err().contains("row_step"));
 
         let mut m = cloud_msg();
         m.row_step = 20;
