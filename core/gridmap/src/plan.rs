@@ -217,11 +217,10 @@ impl Costmap {
         }
         cells.reverse();
         let mut path = vec![from];
-        path.extend(
-            cells[1..cells.len().saturating_sub(1)]
-                .iter()
-                .map(|&c| g.cell_to_world(c % w, c / w)),
-        );
+        // The cells between the start's and the goal's (none when both are one cell).
+        if let [_, between @ .., _] = cells.as_slice() {
+            path.extend(between.iter().map(|&c| g.cell_to_world(c % w, c / w)));
+        }
         path.push(to);
         Ok(path)
     }
@@ -310,6 +309,14 @@ mod tests {
             "{}",
             length(&path)
         );
+    }
+
+    #[test]
+    fn a_goal_in_the_start_cell_is_a_straight_step() {
+        // Found by the fault-injection suite: base_sim panicked on a goal in the robot's own cell.
+        let map = Costmap::new(&walled(), 0.0, 65, false);
+        let path = map.plan((0.15, 0.15), (0.16, 0.17)).unwrap();
+        assert_eq!(path, vec![(0.15, 0.15), (0.16, 0.17)]);
     }
 
     #[test]
