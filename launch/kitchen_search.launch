@@ -3,23 +3,30 @@
      room's POMDP-IR controller (room_planner), which drives the robot through move_base until it commits.
      The planner's beliefs are drawn for rviz on planner_belief_markers, the map's on object_belief_markers;
      rviz:=true opens rviz with launch/objsearch.rviz (rviz is not installed by `make`: apt install rviz).
-     roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=...] [rviz:=true] -->
+     The knowledge base KB (relative: in $ROS_HOME) is continued when it exists: the semantic map says at start
+     which file it continues and how many observations it holds, and the planner starts from its posterior.
+     A run with another truth needs fresh:=true (the old file is kept as KB.old) or another kb:=FILE.
+     Every node's result lines go to the terminal (output="screen"); Ctrl-C ends every node within 2 s.
+     roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=FILE]
+       [fresh:=true] [rviz:=true] -->
 <launch>
   <arg name="truth" default="cereal:table_1 coke:table_2" doc="where the objects really are (object:place ...)"/>
   <arg name="seed" default="1" doc="seed of the simulated detector's noise and of the occlusions"/>
-  <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists)"/>
+  <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists; relative: in $ROS_HOME)"/>
+  <arg name="fresh" default="false" doc="true: start the knowledge base from the map, keeping the old file as KB.old"/>
   <arg name="rviz" default="false" doc="open rviz on the search"/>
   <arg name="map" value="$(find objsearch)/maps/kitchen.pl"/>
   <include file="$(find objsearch)/launch/sim.launch"/>
   <include file="$(find objsearch)/launch/semantic_map.launch">
     <arg name="map" value="$(arg map)"/>
     <arg name="kb" value="$(arg kb)"/>
+    <arg name="fresh" value="$(arg fresh)"/>
   </include>
-  <node pkg="objsearch" type="camera_sim" name="camera_sim" args="$(arg map)" required="true">
+  <node pkg="objsearch" type="camera_sim" name="camera_sim" args="$(arg map)" required="true" output="screen">
     <param name="truth" value="$(arg truth)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
-  <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)">
+  <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)" output="screen">
     <param name="room" value="kitchen"/>
     <param name="kb" value="$(arg kb)"/>
   </node>

@@ -9,7 +9,7 @@
   <include file="$(find objsearch)/launch/map.launch">
     <arg name="map" value="$(arg map)"/>
   </include>
-  <node pkg="objsearch" type="base_sim" name="base_sim" required="true">
+  <node pkg="objsearch" type="base_sim" name="base_sim" required="true" output="screen">
     <param name="x" value="$(arg x)"/>
     <param name="y" value="$(arg y)"/>
     <param name="yaw" value="$(arg yaw)"/>

@@ -25,6 +25,6 @@ echo "demo: rostopic echo -n1 /map/info:"
 timeout 30 rostopic echo -n1 /map/info
 echo "demo: the robot searches the kitchen (room_planner -> move_base -> base_sim; camera_sim -> detections):"
 timeout 240 rostopic echo -n1 /planner_beliefs | grep -E "source|step|object:|locations|probabilities|p_none|committed"
-grep -ho "room_planner: [0-9]* steps.*" "$ROS_HOME"/log/latest/room_planner-*.log 2>/dev/null || true
+grep -ho "room_planner: committed after.*" "$ROS_HOME/demo-roslaunch.log" || true
 echo "demo: the semantic map's beliefs after the search (knowledge base $kb):"
 timeout 30 rostopic echo -n1 /object_beliefs/beliefs | grep -E "object:|probabilities|p_none"

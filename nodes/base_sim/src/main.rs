@@ -84,7 +84,7 @@ struct Sim {
 }
 
 fn run() -> Result<(), String> {
-    rosrust::try_init("base_sim").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("base_sim")?;
     let params = Arc::new(Params::read()?);
     let base = Base::new(params.start, params.base.clone())?;
     let sim = Arc::new(Mutex::new(Sim {
@@ -108,7 +108,7 @@ fn run() -> Result<(), String> {
     let _map_sub = {
         let (sim, out, params) = (sim.clone(), out.clone(), params.clone());
         rosrust::subscribe("map", 1, move |msg: nav_msgs::OccupancyGrid| {
-            let grid = match to_grid(&msg) {
+            let grid = match to_grid(&msg, &params.global_frame) {
                 Ok(g) => g,
                 Err(why) => {
                     rosrust::ros_err!("base_sim: ignoring the map: {why}");
@@ -170,6 +170,11 @@ fn run() -> Result<(), String> {
                 let ended = s.goals.cancel(&msg.id, msg.stamp.seconds(), now);
                 if !ended.is_empty() {
                     s.base.stop();
+                } else if !msg.id.is_empty() {
+                    rosrust::ros_warn!(
+                        "base_sim: cancel of goal {:?} ignored: no goal in progress has that id",
+                        msg.id
+                    );
                 }
                 for g in &ended {
                     send_result(&out, g);
@@ -250,7 +255,11 @@ fn take_goal(
         send_result(out, g);
     }
     let Some(accepted) = accepted else {
-        return; // a duplicate of a goal already taken
+        rosrust::ros_warn!(
+            "base_sim: goal {:?} ignored: a goal with that id was already taken",
+            id.id
+        );
+        return;
     };
     match s.base.start(pose) {
         Ok(()) => {
@@ -397,18 +406,23 @@ fn publish_state(s: &Sim, out: &Outputs, params: &Params) {
     }
 }
 
-/// The grid of a nav_msgs/OccupancyGrid (its origin's yaw taken from the quaternion).
-fn to_grid(msg: &nav_msgs::OccupancyGrid) -> Result<gridmap::OccupancyGrid, String> {
+/// The grid of a nav_msgs/OccupancyGrid (its origin's yaw taken from the quaternion), in `frame` (or no frame),
+/// within gridmap's bounds.
+fn to_grid(msg: &nav_msgs::OccupancyGrid, frame: &str) -> Result<gridmap::OccupancyGrid, String> {
+    let got = msg.header.frame_id.trim_start_matches('/');
+    if !got.is_empty() && got != frame {
+        return Err(format!(
+            "the map is in frame {got:?}, this base works in {frame:?}"
+        ));
+    }
     let (w, h) = (msg.info.width as usize, msg.info.height as usize);
+    let resolution = msg.info.resolution as f64;
+    gridmap::check_grid_geometry(w, h, resolution)?;
     if w * h != msg.data.len() {
         return Err(format!(
             "{} cells of data for a {w} x {h} grid",
             msg.data.len()
         ));
-    }
-    let resolution = msg.info.resolution as f64;
-    if !(resolution.is_finite() && resolution > 0.0) {
-        return Err(format!("resolution {resolution} is not positive"));
     }
     let origin = node_support::pose2(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
     Ok(gridmap::OccupancyGrid {

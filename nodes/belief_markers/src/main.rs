@@ -19,7 +19,7 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), String> {
-    rosrust::try_init("belief_markers").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("belief_markers")?;
     let bar_height = node_support::positive("~bar_height", 1.0)?;
     let mut markers =
         rosrust::publish("markers", 1).map_err(|e| format!("cannot advertise markers: {e}"))?;

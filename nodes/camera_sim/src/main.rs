@@ -3,16 +3,18 @@
 //! object by a larger one, all read from the semantic map `MAP.pl`.
 //!
 //! Usage: `camera_sim MAP.pl [_truth:="coke:table_2 cereal:table_1"] [_seed:=0] [_layout:=LAYOUT.yaml]
-//! [_rate:=5]`. Objects not named in `~truth` are in no place of the map. Subscribes `base_pose_ground_truth`
-//! (nav_msgs/Odometry, from base_sim); each time the robot comes to a stop within 0.1 m of a viewpoint of
-//! the layout, publishes one objsearch_msgs/DetectionArray on `detections` (every object searched, the
-//! reported ones as detections with `instance_id` and the place's centre as `pose_map`). One run: a view's
-//! result is drawn once and repeats when the robot comes back.
+//! [_rate:=5] [_frame_id:=base_link] [_map_frame:=map]`. Objects not named in `~truth` are in no place of the
+//! map. Subscribes `base_pose_ground_truth` (nav_msgs/Odometry in `~map_frame`, from base_sim; a pose in
+//! another frame is ignored with a warning); each time the robot comes to a stop within 0.1 m of a viewpoint
+//! of the layout, publishes one objsearch_msgs/DetectionArray on `detections`, stamped in `~frame_id` (the
+//! simulated camera sits on the robot's base, a frame base_sim's tf has): every object searched, the reported
+//! ones as detections with `instance_id`, `object_class` and the place's centre as `pose_map`. One run: a
+//! view's result is drawn once and repeats when the robot comes back.
 
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
-use roomsearch::{KnowledgeBase, RoomModel, World};
+use roomsearch::{KnowledgeBase, ObjectClasses, RoomModel, World};
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs};
 
 fn main() -> ExitCode {
@@ -25,7 +27,10 @@ fn run() -> Result<(), String> {
     )?;
     let kb = KnowledgeBase::from_map_file(&map_path).map_err(|e| e.to_string())?;
     let rooms = RoomModel::all_from_kb(&kb).map_err(|e| e.to_string())?;
-    rosrust::try_init("camera_sim").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    let classes = ObjectClasses::of(&kb).map_err(|e| e.to_string())?;
+    node_support::init("camera_sim")?;
+    let frame_id = node_support::string("~frame_id", "base_link");
+    let map_frame = node_support::string("~map_frame", "map");
     let default_layout = map_path.with_extension("layout.yaml");
     let layout_path = node_support::string("~layout", &default_layout.to_string_lossy());
     let layout = gridmap::layout::load_layout(std::path::Path::new(&layout_path))
@@ -80,10 +85,18 @@ fn run() -> Result<(), String> {
     let odom: Arc<Mutex<Option<nav_msgs::Odometry>>> = Arc::new(Mutex::new(None));
     let _sub = {
         let odom = odom.clone();
+        let map_frame = map_frame.clone();
         rosrust::subscribe(
             "base_pose_ground_truth",
             5,
             move |msg: nav_msgs::Odometry| {
+                let frame = msg.header.frame_id.trim_start_matches('/');
+                if !frame.is_empty() && frame != map_frame {
+                    rosrust::ros_warn!(
+                        "camera_sim: pose ignored: it is in frame {frame:?}, not {map_frame:?}"
+                    );
+                    return;
+                }
                 *odom.lock().expect("odometry lock") = Some(msg);
             },
         )
@@ -113,7 +126,7 @@ fn run() -> Result<(), String> {
                     let seen = world.view(room, w).unwrap_or_default();
                     let place = &room.places[room.waypoints[w].views.expect("a viewpoint")];
                     let centre = layout.furniture_named(place).map(|f| f.centre());
-                    let msg = reading(room, &seen, &o.pose.pose, centre);
+                    let msg = reading(room, &classes, &frame_id, &seen, &o.pose.pose, centre);
                     if let Err(e) = publisher.send(msg) {
                         rosrust::ros_err!("camera_sim: cannot publish detections: {e}");
                     }
@@ -132,6 +145,8 @@ fn run() -> Result<(), String> {
 /// The DetectionArray of one view: every object of the room searched, the reported ones detected.
 fn reading(
     room: &RoomModel,
+    classes: &ObjectClasses,
+    frame_id: &str,
     seen: &[bool],
     sensor: &geometry_msgs::Pose,
     place_centre: Option<(f64, f64)>,
@@ -144,6 +159,7 @@ fn reading(
         .map(|(o, _)| {
             let (x, y) = place_centre.unwrap_or((0.0, 0.0));
             objsearch_msgs::Detection {
+                object_class: classes.class_of(&o.name).unwrap_or_default().to_string(),
                 instance_id: o.name.clone(),
                 confidence: 1.0,
                 pose_map: node_support::pose_msg(gridmap::Pose2 { x, y, yaw: 0.0 }),
@@ -154,7 +170,7 @@ fn reading(
         })
         .collect();
     objsearch_msgs::DetectionArray {
-        header: node_support::header("camera"),
+        header: node_support::header(frame_id),
         sensor_pose_map: sensor.clone(),
         has_sensor_pose_map: true,
         searched: room.objects.iter().map(|o| o.name.clone()).collect(),

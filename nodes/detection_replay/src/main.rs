@@ -19,8 +19,7 @@ fn run() -> Result<(), String> {
     )?;
     let messages = script::load(&path)?;
 
-    rosrust::try_init("detection_replay")
-        .map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("detection_replay")?;
     let rate_hz = node_support::positive("~rate", 1.0)?;
     let repeat = rosrust::param("~loop")
         .and_then(|p| p.get::<bool>().ok())

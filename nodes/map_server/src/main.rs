@@ -16,7 +16,7 @@ fn run() -> Result<(), String> {
     let yaml = node_support::one_file_argument("map_server MAP.yaml [_frame_id:=map]")?;
     let (grid, _meta) = gridmap::load_map(&yaml).map_err(|e| e.to_string())?;
 
-    rosrust::try_init("map_server").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("map_server")?;
     let frame_id = node_support::string("~frame_id", "map");
 
     let info = map_metadata(&grid, rosrust::now());

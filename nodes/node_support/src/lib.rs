@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
 use gridmap::Pose2;
@@ -17,6 +19,83 @@ pub fn run(name: &str, body: impl FnOnce() -> Result<(), String>) -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Connects to the ROS master as node `name` and makes sure the process ends within 1 s of SIGINT or SIGTERM
+/// (rosrust turns both into a shutdown request): a watchdog thread exits the process 0.8 s after the request
+/// when the node's own code has not returned by then (a long computation, a wait that does not poll
+/// [`rosrust::is_ok`]). Nothing is lost by that: every file a node writes is written new and renamed over.
+pub fn init(name: &str) -> Result<(), String> {
+    rosrust::try_init(name).map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    let name = name.to_string();
+    std::thread::spawn(move || {
+        while rosrust::is_ok() {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        std::thread::sleep(Duration::from_millis(800));
+        eprintln!("{name}: shut down (its work was interrupted)");
+        std::process::exit(0);
+    });
+    Ok(())
+}
+
+/// Why a wait ended without a value.
+#[derive(Debug, PartialEq, Eq)]
+pub enum WaitEnd {
+    /// The node was asked to shut down (SIGINT, SIGTERM, or rosrust's shutdown).
+    Shutdown,
+    /// The deadline passed.
+    Timeout,
+    /// The sender is gone.
+    Disconnected,
+}
+
+/// Waits for the next value on `rx` until `deadline`, waking every 100 ms to notice a shutdown request.
+pub fn recv_until<T>(rx: &Receiver<T>, deadline: Instant) -> Result<T, WaitEnd> {
+    loop {
+        if !rosrust::is_ok() {
+            return Err(WaitEnd::Shutdown);
+        }
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(WaitEnd::Timeout);
+        }
+        match rx.recv_timeout(left.min(Duration::from_millis(100))) {
+            Ok(v) => return Ok(v),
+            Err(RecvTimeoutError::Timeout) => continue,
+            Err(RecvTimeoutError::Disconnected) => return Err(WaitEnd::Disconnected),
+        }
+    }
+}
+
+/// Sleeps `d`, waking every 100 ms; false when a shutdown was requested meanwhile.
+pub fn sleep(d: Duration) -> bool {
+    let end = Instant::now() + d;
+    while rosrust::is_ok() {
+        let left = end.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return true;
+        }
+        std::thread::sleep(left.min(Duration::from_millis(100)));
+    }
+    false
+}
+
+/// The default knowledge-base file of the semantic map in this node's namespace: `semantic_map_kb.pl` in the
+/// root namespace, `robot1_semantic_map_kb.pl` in `/robot1` (namespaced maps never share a file by default).
+pub fn default_kb_file() -> String {
+    kb_file_for(&rosrust::name())
+}
+
+/// [`default_kb_file`] for the node named `full_name` (e.g. `/robot1/semantic_map`).
+fn kb_file_for(full_name: &str) -> String {
+    let ns = full_name.rsplit_once('/').map_or("", |(ns, _)| ns);
+    let prefix: String = ns
+        .split('/')
+        .filter(|s| !s.is_empty())
+        .map(|s| format!("{s}_"))
+        .collect();
+    format!("{prefix}semantic_map_kb.pl")
 }
 
 /// The node's single positional argument (a file), ROS remappings (`name:=value`, which roslaunch appends)
@@ -59,6 +138,17 @@ pub fn string(name: &str, default: &str) -> String {
     rosrust::param(name)
         .and_then(|p| p.get::<String>().ok())
         .unwrap_or_else(|| default.to_string())
+}
+
+/// A detection as the map checks it: its class and instance, and a defect when its confidence is not in
+/// [0, 1] (NaN included).
+pub fn sighting(d: &objsearch_msgs::Detection) -> roomsearch::Sighting {
+    roomsearch::Sighting {
+        class: d.object_class.clone(),
+        instance: d.instance_id.clone(),
+        defect: (!(0.0..=1.0).contains(&d.confidence))
+            .then(|| format!("confidence {} is not in [0, 1]", d.confidence)),
+    }
 }
 
 /// A header stamped now in `frame`.
@@ -111,10 +201,12 @@ pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
 
 /// One object's belief over a room's places as a message, the places' centres taken from `layout` (NaN for a
 /// place the layout lacks).
+#[allow(clippy::too_many_arguments)]
 pub fn object_belief(
     layout: &Layout,
     room: &str,
     object: &str,
+    object_class: &str,
     places: &[String],
     probabilities: &[f64],
     p_none: f64,
@@ -122,7 +214,7 @@ pub fn object_belief(
 ) -> objsearch_msgs::ObjectBelief {
     objsearch_msgs::ObjectBelief {
         object: object.to_string(),
-        object_class: String::new(),
+        object_class: object_class.to_string(),
         room: room.to_string(),
         locations: places.to_vec(),
         positions: places
@@ -137,5 +229,24 @@ pub fn object_belief(
         probabilities: probabilities.to_vec(),
         p_none,
         committed: committed.unwrap_or_default().to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn namespaced_nodes_get_their_own_default_knowledge_base() {
+        assert_eq!(kb_file_for("/semantic_map"), "semantic_map_kb.pl");
+        assert_eq!(kb_file_for("/room_planner"), "semantic_map_kb.pl");
+        assert_eq!(
+            kb_file_for("/robot1/semantic_map"),
+            "robot1_semantic_map_kb.pl"
+        );
+        assert_eq!(
+            kb_file_for("/team/robot2/room_planner"),
+            "team_robot2_semantic_map_kb.pl"
+        );
     }
 }

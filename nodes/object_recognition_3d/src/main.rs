@@ -129,8 +129,7 @@ impl Detector {
 }
 
 fn run() -> Result<(), String> {
-    rosrust::try_init("object_recognition_3d")
-        .map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("object_recognition_3d")?;
     let model_path = node_support::string("~model", "");
     if model_path.is_empty() {
         return Err(

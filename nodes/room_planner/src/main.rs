@@ -4,37 +4,49 @@
 //! (`detections`, objsearch_msgs/DetectionArray) as each view's observation, and stops when its policy says
 //! `doNothing`. The semantic map records the same reports, so the next run starts from the posterior.
 //!
-//! Usage: `room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]`.
-//! Publishes its final beliefs and committed answers on `planner_beliefs` (objsearch_msgs/BeliefArray,
-//! latched), then stays up so that they remain available; a failed move or a view without a report within
-//! 15 s ends the run with an error (exit status 1).
+//! Usage: `room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
+//! [_server_timeout:=30]` (`~kb` defaults to the semantic map's default file in this namespace).
+//! It sends no goal before move_base is there (a status message on `move_base/status` and a subscriber on
+//! `move_base/goal`; an error after `~server_timeout` s), and a goal in progress fails as soon as move_base
+//! stops (no status for 5 s, or nothing subscribes to the goals any more). Publishes its final beliefs and
+//! committed answers on `planner_beliefs` (objsearch_msgs/BeliefArray, latched), says them in one line (object
+//! at place), then stays up so that they remain available; a failed move or a view without a report within
+//! 15 s ends the run with an error (exit status 1). SIGINT/SIGTERM end every wait within 1 s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::mpsc::{channel, Receiver};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
-use roomsearch::{KnowledgeBase, PlanCache, PlannerConfig, Robot, RoomModel};
+use node_support::WaitEnd;
+use roomsearch::{
+    KnowledgeBase, ObjectClasses, PlanCache, PlannerConfig, Robot, RoomModel, Sighting,
+};
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, objsearch_msgs};
 
 fn main() -> ExitCode {
     node_support::run("room_planner", run)
 }
 
-/// A detector report: when, where the sensor was, and which objects it reported.
+/// A detector report: when, where the sensor was, what it searched for and what it reported.
 struct Report {
     stamp: f64,
     x: f64,
     y: f64,
-    seen: Vec<String>,
+    searched: Vec<String>,
+    sightings: Vec<Sighting>,
 }
 
 /// The robot as the controller sees it: move_base goals and the detector's reports.
 struct RosRobot {
     layout: Layout,
+    classes: ObjectClasses,
     goals: rosrust::Publisher<move_base_msgs::MoveBaseActionGoal>,
     results: Receiver<(String, u8, String)>,
+    /// When the last move_base status arrived (None before the first).
+    last_status: Arc<Mutex<Option<Instant>>>,
     reports: Receiver<Report>,
     sent: usize,
     arrived_at: f64,
@@ -51,6 +63,9 @@ impl Robot for RosRobot {
             .waypoint_named(name)
             .ok_or_else(|| fail("the layout has no such waypoint".into()))?
             .pose();
+        if let Some(why) = self.move_base_gone() {
+            return Err(fail(why));
+        }
         self.sent += 1;
         let id = format!("room_planner-{}", self.sent);
         let now = rosrust::now();
@@ -71,11 +86,20 @@ impl Robot for RosRobot {
         rosrust::ros_info!("room_planner: goal {id}: {name}");
         let deadline = Instant::now() + Duration::from_secs(180);
         loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            let (got, status, text) = self
-                .results
-                .recv_timeout(left)
-                .map_err(|_| fail("no move_base result within 180 s".into()))?;
+            let slice = (Instant::now() + Duration::from_secs(1)).min(deadline);
+            let (got, status, text) = match node_support::recv_until(&self.results, slice) {
+                Ok(r) => r,
+                Err(WaitEnd::Timeout) if Instant::now() < deadline => {
+                    if let Some(why) = self.move_base_gone() {
+                        return Err(fail(why));
+                    }
+                    continue;
+                }
+                Err(WaitEnd::Timeout) => {
+                    return Err(fail("no move_base result within 180 s".into()))
+                }
+                Err(end) => return Err(fail(format!("interrupted ({end:?})"))),
+            };
             if got != id {
                 continue;
             }
@@ -101,20 +125,42 @@ impl Robot for RosRobot {
         }
         let deadline = Instant::now() + Duration::from_secs(15);
         loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            let r = self.reports.recv_timeout(left).map_err(|_| {
-                roomsearch::Error::Room(format!("no detector report from {name} within 15 s"))
+            let r = node_support::recv_until(&self.reports, deadline).map_err(|end| {
+                roomsearch::Error::Room(match end {
+                    WaitEnd::Timeout => format!("no detector report from {name} within 15 s"),
+                    end => format!("waiting for a report from {name}: interrupted ({end:?})"),
+                })
             })?;
             // A report of this view: taken here, after the robot arrived (0.5 s of slack for clocks).
             let taken_here = self.layout.nearest_waypoint(r.x, r.y, 0.3, [name]) == Some(name);
             if taken_here && r.stamp >= self.arrived_at - 0.5 {
-                return Ok(Some(
-                    room.objects
-                        .iter()
-                        .map(|o| r.seen.contains(&o.name))
-                        .collect(),
-                ));
+                // Names checked as the semantic map checks them (a class-only detection names the room's
+                // one instance of its class); an object the report leaves undecided counts as not seen.
+                let resolved = roomsearch::resolve(room, &self.classes, &r.searched, &r.sightings);
+                for why in &resolved.refused {
+                    rosrust::ros_warn!("room_planner: report from {name}: refused {why}");
+                }
+                let seen = |o: &str| resolved.results.iter().any(|(x, s)| x == o && *s);
+                return Ok(Some(room.objects.iter().map(|o| seen(&o.name)).collect()));
             }
+        }
+    }
+}
+
+impl RosRobot {
+    /// Why move_base is not there (never was, or stopped): no status for 5 s, or nothing takes goals.
+    fn move_base_gone(&self) -> Option<String> {
+        let last = *self.last_status.lock().expect("status lock");
+        match last {
+            None => Some("move_base has sent no status on move_base/status".into()),
+            Some(t) if t.elapsed() > Duration::from_secs(5) => Some(format!(
+                "move_base stopped: no status on move_base/status for {:.0} s",
+                t.elapsed().as_secs_f64()
+            )),
+            _ if self.goals.subscriber_count() == 0 => {
+                Some("move_base stopped: nothing subscribes to move_base/goal".into())
+            }
+            _ => None,
         }
     }
 }
@@ -123,9 +169,13 @@ fn run() -> Result<(), String> {
     let map_path = node_support::one_file_argument(
         "room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]",
     )?;
-    rosrust::try_init("room_planner").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
+    node_support::init("room_planner")?;
     let room = node_support::string("~room", "kitchen");
-    let kb_path = PathBuf::from(node_support::string("~kb", "semantic_map_kb.pl"));
+    let kb_path = PathBuf::from(node_support::string(
+        "~kb",
+        &node_support::default_kb_file(),
+    ));
+    let server_timeout = node_support::positive("~server_timeout", 30.0)?;
     let default_layout = map_path.with_extension("layout.yaml");
     let layout_path = node_support::string("~layout", &default_layout.to_string_lossy());
     let layout = gridmap::layout::load_layout(std::path::Path::new(&layout_path))
@@ -137,6 +187,16 @@ fn run() -> Result<(), String> {
         KnowledgeBase::from_map_file(&map_path)
     }
     .map_err(|e| e.to_string())?;
+    rosrust::ros_info!(
+        "room_planner: room {room}, from the knowledge base {} ({} observations)",
+        if kb_path.exists() {
+            kb_path.display().to_string()
+        } else {
+            format!("{} (not there yet: the map's prior)", kb_path.display())
+        },
+        kb.observations().len()
+    );
+    let classes = ObjectClasses::of(&kb).map_err(|e| e.to_string())?;
     let now = (rosrust::now().seconds() / seconds_per_unit).floor() as i64;
     kb.set_now(now.max(kb.now())).map_err(|e| e.to_string())?;
 
@@ -149,6 +209,18 @@ fn run() -> Result<(), String> {
         },
     )
     .map_err(|e| format!("cannot subscribe to move_base/result: {e}"))?;
+    let last_status = Arc::new(Mutex::new(None));
+    let _status = {
+        let last_status = last_status.clone();
+        rosrust::subscribe(
+            "move_base/status",
+            10,
+            move |_: actionlib_msgs::GoalStatusArray| {
+                *last_status.lock().expect("status lock") = Some(Instant::now());
+            },
+        )
+        .map_err(|e| format!("cannot subscribe to move_base/status: {e}"))?
+    };
     let (report_tx, reports) = channel();
     let _reports = rosrust::subscribe(
         "detections",
@@ -159,7 +231,8 @@ fn run() -> Result<(), String> {
                     stamp: msg.header.stamp.seconds(),
                     x: msg.sensor_pose_map.position.x,
                     y: msg.sensor_pose_map.position.y,
-                    seen: msg.detections.into_iter().map(|d| d.instance_id).collect(),
+                    searched: msg.searched,
+                    sightings: msg.detections.iter().map(node_support::sighting).collect(),
                 });
             }
         },
@@ -170,29 +243,50 @@ fn run() -> Result<(), String> {
     let mut beliefs = rosrust::publish::<objsearch_msgs::BeliefArray>("planner_beliefs", 1)
         .map_err(|e| format!("cannot advertise planner_beliefs: {e}"))?;
     beliefs.set_latching(true);
-    // Give the subscribers and move_base time to connect before the first goal.
-    let connected = Instant::now() + Duration::from_secs(10);
-    while goals.subscriber_count() == 0 && Instant::now() < connected {
-        std::thread::sleep(Duration::from_millis(100));
-    }
-
     let mut robot = RosRobot {
         layout,
+        classes: classes.clone(),
         goals,
         results,
+        last_status,
         reports,
         sent: 0,
         arrived_at: 0.0,
     };
+    // No goal before move_base is there: it sends status and takes goals.
+    let connected = Instant::now() + Duration::from_secs_f64(server_timeout);
+    let mut said = Instant::now();
+    while let Some(why) = robot.move_base_gone() {
+        if Instant::now() > connected {
+            return Err(format!("no move_base within {server_timeout} s: {why}"));
+        }
+        if said.elapsed() > Duration::from_secs(5) {
+            rosrust::ros_info!("room_planner: waiting for move_base ({why})");
+            said = Instant::now();
+        }
+        if !node_support::sleep(Duration::from_millis(100)) {
+            return Ok(());
+        }
+    }
+
     let cfg = PlannerConfig::default();
     let (record, _joint) =
         roomsearch::run_room(&mut kb, &room, &mut robot, &cfg, &PlanCache::new())
             .map_err(|e| e.to_string())?;
+    let answers: Vec<String> = record
+        .objects
+        .iter()
+        .zip(&record.answer)
+        .map(|(o, a)| match a {
+            Some(place) => format!("{o} at {place}"),
+            None => format!("{o} not found"),
+        })
+        .collect();
     rosrust::ros_info!(
-        "room_planner: {} steps, path {}, answer {:?}, planning {:.2} s CPU",
+        "room_planner: committed after {} steps: {} (path {}; planning {:.2} s CPU)",
         record.steps.len(),
+        answers.join(", "),
         record.path.join(" -> "),
-        record.answer,
         record.solve_seconds
     );
     // The run's location values are the room's places, then `none`.
@@ -212,6 +306,7 @@ fn run() -> Result<(), String> {
                     &robot.layout,
                     &room,
                     object,
+                    classes.class_of(object).unwrap_or_default(),
                     places,
                     &b[..n_places],
                     b[n_places],

@@ -1,25 +1,33 @@
 //! `semantic_map`: paper A's semantic map as a ROS node, over `roomsearch::LiveMap` (the knowledge base, its
 //! ProbLog reasoning and its file).
 //!
-//! Usage: `semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
-//! [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (default `semantic_map_kb.pl` in
-//! the node's working directory, `$ROS_HOME` under roslaunch) or starts it from `MAP.pl`; a corrupt file is
-//! reported and left alone (exit status 1).
+//! Usage: `semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
+//! [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (default
+//! `semantic_map_kb.pl` in the node's working directory, `$ROS_HOME` under roslaunch, prefixed by the node's
+//! namespace: `robot1_semantic_map_kb.pl` in `/robot1`) or starts it from `MAP.pl`; `~fresh` starts it from
+//! `MAP.pl` even when the file exists (the old file is kept as `FILE.old`). A corrupt file is reported and left
+//! alone (exit status 1). At start it says which file it continues and how many observations it holds.
 //!
 //! Subscribes `detections` (objsearch_msgs/DetectionArray): a reading taken from one of the map's viewpoints
 //! (the waypoint of `~layout` nearest to `sensor_pose_map`, within `~viewpoint_tolerance` metres) becomes
-//! evidence `seen(Object, Viewpoint, Now, Time)` for every object in `searched` (true when a detection has
-//! that `instance_id`), at the reading's stamp in units of `~seconds_per_unit` seconds (the knowledge base's
-//! clock; older evidence weighs less). The knowledge base is saved after every reading. Publishes, latched,
-//! `object_beliefs` (objsearch_msgs/BeliefArray: every object in every room, over the room's places and
-//! `p_none`) at start and after every reading; serves `get_room_prior` (objsearch_msgs/GetRoomPrior).
+//! evidence `seen(Object, Viewpoint, Now, Time)` for every object in `searched` (an instance, or a class
+//! standing for the room's instances of it; true when a detection names it, by `instance_id` or, when that is
+//! empty, by a class the room has one instance of), at the reading's stamp in units of `~seconds_per_unit`
+//! seconds (the knowledge base's clock; older evidence weighs less). The reading is checked item by item: an
+//! unknown name, an ambiguous class-only detection or a detection with a confidence outside [0, 1] is refused
+//! by name and its object left out, the rest recorded. A zero stamp means "now" (this node's clock). The clock
+//! is monotonic and bounded: a reading stamped more than `~clock_tolerance` seconds after this node's present,
+//! or that much before the newest evidence, is refused; one less before the newest evidence is recorded at
+//! the newest evidence's time (said in the log). The knowledge base is saved after every reading. Publishes,
+//! latched, `object_beliefs` (objsearch_msgs/BeliefArray: every object in every room, over the room's places
+//! and `p_none`) at start and after every reading; serves `get_room_prior` (objsearch_msgs/GetRoomPrior).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
-use roomsearch::{LiveMap, Marginal};
+use roomsearch::{LiveMap, Marginal, Sighting};
 use rosrust_msg::objsearch_msgs;
 
 fn main() -> ExitCode {
@@ -31,23 +39,47 @@ struct Node {
     map: LiveMap,
     layout: Layout,
     seconds_per_unit: f64,
+    /// `~clock_tolerance` in the knowledge base's units (rounded up).
+    tolerance_units: i64,
     viewpoint_tolerance: f64,
-    beliefs: rosrust::Publisher<objsearch_msgs::BeliefArray>,
+    /// None once the node is shutting down (dropping it unregisters it).
+    beliefs: Option<rosrust::Publisher<objsearch_msgs::BeliefArray>>,
 }
 
 fn run() -> Result<(), String> {
     let map_path = node_support::one_file_argument(
-        "semantic_map MAP.pl [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
-         [_viewpoint_tolerance:=0.5]",
+        "semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
+         [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]",
     )?;
-    rosrust::try_init("semantic_map").map_err(|e| format!("cannot reach the ROS master: {e}"))?;
-    let kb_path = PathBuf::from(node_support::string("~kb", "semantic_map_kb.pl"));
+    node_support::init("semantic_map")?;
+    let kb_path = PathBuf::from(node_support::string(
+        "~kb",
+        &node_support::default_kb_file(),
+    ));
+    let fresh = rosrust::param("~fresh")
+        .and_then(|p| p.get::<bool>().ok())
+        .unwrap_or(false);
     let default_layout = map_path.with_extension("layout.yaml");
     let layout_path = PathBuf::from(node_support::string(
         "~layout",
         &default_layout.to_string_lossy(),
     ));
     let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| e.to_string())?;
+    let existed = kb_path.exists();
+    if fresh && existed {
+        let old = PathBuf::from(format!("{}.old", kb_path.display()));
+        std::fs::rename(&kb_path, &old).map_err(|e| {
+            format!(
+                "cannot move {} aside to {}: {e}",
+                kb_path.display(),
+                old.display()
+            )
+        })?;
+        rosrust::ros_info!(
+            "semantic_map: fresh start: the old knowledge base is kept as {}",
+            old.display()
+        );
+    }
     let map = LiveMap::open(&map_path, &kb_path).map_err(|e| e.to_string())?;
     for room in map.rooms() {
         for w in room.waypoints.iter().filter(|w| w.views.is_some()) {
@@ -63,16 +95,47 @@ fn run() -> Result<(), String> {
     let mut beliefs = rosrust::publish("object_beliefs", 1)
         .map_err(|e| format!("cannot advertise object_beliefs: {e}"))?;
     beliefs.set_latching(true);
+    let seconds_per_unit = node_support::positive("~seconds_per_unit", 60.0)?;
+    let clock_tolerance = node_support::positive("~clock_tolerance", 60.0)?;
     let node = Arc::new(Mutex::new(Node {
         map,
         layout,
-        seconds_per_unit: node_support::positive("~seconds_per_unit", 60.0)?,
+        seconds_per_unit,
+        tolerance_units: (clock_tolerance / seconds_per_unit).ceil() as i64,
         viewpoint_tolerance: node_support::positive("~viewpoint_tolerance", 0.5)?,
-        beliefs,
+        beliefs: Some(beliefs),
     }));
-    node.lock().expect("node lock").publish_beliefs();
+    {
+        let n = node.lock().expect("node lock");
+        let obs = n.map.kb().observations().len();
+        if existed && !fresh {
+            rosrust::ros_info!(
+                "semantic_map: continuing the knowledge base {} ({obs} observations, clock at {}) on {} ({} rooms)",
+                kb_path.display(),
+                n.map.kb().now(),
+                map_path.display(),
+                n.map.rooms().len()
+            );
+        } else {
+            rosrust::ros_info!(
+                "semantic_map: a new knowledge base {} from {} ({} rooms, no observations)",
+                kb_path.display(),
+                map_path.display(),
+                n.map.rooms().len()
+            );
+        }
+        let present = n.units(rosrust::now());
+        if n.map.kb().now() > present + n.tolerance_units {
+            rosrust::ros_warn!(
+                "semantic_map: the knowledge base's clock ({}) is ahead of the present ({present}): readings \
+                 before it will be refused; start a new one with _fresh:=true (fresh:=true in the launch files)",
+                n.map.kb().now()
+            );
+        }
+        n.publish_beliefs();
+    }
 
-    let _detections = {
+    let detections = {
         let node = node.clone();
         rosrust::subscribe(
             "detections",
@@ -89,21 +152,15 @@ fn run() -> Result<(), String> {
         )
         .map_err(|e| format!("cannot subscribe to detections: {e}"))?
     };
-    let _prior = {
+    let prior = {
         let node = node.clone();
         rosrust::service::<objsearch_msgs::GetRoomPrior, _>("get_room_prior", move |req| {
             let n = node.lock().expect("node lock");
-            let now = req.time.floor() as i64; // already in the knowledge base's units
-            Ok(match n.map.marginals(&req.room, &req.objects, now) {
-                Ok(m) => objsearch_msgs::GetRoomPriorRes {
-                    success: true,
-                    message: String::new(),
-                    volumes: m.iter().map(|b| b.volume).collect(),
-                    beliefs: m.iter().map(|b| n.belief_msg(b)).collect(),
-                },
-                Err(e) => objsearch_msgs::GetRoomPriorRes {
+            Ok(match n.prior(&req) {
+                Ok(res) => res,
+                Err(message) => objsearch_msgs::GetRoomPriorRes {
                     success: false,
-                    message: e.to_string(),
+                    message,
                     beliefs: Vec::new(),
                     volumes: Vec::new(),
                 },
@@ -111,22 +168,21 @@ fn run() -> Result<(), String> {
         })
         .map_err(|e| format!("cannot advertise get_room_prior: {e}"))?
     };
-    {
-        let n = node.lock().expect("node lock");
-        rosrust::ros_info!(
-            "semantic_map: {} ({} rooms), knowledge base {} ({} observations)",
-            map_path.display(),
-            n.map.rooms().len(),
-            kb_path.display(),
-            n.map.kb().observations().len()
-        );
-    }
     rosrust::spin();
+    // Unregister from the master: the callbacks hold the node (and its publisher), so drop them explicitly.
+    drop(detections);
+    drop(prior);
+    node.lock().expect("node lock").beliefs = None;
     Ok(())
 }
 
 impl Node {
-    /// Records one reading as evidence.
+    /// A ROS time in the knowledge base's units.
+    fn units(&self, t: rosrust::Time) -> i64 {
+        (t.seconds() / self.seconds_per_unit).floor() as i64
+    }
+
+    /// Records one reading as evidence, item by item.
     fn take(&mut self, msg: &objsearch_msgs::DetectionArray) -> Result<(), String> {
         if !msg.has_sensor_pose_map {
             return Err(
@@ -140,29 +196,83 @@ impl Node {
                 p.x, p.y, self.viewpoint_tolerance
             )
         })?;
-        let results: Vec<(String, bool)> = msg
-            .searched
-            .iter()
-            .map(|o| {
-                (
-                    o.clone(),
-                    msg.detections.iter().any(|d| &d.instance_id == o),
-                )
-            })
-            .collect();
-        let time = (msg.header.stamp.seconds() / self.seconds_per_unit).floor() as i64;
+        let now = rosrust::now();
+        let present = self.units(now);
+        let zero = msg.header.stamp.nanos() == 0;
+        let stamped = if zero {
+            present
+        } else {
+            self.units(msg.header.stamp)
+        };
+        let time = self
+            .map
+            .reading_time(stamped, present, self.tolerance_units)
+            .map_err(|e| format!("stamp {:.3} s: {e}", msg.header.stamp.seconds()))?;
+        let room = self
+            .map
+            .room_of_viewpoint(&viewpoint)
+            .ok_or_else(|| format!("{viewpoint} is not a viewpoint of a room"))?;
+        let sightings: Vec<Sighting> = msg.detections.iter().map(node_support::sighting).collect();
+        let resolved = roomsearch::resolve(room, self.map.classes(), &msg.searched, &sightings);
+        for why in &resolved.refused {
+            rosrust::ros_warn!("semantic_map: from {viewpoint}: refused {why}");
+        }
+        if resolved.results.is_empty() {
+            return Err(format!(
+                "from {viewpoint}: nothing in it names an object the map looks for"
+            ));
+        }
         self.map
-            .record(&viewpoint, &results, time)
+            .record(&viewpoint, &resolved.results, time)
             .map_err(|e| e.to_string())?;
+        let when = if zero {
+            format!("at {time} (stamp 0: taken as now)")
+        } else if time != stamped {
+            format!(
+                "at {time} (stamped {stamped}, before the newest evidence: recorded at its time)"
+            )
+        } else {
+            format!("at {time}")
+        };
         rosrust::ros_info!(
-            "semantic_map: from {viewpoint} at {time}: {}",
-            results
+            "semantic_map: from {viewpoint} {when}: {}",
+            resolved
+                .results
                 .iter()
                 .map(|(o, s)| format!("{o} {}", if *s { "seen" } else { "not seen" }))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
         Ok(())
+    }
+
+    /// Answers get_room_prior; an error message names what is wrong with the request.
+    fn prior(
+        &self,
+        req: &objsearch_msgs::GetRoomPriorReq,
+    ) -> Result<objsearch_msgs::GetRoomPriorRes, String> {
+        // The knowledge base's units; bounded so that ages stay far from integer overflow.
+        if !(req.time.is_finite() && req.time.abs() <= 1e15) {
+            return Err(format!(
+                "time {} is not a number within ±1e15 units of the knowledge base's clock",
+                req.time
+            ));
+        }
+        for (i, o) in req.objects.iter().enumerate() {
+            if req.objects[..i].contains(o) {
+                return Err(format!("objects names {o} twice"));
+            }
+        }
+        let m = self
+            .map
+            .marginals(&req.room, &req.objects, req.time.floor() as i64)
+            .map_err(|e| e.to_string())?;
+        Ok(objsearch_msgs::GetRoomPriorRes {
+            success: true,
+            message: String::new(),
+            volumes: m.iter().map(|b| b.volume).collect(),
+            beliefs: m.iter().map(|b| self.belief_msg(b)).collect(),
+        })
     }
 
     /// The map's viewpoint nearest to (x, y), if within the tolerance.
@@ -183,6 +293,7 @@ impl Node {
             &self.layout,
             &m.room,
             &m.object,
+            self.map.classes().class_of(&m.object).unwrap_or_default(),
             &m.places,
             &m.probabilities,
             m.p_none,
@@ -208,8 +319,27 @@ impl Node {
             step: 0,
             beliefs,
         };
-        if let Err(e) = self.beliefs.send(msg) {
-            rosrust::ros_err!("semantic_map: cannot publish object_beliefs: {e}");
+        rosrust::ros_info!(
+            "semantic_map: beliefs: {}",
+            msg.beliefs
+                .iter()
+                .map(|b| {
+                    let places: Vec<String> = b
+                        .locations
+                        .iter()
+                        .zip(&b.probabilities)
+                        .map(|(l, p)| format!("{l} {p:.2}"))
+                        .chain(std::iter::once(format!("none {:.2}", b.p_none)))
+                        .collect();
+                    format!("{} at {}", b.object, places.join(", "))
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+        if let Some(publisher) = &self.beliefs {
+            if let Err(e) = publisher.send(msg) {
+                rosrust::ros_err!("semantic_map: cannot publish object_beliefs: {e}");
+            }
         }
     }
 }
