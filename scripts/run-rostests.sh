@@ -3,6 +3,8 @@
 # A test file passes only when rostest exits 0 AND its JUnit XML files under $ROS_HOME/test_results/<name>/
 # (rostest's own, and one per checker) show no failure or error and at least one checker test case (rostest
 # can report success when a checker died without writing results).
+# Also runs the fault-injection suite tests/faults/*.test and prints its table (node x input x cases x outcome)
+# and the measured Ctrl-C times (tests/ctrl_c.test).
 # Ends with a plain line `rostest: N passed, N failed`; exits 1 when anything failed.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -14,13 +16,13 @@ export ROS_HOSTNAME=localhost
 export ROS_HOME="${ROS_HOME:-$root/build/ros_home}"
 unset ROS_MASTER_URI
 results="$ROS_HOME/test_results"
-rm -rf "$results"
+rm -rf "$results" "$ROS_HOME/faults" "$ROS_HOME/ctrl_c.txt"
 mkdir -p "$ROS_HOME"
 
 passed=0
 failed=0
 failures=()
-for test in tests/*.test; do
+for test in tests/*.test tests/faults/*.test; do
   name=$(basename "$test" .test)
   echo "rostest: running $test"
   rostest --results-base-dir "$results/$name" "$test" > "$ROS_HOME/$name.log" 2>&1
@@ -61,5 +63,12 @@ PY
     tail -n 40 "$ROS_HOME/$name.log" | sed 's/^/  | /'
   fi
 done
+if [ -f "$ROS_HOME/faults/table.txt" ]; then
+  echo "rostest: the fault-injection table ($ROS_HOME/faults/table.txt):"
+  sed 's/^/  /' "$ROS_HOME/faults/table.txt"
+fi
+if [ -f "$ROS_HOME/ctrl_c.txt" ]; then
+  sed 's/^/rostest: /' "$ROS_HOME/ctrl_c.txt"
+fi
 echo "rostest: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -2,6 +2,7 @@
 """rostest checker: object_recognition_3d answers a PointCloud2 of the milk carton with one detection of the carton
 at its centroid. The model is read here from its PCD file (binary_compressed: LZF, one field after another)."""
 import math
+import os
 import struct
 import threading
 import unittest
@@ -72,6 +73,13 @@ def cloud_msg(points, frame):
     msg.data = b"".join(struct.pack("<3f", *p) for p in points)
     msg.is_dense = True
     return msg
+
+
+def milk_cloud():
+    """The milk carton model as a PointCloud2 in a camera optical frame (the fault suite's good message)."""
+    here = os.path.dirname(os.path.realpath(__file__))
+    return cloud_msg(read_xyz_pcd(os.path.join(here, "..", "ffi", "pcl-sys", "tests", "data", "milk.pcd")),
+                     "camera_rgb_optical_frame")
 
 
 class CheckObjectRecognition3d(unittest.TestCase):

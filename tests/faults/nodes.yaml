@@ -1,0 +1,220 @@
+# The fault-injection table (tests/faults/check_faults.py reads it; tests/faults/faults.test runs it under rostest).
+# A node joins the suite with an entry here, no code. For every input the suite sends the good message, then every
+# malformed variant tests/faults/cases.py generates from the message definition (NaN/inf/tiny/huge floats, integer
+# extremes, flipped bools, empty/unknown/huge strings and frames, zero/future/past stamps, empty/huge/longer/shorter
+# arrays), then the good message again; the node must stay alive and answer the good message.
+#
+# Fields of an entry (strings may use {share}, the objsearch package folder, and {tmp}, a fresh folder per run):
+#   node: executable of package objsearch        name: node name (default: node)
+#   args: positional arguments                   params: private parameters (set as /NAME/KEY before start)
+#   remap: {from: to}                            companions: entries (node/args/params) started before, stopped after
+#   ready: {topic, type} or {service}: the node is up when it publishes or serves this (else 2 s after start)
+#   state: {file, pattern}: a stateful node: its persistent state, a file; the suite compares the set of regex-group
+#          tuples of `pattern` in it. A stateful node is SIGKILLed and restarted halfway through its first input,
+#          and must have lost nothing.
+#   result: {topic, type, expect, timeout}: a message that must arrive (matching expect) by the end of all inputs
+#   inputs: list of
+#     topic: NAME, type: pkg/Msg   or   service: NAME, type: pkg/Srv
+#     good: the good message's fields (YAML; "$now" in a time field = now; the string "$unique" = a new name per
+#           message sent); or good_from_topic: TOPIC (the first message on it); or good_from: module:function
+#           (a Python function under tests/ returning the message)
+#     before: [{topic, type, msg}] sent before each good message (to put the node in the state the good one needs)
+#     after: [{topic, type, msg}] sent after each good message (a probe whose answer shows the good one was taken)
+#     answer: topic inputs {topic, type, expect, timeout}: the good message is answered when a message on `topic`
+#           arrives after it for which the Python expression `expect` over `m` (and `good`, the message sent) is
+#           true; service inputs {expect}: over the response `r`
+#     state: the exact set of tuples the node's state must hold after the input (the good evidence)
+#     case_wait: seconds to wait for an answer after each malformed case (default 0.15)
+#
+# Example, for a new node (rgbd_sim: takes base_pose_ground_truth, answers on detections):
+#   - node: rgbd_sim
+#     args: ["{share}/maps/kitchen.pl"]
+#     inputs:
+#       - topic: base_pose_ground_truth
+#         type: nav_msgs/Odometry
+#         good: {header: {frame_id: map, stamp: $now}, pose: {pose: {position: {x: 2.0, y: 1.6}, orientation: {w: 1}}}}
+#         answer: {topic: detections, type: objsearch_msgs/DetectionArray}
+# detection_replay takes no topic or service (only its script file, checked by its own tests): not listed.
+nodes:
+  - node: semantic_map
+    args: ["{share}/maps/kitchen.pl"]
+    params: {kb: "{tmp}/semantic_map_kb.pl"}
+    ready: {topic: object_beliefs, type: objsearch_msgs/BeliefArray}
+    state:
+      file: "{tmp}/semantic_map_kb.pl"
+      pattern: 'evidence\(seen\((\w+),(\w+),-?\d+,-?\d+\),(true|false)\)\.'
+    inputs:
+      - topic: detections
+        type: objsearch_msgs/DetectionArray
+        good:
+          header: {frame_id: base_link, stamp: $now}
+          sensor_pose_map: {position: {x: 2.0, y: 1.6}, orientation: {z: 0.7071068, w: 0.7071068}}
+          has_sensor_pose_map: true
+          searched: [coke, cereal]
+          detections:
+            - object_class: sodacan
+              instance_id: coke
+              confidence: 0.9
+              pose_sensor: {position: {x: 0.9, y: 0.0, z: 0.3}, orientation: {w: 1.0}}
+              pose_map: {position: {x: 2.0, y: 2.5, z: 0.8}, orientation: {w: 1.0}}
+              has_pose_map: true
+              range: 0.95
+              bearing: 0.0
+              detector: faults
+        answer: {topic: object_beliefs, type: objsearch_msgs/BeliefArray}
+        state: [[coke, table_1_south, "true"], [cereal, table_1_south, "false"]]
+      - service: get_room_prior
+        type: objsearch_msgs/GetRoomPrior
+        good: {room: kitchen, objects: [coke], time: 0}
+        answer:
+          expect: "r.success and len(r.beliefs) == 1 and abs(sum(r.beliefs[0].probabilities) + r.beliefs[0].p_none - 1) < 1e-6"
+
+  - node: map_server
+    args: ["{share}/maps/kitchen.yaml"]
+    ready: {service: static_map}
+    inputs:
+      - service: static_map
+        type: nav_msgs/GetMap
+        answer: {expect: "r.map.info.width > 0 and len(r.map.data) == r.map.info.width * r.map.info.height"}
+
+  - node: base_sim
+    params: {x: 1.05, y: 0.5, yaw: 1.5708}
+    companions:
+      - {node: map_server, args: ["{share}/maps/kitchen.yaml"], ready: {service: static_map}}
+    ready: {topic: move_base/status, type: actionlib_msgs/GoalStatusArray}
+    inputs:
+      - topic: move_base/goal
+        type: move_base_msgs/MoveBaseActionGoal
+        good:
+          header: {stamp: $now}
+          goal_id: {id: $unique, stamp: $now}
+          goal:
+            target_pose:
+              header: {frame_id: map, stamp: $now}
+              pose: {position: {x: 1.05, y: 0.9}, orientation: {z: 0.7071068, w: 0.7071068}}
+        answer:
+          topic: move_base/result
+          type: move_base_msgs/MoveBaseActionResult
+          expect: "m.status.goal_id.id == good.goal_id.id and m.status.status == 3"
+          timeout: 20
+      - topic: move_base/cancel
+        type: actionlib_msgs/GoalID
+        good: {id: "", stamp: 0}
+        before:
+          - topic: move_base/goal
+            type: move_base_msgs/MoveBaseActionGoal
+            msg:
+              goal_id: {id: $unique, stamp: $now}
+              goal: {target_pose: {header: {frame_id: map}, pose: {position: {x: 5.5, y: 1.8}, orientation: {w: 1.0}}}}
+        answer:
+          topic: move_base/result
+          type: move_base_msgs/MoveBaseActionResult
+          expect: "m.status.status == 2"
+      - topic: move_base_simple/goal
+        type: geometry_msgs/PoseStamped
+        good:
+          header: {frame_id: map, stamp: $now}
+          pose: {position: {x: 1.05, y: 0.6}, orientation: {z: 0.7071068, w: 0.7071068}}
+        answer:
+          topic: move_base/result
+          type: move_base_msgs/MoveBaseActionResult
+          expect: "m.status.status == 3"
+          timeout: 30
+      - topic: map
+        type: nav_msgs/OccupancyGrid
+        good_from_topic: map
+        answer:
+          topic: move_base/result
+          type: move_base_msgs/MoveBaseActionResult
+          expect: "m.status.status == 3"
+          timeout: 30
+        after:
+          - topic: move_base_simple/goal
+            type: geometry_msgs/PoseStamped
+            msg: {header: {frame_id: map}, pose: {position: {x: 1.05, y: 0.5}, orientation: {z: 0.7071068, w: 0.7071068}}}
+
+  - node: camera_sim
+    args: ["{share}/maps/kitchen.pl"]
+    params: {truth: "cereal:table_1 coke:table_2", seed: 1}
+    inputs:
+      - topic: base_pose_ground_truth
+        type: nav_msgs/Odometry
+        good:
+          header: {frame_id: map, stamp: $now}
+          child_frame_id: base_link
+          pose: {pose: {position: {x: 2.0, y: 1.6}, orientation: {z: 0.7071068, w: 0.7071068}}}
+        before:
+          - topic: base_pose_ground_truth
+            type: nav_msgs/Odometry
+            msg: {header: {frame_id: map}, child_frame_id: base_link, pose: {pose: {position: {x: 1.05, y: 0.5}, orientation: {w: 1.0}}}}
+        before_wait: 0.5
+        case_wait: 0.3
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "m.has_sensor_pose_map and m.header.frame_id == 'base_link' and all(d.object_class for d in m.detections)"
+
+  - node: belief_markers
+    inputs:
+      - topic: beliefs
+        type: objsearch_msgs/BeliefArray
+        good:
+          header: {frame_id: map, stamp: $now}
+          source: faults
+          beliefs:
+            - object: coke
+              object_class: sodacan
+              room: kitchen
+              locations: [table_1, table_2]
+              positions: [{x: 2.0, y: 2.5}, {x: 4.5, y: 1.8}]
+              probabilities: [0.5, 0.3]
+              p_none: 0.2
+        answer:
+          topic: markers
+          type: visualization_msgs/MarkerArray
+          expect: "len(m.markers) > 2"
+
+  - node: object_recognition_3d
+    params: {model: "{share}/tests/../ffi/pcl-sys/tests/data/milk.pcd", instance_id: milk_1}
+    inputs:
+      - topic: points
+        type: sensor_msgs/PointCloud2
+        good_from: check_object_recognition_3d:milk_cloud
+        case_wait: 0.5
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "len(m.detections) == 1 and m.detections[0].instance_id == 'milk_1'"
+          timeout: 30
+
+  - node: room_planner
+    args: ["{share}/maps/kitchen.pl"]
+    params: {room: kitchen, kb: "{tmp}/planner_kb.pl"}
+    companions:
+      - {node: map_server, args: ["{share}/maps/kitchen.yaml"], ready: {service: static_map}}
+      - {node: base_sim, params: {x: 1.05, y: 0.5, yaw: 1.5708}, ready: {topic: move_base/status, type: actionlib_msgs/GoalStatusArray}}
+      - {node: semantic_map, args: ["{share}/maps/kitchen.pl"], params: {kb: "{tmp}/planner_kb.pl"}, ready: {topic: object_beliefs, type: objsearch_msgs/BeliefArray}}
+      - {node: camera_sim, args: ["{share}/maps/kitchen.pl"], params: {truth: "cereal:table_1 coke:table_2", seed: 1}}
+    result:
+      topic: planner_beliefs
+      type: objsearch_msgs/BeliefArray
+      expect: "sorted((b.object, b.committed) for b in m.beliefs) == [('cereal', 'table_1'), ('coke', 'table_2')]"
+      timeout: 200
+    inputs:
+      - topic: move_base/result
+        type: move_base_msgs/MoveBaseActionResult
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 3, text: "a result for a goal the planner never sent"}
+      - topic: move_base/status
+        type: actionlib_msgs/GoalStatusArray
+        good:
+          header: {stamp: $now}
+          status_list: [{goal_id: {id: $unique, stamp: $now}, status: 1}]
+      - topic: detections
+        type: objsearch_msgs/DetectionArray
+        good:
+          header: {frame_id: base_link, stamp: $now}
+          sensor_pose_map: {position: {x: 1.05, y: 0.5}, orientation: {w: 1.0}}
+          has_sensor_pose_map: true
+          searched: [coke, cereal]
