@@ -14,8 +14,9 @@
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
-use roomsearch::{KnowledgeBase, ObjectClasses, RoomModel, World};
+use roomsearch::World;
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs};
+use semanticmap::{KnowledgeBase, ObjectClasses, RoomModel};
 
 fn main() -> ExitCode {
     node_support::run("camera_sim", run)

@@ -142,8 +142,8 @@ pub fn string(name: &str, default: &str) -> String {
 
 /// A detection as the map checks it: its class and instance, and a defect when its confidence is not in
 /// [0, 1] (NaN included).
-pub fn sighting(d: &objsearch_msgs::Detection) -> roomsearch::Sighting {
-    roomsearch::Sighting {
+pub fn sighting(d: &objsearch_msgs::Detection) -> semanticmap::Sighting {
+    semanticmap::Sighting {
         class: d.object_class.clone(),
         instance: d.instance_id.clone(),
         defect: (!(0.0..=1.0).contains(&d.confidence))

@@ -21,10 +21,9 @@ use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
 use node_support::WaitEnd;
-use roomsearch::{
-    KnowledgeBase, ObjectClasses, PlanCache, PlannerConfig, Robot, RoomModel, Sighting,
-};
+use roomsearch::{PlanCache, PlannerConfig, Robot};
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, objsearch_msgs};
+use semanticmap::{KnowledgeBase, ObjectClasses, RoomModel, Sighting};
 
 fn main() -> ExitCode {
     node_support::run("room_planner", run)
@@ -136,7 +135,7 @@ impl Robot for RosRobot {
             if taken_here && r.stamp >= self.arrived_at - 0.5 {
                 // Names checked as the semantic map checks them (a class-only detection names the room's
                 // one instance of its class); an object the report leaves undecided counts as not seen.
-                let resolved = roomsearch::resolve(room, &self.classes, &r.searched, &r.sightings);
+                let resolved = semanticmap::resolve(room, &self.classes, &r.searched, &r.sightings);
                 for why in &resolved.refused {
                     rosrust::ros_warn!("room_planner: report from {name}: refused {why}");
                 }

@@ -1,4 +1,4 @@
-//! `semantic_map`: paper A's semantic map as a ROS node, over `roomsearch::LiveMap` (the knowledge base, its
+//! `semantic_map`: paper A's semantic map as a ROS node, over `semanticmap::LiveMap` (the knowledge base, its
 //! ProbLog reasoning and its file).
 //!
 //! Usage: `semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
@@ -27,8 +27,8 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
-use roomsearch::{LiveMap, Marginal, Sighting};
 use rosrust_msg::objsearch_msgs;
+use semanticmap::{LiveMap, Marginal, Sighting};
 
 fn main() -> ExitCode {
     node_support::run("semantic_map", run)
@@ -213,7 +213,7 @@ impl Node {
             .room_of_viewpoint(&viewpoint)
             .ok_or_else(|| format!("{viewpoint} is not a viewpoint of a room"))?;
         let sightings: Vec<Sighting> = msg.detections.iter().map(node_support::sighting).collect();
-        let resolved = roomsearch::resolve(room, self.map.classes(), &msg.searched, &sightings);
+        let resolved = semanticmap::resolve(room, self.map.classes(), &msg.searched, &sightings);
         for why in &resolved.refused {
             rosrust::ros_warn!("semantic_map: from {viewpoint}: refused {why}");
         }
