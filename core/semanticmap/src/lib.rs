@@ -15,10 +15,12 @@ mod error;
 pub mod kb;
 pub mod live;
 pub mod occlusion;
+pub mod reading;
 pub mod room;
 
 pub use error::Error;
 pub use kb::{read_map, KnowledgeBase, Observation};
 pub use live::{LiveMap, Marginal};
 pub use occlusion::HiddenBelief;
+pub use reading::{resolve, ObjectClasses, Resolved, Sighting};
 pub use room::{RoomModel, SoughtObject, Waypoint};
