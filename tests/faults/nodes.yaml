@@ -218,3 +218,37 @@ nodes:
           sensor_pose_map: {position: {x: 1.05, y: 0.5}, orientation: {w: 1.0}}
           has_sensor_pose_map: true
           searched: [coke, cereal]
+
+  - node: rgbd_sim
+    args: ["{share}/maps/kitchen.world.yaml"]
+    params: {rate: 10, seed: 1}
+    companions:
+      - {node: map_server, args: ["{share}/maps/kitchen.yaml"], ready: {service: static_map}}
+    ready: {service: set_door}
+    inputs:
+      - topic: base_pose_ground_truth
+        type: nav_msgs/Odometry
+        good:
+          header: {frame_id: map, stamp: $now}
+          child_frame_id: base_link
+          pose: {pose: {position: {x: 2.0, y: 1.6}, orientation: {z: 0.7071068, w: 0.7071068}}}
+        case_wait: 0.2
+        answer:
+          topic: camera/depth/image_raw
+          type: sensor_msgs/Image
+          expect: "m.width == 640 and m.height == 480 and m.encoding == '32FC1' and len(m.data) == m.step * m.height"
+      - service: set_door
+        type: objsearch_msgs/SetDoor
+        good: {door: entrance_door, open: true}
+        answer: {expect: "r.success"}
+      - service: move_object
+        type: objsearch_msgs/MoveObject
+        good: {object: coke, furniture: table_1, dx: 0.0, dy: 0.0, yaw: 0.0}
+        answer: {expect: "r.success"}
+      - topic: map
+        type: nav_msgs/OccupancyGrid
+        good_from_topic: map
+        answer:
+          topic: scan
+          type: sensor_msgs/LaserScan
+          expect: "len(m.ranges) > 0"
