@@ -1,8 +1,8 @@
 //! The sparse discrete POMDP model and the belief update.
 
 use crate::belief::{sample_index, Belief};
+use crate::belief_reward::BeliefReward;
 use crate::info_variable::InfoVariable;
-use crate::rho::BeliefReward;
 use crate::Error;
 use rand::Rng;
 

@@ -1,7 +1,7 @@
 //! ρPOMDP (negative-entropy reward via tangent α-vectors) and POMCP.
 
 use pomdp::pomcp::{Generative, Pomcp, PomcpOptions};
-use pomdp::rho::BeliefReward;
+use pomdp::BeliefReward;
 use pomdp::{generators, solve, Belief, Pomdp, PomdpSpec, SolverOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -14,7 +14,9 @@ const KAPPA_MIN: f64 = 0.05;
 
 /// A node of the belief tree the trials grow from b0.
 pub(super) struct Node {
+    /// The belief (normalised).
     pub(super) belief: Belief,
+    /// `(a · |O| + o, child node)` for every successor sampled so far.
     pub(super) children: Vec<(u32, u32)>,
     /// This node's upper-bound point, once it has one (a node owns at most one point).
     pub(super) ub_point: Option<u32>,
