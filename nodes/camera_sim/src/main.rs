@@ -13,8 +13,8 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use roomsearch::World;
-use semanticmap::{KnowledgeBase, RoomModel};
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs};
+use semanticmap::{KnowledgeBase, RoomModel};
 
 fn main() -> ExitCode {
     node_support::run("camera_sim", run)

@@ -16,8 +16,8 @@ use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
 use roomsearch::{PlanCache, PlannerConfig, Robot};
-use semanticmap::{KnowledgeBase, RoomModel};
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, objsearch_msgs};
+use semanticmap::{KnowledgeBase, RoomModel};
 
 fn main() -> ExitCode {
     node_support::run("room_planner", run)

@@ -19,8 +19,8 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
-use semanticmap::{LiveMap, Marginal};
 use rosrust_msg::objsearch_msgs;
+use semanticmap::{LiveMap, Marginal};
 
 fn main() -> ExitCode {
     node_support::run("semantic_map", run)
