@@ -37,7 +37,7 @@ enum Command {
     Experiment(experiment::Experiment),
     /// Speed benchmarks, each side by side with its peer.
     #[command(subcommand)]
-    Bench(bench::Bench),
+    Bench(Box<bench::Bench>),
     /// Exact ProbLog 2 inference: prints what `problog FILE.pl` prints.
     Problog {
         /// The ProbLog program.
@@ -66,7 +66,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Map(cmd) => map::run(cmd),
         Command::Experiment(e) => experiment::run(e),
-        Command::Bench(b) => bench::run(b),
+        Command::Bench(b) => bench::run(*b),
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
         Command::Perceive3d { args } => Err(external::exec("perceive3d", &args, true)),
