@@ -415,21 +415,5 @@ fn to_grid(msg: &nav_msgs::OccupancyGrid, frame: &str) -> Result<gridmap::Occupa
             "the map is in frame {got:?}, this base works in {frame:?}"
         ));
     }
-    let (w, h) = (msg.info.width as usize, msg.info.height as usize);
-    let resolution = msg.info.resolution as f64;
-    gridmap::check_grid_geometry(w, h, resolution)?;
-    if w * h != msg.data.len() {
-        return Err(format!(
-            "{} cells of data for a {w} x {h} grid",
-            msg.data.len()
-        ));
-    }
-    let origin = node_support::pose2(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
-    Ok(gridmap::OccupancyGrid {
-        width: w,
-        height: h,
-        resolution,
-        origin,
-        data: msg.data.clone(),
-    })
+    node_support::occupancy_grid(msg)
 }

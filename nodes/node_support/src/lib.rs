@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
 use gridmap::Pose2;
-use rosrust_msg::{geometry_msgs, objsearch_msgs, std_msgs};
+use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs, std_msgs};
 
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
 /// shows it; `required="true"` nodes then bring the launch down).
@@ -176,6 +176,28 @@ pub fn pose_msg(p: Pose2) -> geometry_msgs::Pose {
             w: half.cos(),
         },
     }
+}
+
+/// The grid of a nav_msgs/OccupancyGrid (its origin's yaw taken from the quaternion), within gridmap's bounds
+/// (`gridmap::check_grid_geometry`) and with exactly one value per cell.
+pub fn occupancy_grid(msg: &nav_msgs::OccupancyGrid) -> Result<gridmap::OccupancyGrid, String> {
+    let (w, h) = (msg.info.width as usize, msg.info.height as usize);
+    let resolution = msg.info.resolution as f64;
+    gridmap::check_grid_geometry(w, h, resolution)?;
+    if w * h != msg.data.len() {
+        return Err(format!(
+            "{} cells of data for a {w} x {h} grid",
+            msg.data.len()
+        ));
+    }
+    let origin = pose2(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
+    Ok(gridmap::OccupancyGrid {
+        width: w,
+        height: h,
+        resolution,
+        origin,
+        data: msg.data.clone(),
+    })
 }
 
 /// A ROS pose in the plane: its position and the yaw of its orientation, which must be a unit quaternion.

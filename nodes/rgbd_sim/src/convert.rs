@@ -3,7 +3,7 @@
 use nalgebra::Isometry3;
 use rgbdsim::cloud::{xyzrgb_bytes, FIELD_OFFSETS, POINT_STEP};
 use rgbdsim::{Frame, Intrinsics, LaserConfig};
-use rosrust_msg::{geometry_msgs, nav_msgs, sensor_msgs, std_msgs};
+use rosrust_msg::{geometry_msgs, sensor_msgs, std_msgs};
 
 /// The colour image (rgb8).
 pub fn rgb_image(frame: &Frame, header: &std_msgs::Header) -> sensor_msgs::Image {
@@ -122,27 +122,4 @@ pub fn transform(parent: &str, child: &str, t: &Isometry3<f64>) -> geometry_msgs
             },
         },
     }
-}
-
-/// The grid of a nav_msgs/OccupancyGrid (its origin's yaw taken from the quaternion).
-pub fn grid(msg: &nav_msgs::OccupancyGrid) -> Result<gridmap::OccupancyGrid, String> {
-    let (w, h) = (msg.info.width as usize, msg.info.height as usize);
-    if w * h != msg.data.len() {
-        return Err(format!(
-            "{} cells of data for a {w} x {h} grid",
-            msg.data.len()
-        ));
-    }
-    let resolution = msg.info.resolution as f64;
-    if !(resolution.is_finite() && resolution > 0.0) {
-        return Err(format!("resolution {resolution} is not positive"));
-    }
-    let origin = node_support::pose2(&msg.info.origin).map_err(|e| format!("origin: {e}"))?;
-    Ok(gridmap::OccupancyGrid {
-        width: w,
-        height: h,
-        resolution,
-        origin,
-        data: msg.data.clone(),
-    })
 }

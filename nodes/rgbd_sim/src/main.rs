@@ -221,7 +221,7 @@ fn run() -> Result<(), String> {
     let _map_sub = {
         let sim = sim.clone();
         rosrust::subscribe("map", 1, move |msg: nav_msgs::OccupancyGrid| {
-            let grid = match convert::grid(&msg) {
+            let grid = match node_support::occupancy_grid(&msg) {
                 Ok(g) => g,
                 Err(why) => {
                     rosrust::ros_err!("rgbd_sim: ignoring the map: {why}");
