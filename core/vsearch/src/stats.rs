@@ -163,6 +163,32 @@ pub fn normal_cdf(z: f64) -> f64 {
     }
 }
 
+/// The two-sided two-proportion z-test (pooled) of `a` and `b` successes out of `n` trials each: (z, p).
+pub fn two_proportion_z_test(a: usize, b: usize, n: usize) -> (f64, f64) {
+    let (pa, pb) = (a as f64 / n as f64, b as f64 / n as f64);
+    let pooled = (a + b) as f64 / (2 * n) as f64;
+    let se = (pooled * (1.0 - pooled) * 2.0 / n as f64).sqrt();
+    if se == 0.0 {
+        return (0.0, 1.0);
+    }
+    let z = (pb - pa) / se;
+    (z, 2.0 * (1.0 - normal_cdf(z.abs())))
+}
+
+/// Holm's step-down adjustment of `p` values (same order as given).
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut adjusted = vec![0.0; m];
+    let mut running: f64 = 0.0;
+    for (rank, &i) in order.iter().enumerate() {
+        running = running.max(((m - rank) as f64 * p[i]).min(1.0));
+        adjusted[i] = running;
+    }
+    adjusted
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,5 +249,18 @@ mod tests {
         assert!((sign_test(2, 6) - 2.0 * 37.0 / 256.0).abs() < 1e-12);
         assert_eq!(sign_test(4, 4), 1.0);
         assert_eq!(sign_test(0, 0), 1.0);
+    }
+
+    #[test]
+    fn z_test_and_holm_match_known_values() {
+        // 500/1000 vs 550/1000: z = 0.05 / sqrt(0.525 * 0.475 * 0.002) = 2.2396, p = 0.0251.
+        let (z, p) = two_proportion_z_test(500, 550, 1000);
+        assert!((z - 2.2396).abs() < 1e-3, "{z}");
+        assert!((p - 0.02512).abs() < 1e-4, "{p}");
+        assert_eq!(two_proportion_z_test(0, 0, 10), (0.0, 1.0));
+        let adj = holm(&[0.01, 0.04, 0.03]);
+        assert!((adj[0] - 0.03).abs() < 1e-12);
+        assert!((adj[2] - 0.06).abs() < 1e-12);
+        assert!((adj[1] - 0.06).abs() < 1e-12);
     }
 }

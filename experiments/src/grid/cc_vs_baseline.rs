@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::path::PathBuf;
-use vsearch::stats::{sign_test, tost_proportions, Tost};
+use vsearch::stats::{holm, sign_test, tost_proportions, two_proportion_z_test, Tost};
 use vsearch::{
     select_action, Belief, ConvPolicy, Kernel, ObservationModel, Policy, SearchGrid, Selection,
     View,
@@ -266,68 +266,4 @@ fn run_trial(
         }
     }
     out
-}
-
-/// The two-sided two-proportion z-test (pooled) of `a` and `b` successes out of `n` trials each: (z, p).
-fn two_proportion_z_test(a: usize, b: usize, n: usize) -> (f64, f64) {
-    let (pa, pb) = (a as f64 / n as f64, b as f64 / n as f64);
-    let pooled = (a + b) as f64 / (2 * n) as f64;
-    let se = (pooled * (1.0 - pooled) * 2.0 / n as f64).sqrt();
-    if se == 0.0 {
-        return (0.0, 1.0);
-    }
-    let z = (pb - pa) / se;
-    (z, erfc(z.abs() / std::f64::consts::SQRT_2))
-}
-
-/// Holm's step-down adjustment of `p` values (same order as given).
-fn holm(p: &[f64]) -> Vec<f64> {
-    let m = p.len();
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
-    let mut adjusted = vec![0.0; m];
-    let mut running: f64 = 0.0;
-    for (rank, &i) in order.iter().enumerate() {
-        running = running.max(((m - rank) as f64 * p[i]).min(1.0));
-        adjusted[i] = running;
-    }
-    adjusted
-}
-
-/// The complementary error function (Numerical Recipes' Chebyshev fit, relative error < 1.2e-7).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let r = t * poly.exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn z_test_and_holm_match_known_values() {
-        // 500/1000 vs 550/1000: z = 0.05 / sqrt(0.525 * 0.475 * 0.002) = 2.2396, p = 0.0251.
-        let (z, p) = two_proportion_z_test(500, 550, 1000);
-        assert!((z - 2.2396).abs() < 1e-3, "{z}");
-        assert!((p - 0.02512).abs() < 1e-4, "{p}");
-        assert!((erfc(0.0) - 1.0).abs() < 1e-7);
-        let adj = holm(&[0.01, 0.04, 0.03]);
-        assert!((adj[0] - 0.03).abs() < 1e-12);
-        assert!((adj[2] - 0.06).abs() < 1e-12);
-        assert!((adj[1] - 0.06).abs() < 1e-12);
-    }
 }
