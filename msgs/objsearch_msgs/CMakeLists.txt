@@ -12,6 +12,7 @@ add_message_files(FILES
   ObjectBelief.msg
   BeliefArray.msg
   TeamBelief.msg
+  GoalReport.msg
 )
 add_service_files(FILES
   GetRoomPrior.srv

@@ -9,6 +9,8 @@ use gridmap::layout::Layout;
 use gridmap::Pose2;
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs, std_msgs};
 
+pub mod move_base_client;
+
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
 /// shows it; `required="true"` nodes then bring the launch down).
 pub fn run(name: &str, body: impl FnOnce() -> Result<(), String>) -> ExitCode {
