@@ -1,6 +1,7 @@
 //! The one way objsearch's planners send goals to `move_base`: [`goaldispatch::Dispatcher`] (the actionlib
 //! client's state machine) over the action's five topics `ACTION/{goal,cancel,status,feedback,result}`, linked
-//! into the planner's process. Reports of how each goal ended come on a channel ([`MoveBaseClient::reports`]).
+//! into the planner's process. Reports of how each goal ended come in order from [`MoveBaseClient::next_report`].
+//! The client is `Sync`: share it (an `Arc`) between a planner's callbacks and its main loop.
 //!
 //! Timeouts come from [`timeouts_from_params`] (the private parameters `~server_timeout`, `~status_timeout`,
 //! `~goal_timeout`, `~ack_timeout`, `~result_grace`; defaults in [`goaldispatch::Config`]). The dispatcher's
@@ -14,6 +15,8 @@ use goaldispatch::{
     ActiveGoal, Command, Config, Dispatcher, Event, Level, Pose2, Report, ServerStatus,
 };
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs};
+
+use crate::WaitEnd;
 
 /// How often the client checks its timers and the goal topic's subscribers.
 const TICK: Duration = Duration::from_millis(100);
@@ -108,7 +111,7 @@ impl Shared {
 /// An actionlib client of one `move_base_msgs/MoveBaseAction` server (see the module docs).
 pub struct MoveBaseClient {
     shared: Arc<Shared>,
-    reports: Receiver<Report>,
+    reports: Mutex<Receiver<Report>>,
     _subscribers: Vec<rosrust::Subscriber>,
 }
 
@@ -175,13 +178,14 @@ impl MoveBaseClient {
         spawn_timer(Arc::downgrade(&shared));
         Ok(MoveBaseClient {
             shared,
-            reports,
+            reports: Mutex::new(reports),
             _subscribers: subscribers,
         })
     }
 
     /// Sends the base to `pose` (in the client's frame): the goal in progress, if any, is replaced; the goal
-    /// is published once the server is up. Returns the goal's id; its [`Report`] comes on [`Self::reports`].
+    /// is published once the server is up. Returns the goal's id; its [`Report`] comes from
+    /// [`Self::next_report`].
     pub fn send(&self, pose: Pose2) -> String {
         let mut id = String::new();
         self.shared.with(|d, now| {
@@ -192,15 +196,20 @@ impl MoveBaseClient {
         id
     }
 
-    /// Asks to cancel goal `id` (its report, normally `Cancelled`, follows on [`Self::reports`]); an id that
+    /// Asks to cancel goal `id` (its report, normally `Cancelled`, follows from [`Self::next_report`]); an id that
     /// is not the goal in progress is logged and ignored.
     pub fn cancel(&self, id: &str) {
         self.shared.with(|d, now| d.cancel(now, id));
     }
 
-    /// The reports of how goals ended, in order, one per goal sent.
-    pub fn reports(&self) -> &Receiver<Report> {
-        &self.reports
+    /// The next report of how a goal ended (one per goal sent, in order), waiting until `deadline` at most
+    /// (a deadline of now only looks); wakes every 100 ms to notice a shutdown request.
+    pub fn next_report(&self, deadline: Instant) -> Result<Report, WaitEnd> {
+        let reports = self.reports.lock().expect("reports lock");
+        if let Ok(r) = reports.try_recv() {
+            return Ok(r);
+        }
+        crate::recv_until(&reports, deadline)
     }
 
     /// Why the server is not up now (no status for `status_timeout` s, or nothing subscribes to the goal
@@ -281,4 +290,14 @@ pub fn timeouts_from_params() -> Result<Config, String> {
         ack_timeout: crate::positive("~ack_timeout", d.ack_timeout)?,
         result_grace: crate::positive("~result_grace", d.result_grace)?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    /// Planners share one client between their callbacks and their main loop.
+    #[test]
+    fn the_client_can_be_shared_between_threads() {
+        fn shareable<T: Send + Sync>() {}
+        shareable::<super::MoveBaseClient>();
+    }
 }
