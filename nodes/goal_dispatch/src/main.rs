@@ -16,8 +16,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use goaldispatch::{Outcome, Pose2, Report};
-use node_support::move_base_client::{self, MoveBaseClient};
+use node_support::move_base_client::{self, MoveBaseClient, Outcome, Pose2, Report};
 use node_support::WaitEnd;
 use rosrust_msg::{actionlib_msgs, geometry_msgs, objsearch_msgs};
 

@@ -11,9 +11,9 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, Weak};
 use std::time::{Duration, Instant};
 
-use goaldispatch::{
-    ActiveGoal, Command, Config, Dispatcher, Event, Level, Pose2, Report, ServerStatus,
-};
+/// What planners use with the client, so that they need no other crate for it.
+pub use goaldispatch::{ActiveGoal, Config, Outcome, Pose2, Report};
+use goaldispatch::{Command, Dispatcher, Event, Level, ServerStatus};
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs};
 
 use crate::WaitEnd;

@@ -5,24 +5,27 @@
 //! `doNothing`. The semantic map records the same reports, so the next run starts from the posterior.
 //!
 //! Usage: `room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
-//! [_server_timeout:=30]` (`~kb` defaults to the semantic map's default file in this namespace).
-//! It sends no goal before move_base is there (a status message on `move_base/status` and a subscriber on
-//! `move_base/goal`; an error after `~server_timeout` s), and a goal in progress fails as soon as move_base
-//! stops (no status for 5 s, or nothing subscribes to the goals any more). Publishes its final beliefs and
-//! committed answers on `planner_beliefs` (objsearch_msgs/BeliefArray, latched), says them in one line (object
-//! at place), then stays up so that they remain available; a failed move or a view without a report within
-//! 15 s ends the run with an error (exit status 1). SIGINT/SIGTERM end every wait within 1 s.
+//! [_server_timeout:=30] [_status_timeout:=5] [_goal_timeout:=300] [_ack_timeout:=5] [_result_grace:=2]`
+//! (`~kb` defaults to the semantic map's default file in this namespace; the timeouts, in seconds, are
+//! `node_support::move_base_client`'s). Goals go through `node_support::move_base_client`, the actionlib
+//! client every planner uses: it sends no goal before move_base is there (a status message on
+//! `move_base/status` and a subscriber on `move_base/goal`; an error after `~server_timeout` s), and a goal
+//! in progress fails as soon as move_base stops (no status for `~status_timeout` s, or nothing subscribes to
+//! the goals any more), is rejected or aborted, or takes longer than `~goal_timeout` s. Publishes its final
+//! beliefs and committed answers on `planner_beliefs` (objsearch_msgs/BeliefArray, latched), says them in one
+//! line (object at place), then stays up so that they remain available; a failed move or a view without a
+//! report within 15 s ends the run with an error (exit status 1). SIGINT/SIGTERM end every wait within 1 s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::mpsc::{channel, Receiver};
-use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use gridmap::layout::Layout;
+use node_support::move_base_client::{self, MoveBaseClient, Outcome};
 use node_support::WaitEnd;
 use roomsearch::{PlanCache, PlannerConfig, Robot};
-use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, objsearch_msgs};
+use rosrust_msg::objsearch_msgs;
 use semanticmap::{KnowledgeBase, ObjectClasses, RoomModel, Sighting};
 
 fn main() -> ExitCode {
@@ -42,12 +45,8 @@ struct Report {
 struct RosRobot {
     layout: Layout,
     classes: ObjectClasses,
-    goals: rosrust::Publisher<move_base_msgs::MoveBaseActionGoal>,
-    results: Receiver<(String, u8, String)>,
-    /// When the last move_base status arrived (None before the first).
-    last_status: Arc<Mutex<Option<Instant>>>,
+    move_base: MoveBaseClient,
     reports: Receiver<Report>,
-    sent: usize,
     arrived_at: f64,
 }
 
@@ -62,53 +61,28 @@ impl Robot for RosRobot {
             .waypoint_named(name)
             .ok_or_else(|| fail("the layout has no such waypoint".into()))?
             .pose();
-        if let Some(why) = self.move_base_gone() {
-            return Err(fail(why));
+        if let Some(why) = self.move_base.server_down() {
+            return Err(fail(format!("move_base is not there: {why}")));
         }
-        self.sent += 1;
-        let id = format!("room_planner-{}", self.sent);
-        let now = rosrust::now();
-        let goal = move_base_msgs::MoveBaseActionGoal {
-            header: node_support::header(""),
-            goal_id: actionlib_msgs::GoalID {
-                stamp: now,
-                id: id.clone(),
-            },
-            goal: move_base_msgs::MoveBaseGoal {
-                target_pose: geometry_msgs::PoseStamped {
-                    header: node_support::header("map"),
-                    pose: node_support::pose_msg(pose),
-                },
-            },
-        };
-        self.goals.send(goal).map_err(|e| fail(e.to_string()))?;
+        let id = self.move_base.send(pose);
         rosrust::ros_info!("room_planner: goal {id}: {name}");
-        let deadline = Instant::now() + Duration::from_secs(180);
         loop {
-            let slice = (Instant::now() + Duration::from_secs(1)).min(deadline);
-            let (got, status, text) = match node_support::recv_until(&self.results, slice) {
-                Ok(r) => r,
-                Err(WaitEnd::Timeout) if Instant::now() < deadline => {
-                    if let Some(why) = self.move_base_gone() {
-                        return Err(fail(why));
-                    }
-                    continue;
+            let slice = Instant::now() + Duration::from_secs(1);
+            match self.move_base.next_report(slice) {
+                Ok(r) if r.id != id => continue,
+                Ok(r) if r.outcome == Outcome::Arrived => {
+                    self.arrived_at = rosrust::now().seconds();
+                    return Ok(());
                 }
-                Err(WaitEnd::Timeout) => {
-                    return Err(fail("no move_base result within 180 s".into()))
+                Ok(r) => {
+                    return Err(fail(format!(
+                        "{:?} after {:.1} s: {}",
+                        r.outcome, r.elapsed, r.reason
+                    )))
                 }
+                Err(WaitEnd::Timeout) => continue,
                 Err(end) => return Err(fail(format!("interrupted ({end:?})"))),
-            };
-            if got != id {
-                continue;
             }
-            if status != actionlib_msgs::GoalStatus::SUCCEEDED {
-                return Err(fail(format!(
-                    "move_base ended with status {status}: {text}"
-                )));
-            }
-            self.arrived_at = rosrust::now().seconds();
-            return Ok(());
         }
     }
 
@@ -146,24 +120,6 @@ impl Robot for RosRobot {
     }
 }
 
-impl RosRobot {
-    /// Why move_base is not there (never was, or stopped): no status for 5 s, or nothing takes goals.
-    fn move_base_gone(&self) -> Option<String> {
-        let last = *self.last_status.lock().expect("status lock");
-        match last {
-            None => Some("move_base has sent no status on move_base/status".into()),
-            Some(t) if t.elapsed() > Duration::from_secs(5) => Some(format!(
-                "move_base stopped: no status on move_base/status for {:.0} s",
-                t.elapsed().as_secs_f64()
-            )),
-            _ if self.goals.subscriber_count() == 0 => {
-                Some("move_base stopped: nothing subscribes to move_base/goal".into())
-            }
-            _ => None,
-        }
-    }
-}
-
 fn run() -> Result<(), String> {
     let map_path = node_support::one_file_argument(
         "room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]",
@@ -174,7 +130,8 @@ fn run() -> Result<(), String> {
         "~kb",
         &node_support::default_kb_file(),
     ));
-    let server_timeout = node_support::positive("~server_timeout", 30.0)?;
+    let timeouts = move_base_client::timeouts_from_params()?;
+    let server_timeout = timeouts.server_timeout;
     let default_layout = map_path.with_extension("layout.yaml");
     let layout_path = node_support::string("~layout", &default_layout.to_string_lossy());
     let layout = gridmap::layout::load_layout(std::path::Path::new(&layout_path))
@@ -199,27 +156,7 @@ fn run() -> Result<(), String> {
     let now = (rosrust::now().seconds() / seconds_per_unit).floor() as i64;
     kb.set_now(now.max(kb.now())).map_err(|e| e.to_string())?;
 
-    let (result_tx, results) = channel();
-    let _results = rosrust::subscribe(
-        "move_base/result",
-        10,
-        move |msg: move_base_msgs::MoveBaseActionResult| {
-            let _ = result_tx.send((msg.status.goal_id.id, msg.status.status, msg.status.text));
-        },
-    )
-    .map_err(|e| format!("cannot subscribe to move_base/result: {e}"))?;
-    let last_status = Arc::new(Mutex::new(None));
-    let _status = {
-        let last_status = last_status.clone();
-        rosrust::subscribe(
-            "move_base/status",
-            10,
-            move |_: actionlib_msgs::GoalStatusArray| {
-                *last_status.lock().expect("status lock") = Some(Instant::now());
-            },
-        )
-        .map_err(|e| format!("cannot subscribe to move_base/status: {e}"))?
-    };
+    let move_base = MoveBaseClient::new("move_base", "map", timeouts)?;
     let (report_tx, reports) = channel();
     let _reports = rosrust::subscribe(
         "detections",
@@ -237,35 +174,22 @@ fn run() -> Result<(), String> {
         },
     )
     .map_err(|e| format!("cannot subscribe to detections: {e}"))?;
-    let goals = rosrust::publish("move_base/goal", 10)
-        .map_err(|e| format!("cannot advertise move_base/goal: {e}"))?;
     let mut beliefs = rosrust::publish::<objsearch_msgs::BeliefArray>("planner_beliefs", 1)
         .map_err(|e| format!("cannot advertise planner_beliefs: {e}"))?;
     beliefs.set_latching(true);
     let mut robot = RosRobot {
         layout,
         classes: classes.clone(),
-        goals,
-        results,
-        last_status,
+        move_base,
         reports,
-        sent: 0,
         arrived_at: 0.0,
     };
     // No goal before move_base is there: it sends status and takes goals.
-    let connected = Instant::now() + Duration::from_secs_f64(server_timeout);
-    let mut said = Instant::now();
-    while let Some(why) = robot.move_base_gone() {
-        if Instant::now() > connected {
-            return Err(format!("no move_base within {server_timeout} s: {why}"));
-        }
-        if said.elapsed() > Duration::from_secs(5) {
-            rosrust::ros_info!("room_planner: waiting for move_base ({why})");
-            said = Instant::now();
-        }
-        if !node_support::sleep(Duration::from_millis(100)) {
-            return Ok(());
-        }
+    if let Err(why) = robot
+        .move_base
+        .wait_for_server(Duration::from_secs_f64(server_timeout))
+    {
+        return if rosrust::is_ok() { Err(why) } else { Ok(()) };
     }
 
     let cfg = PlannerConfig::default();
