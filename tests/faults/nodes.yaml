@@ -133,6 +133,33 @@ nodes:
             type: geometry_msgs/PoseStamped
             msg: {header: {frame_id: map}, pose: {position: {x: 1.05, y: 0.5}, orientation: {z: 0.7071068, w: 0.7071068}}}
 
+  - node: goal_dispatch
+    companions:
+      - {node: map_server, args: ["{share}/maps/kitchen.yaml"], ready: {service: static_map}}
+      - {node: base_sim, params: {x: 1.05, y: 0.5, yaw: 1.5708}, ready: {topic: move_base/status, type: actionlib_msgs/GoalStatusArray}}
+    inputs:
+      - topic: goal_dispatch/goal
+        type: geometry_msgs/PoseStamped
+        good:
+          header: {frame_id: map, stamp: $now}
+          pose: {position: {x: 1.05, y: 0.9}, orientation: {z: 0.7071068, w: 0.7071068}}
+        answer:
+          topic: goal_dispatch/report
+          type: objsearch_msgs/GoalReport
+          expect: "m.outcome == m.ARRIVED and abs(m.goal.pose.position.y - 0.9) < 1e-6"
+          timeout: 20
+      - topic: goal_dispatch/cancel
+        type: actionlib_msgs/GoalID
+        good: {id: "", stamp: 0}
+        before:
+          - topic: goal_dispatch/goal
+            type: geometry_msgs/PoseStamped
+            msg: {header: {frame_id: map}, pose: {position: {x: 5.5, y: 1.8}, orientation: {w: 1.0}}}
+        answer:
+          topic: goal_dispatch/report
+          type: objsearch_msgs/GoalReport
+          expect: "m.outcome == m.CANCELLED"
+
   - node: camera_sim
     args: ["{share}/maps/kitchen.pl"]
     params: {truth: "cereal:table_1 coke:table_2", seed: 1}
