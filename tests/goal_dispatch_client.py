@@ -20,14 +20,17 @@ class Dispatch:
         self.lock = threading.Lock()
         self.reports = []
         self.accepted = []
-        rospy.Subscriber("goal_dispatch/report", GoalReport, self._on_report)
-        rospy.Subscriber("goal_dispatch/accepted", GoalID, self._on_accepted)
+        subscribers = [
+            rospy.Subscriber("goal_dispatch/report", GoalReport, self._on_report),
+            rospy.Subscriber("goal_dispatch/accepted", GoalID, self._on_accepted),
+        ]
         self.goals = rospy.Publisher("goal_dispatch/goal", PoseStamped, queue_size=10)
         self.cancels = rospy.Publisher("goal_dispatch/cancel", GoalID, queue_size=10)
         deadline = time.time() + 30
-        while self.goals.get_num_connections() == 0 or self.cancels.get_num_connections() == 0:
+        topics = [self.goals, self.cancels] + subscribers
+        while any(t.get_num_connections() == 0 for t in topics):
             if time.time() > deadline:
-                raise AssertionError("goal_dispatch does not subscribe to its goal and cancel topics")
+                raise AssertionError("goal_dispatch is not connected on its four topics within 30 s")
             time.sleep(0.1)
 
     def _on_report(self, m):
