@@ -73,11 +73,6 @@ impl Dispatcher {
         })
     }
 
-    /// The client's timeouts.
-    pub fn config(&self) -> &Config {
-        &self.config
-    }
-
     /// Why the server is not up at `now` (no status yet or for too long, nothing subscribes to the goal
     /// topic); `None` when it is up.
     pub fn server_down(&self, now: f64) -> Option<String> {
