@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""rostest checker: the running semantic_map checks a reading item by item (issue #20 item 2). Each reading is
+sent on `detections` from its own viewpoint, and the knowledge-base file must then hold exactly the evidence the
+good items give, from that viewpoint:
+- an unknown name in `searched` is refused by name, the other objects are recorded (it used to throw the whole
+  reading away);
+- a detection by class only (empty instance_id) counts as a sighting of the room's one instance of that class
+  (it used to be recorded as "not seen");
+- a class in `searched` stands for its instance;
+- a detection with an unknown instance_id is refused by name, the rest recorded.
+
+Private parameter: kb (the knowledge-base file the node writes)."""
+import os
+import re
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+from objsearch_msgs.msg import BeliefArray, Detection, DetectionArray
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+import watch  # noqa: E402
+
+EVIDENCE = re.compile(r"^evidence\(seen\((\w+),(\w+),-?\d+,-?\d+\),(true|false)\)\.$", re.M)
+# The kitchen's viewpoints (maps/kitchen.layout.yaml): one per reading, so that the readings' evidence is apart.
+VIEWPOINTS = {"table_1_south": (2.0, 1.6), "table_1_north": (2.0, 3.4), "table_2_west": (3.5, 1.8),
+              "table_2_east": (5.5, 1.8)}
+
+
+def detection(object_class, instance_id):
+    d = Detection(object_class=object_class, instance_id=instance_id, confidence=0.9, detector="readings")
+    d.pose_sensor.orientation.w = 1.0
+    d.pose_map.orientation.w = 1.0
+    return d
+
+
+class Readings(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.kb = rospy.get_param("~kb")
+        cls.rosout = watch.Rosout()
+        rospy.wait_for_message("object_beliefs", BeliefArray, timeout=60)
+        cls.pub = rospy.Publisher("detections", DetectionArray, queue_size=10)
+        if not watch.wait_until(lambda: cls.pub.get_num_connections() > 0, 30):
+            raise AssertionError("semantic_map does not subscribe to detections")
+        time.sleep(1.0)  # /rosout connects too
+
+    def evidence(self):
+        if not os.path.exists(self.kb):
+            return []
+        with open(self.kb) as f:
+            return EVIDENCE.findall(f.read())
+
+    def send(self, viewpoint, searched, detections):
+        """Sends one reading from `viewpoint`; the evidence from there, once the file changed (or after 5 s)."""
+        before = self.evidence()
+        msg = DetectionArray(searched=searched, detections=detections, has_sensor_pose_map=True)
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = "base_link"
+        msg.sensor_pose_map.position.x, msg.sensor_pose_map.position.y = VIEWPOINTS[viewpoint]
+        msg.sensor_pose_map.orientation.w = 1.0
+        t0 = time.time()
+        self.pub.publish(msg)
+        watch.wait_until(lambda: self.evidence() != before, 5.0)
+        time.sleep(0.3)  # the log lines of the reading
+        got = sorted((o, seen) for o, w, seen in self.evidence() if w == viewpoint)
+        return got, t0
+
+    def said(self, name, t0):
+        """semantic_map's log lines since t0 that name `name`."""
+        return self.rosout.lines.find(self.rosout.of("/semantic_map") + r".*\b%s\b" % re.escape(name), t0)
+
+    def test_1_an_unknown_searched_name_leaves_the_rest_of_the_reading(self):
+        got, t0 = self.send("table_1_south", ["coke", "cereal", "unicorn"], [detection("sodacan", "coke")])
+        self.assertEqual(got, [("cereal", "false"), ("coke", "true")],
+                         "one unknown name in searched: the good items must be recorded")
+        self.assertIsNotNone(self.said("unicorn", t0), "the unknown name is refused by name in the log; it said:\n"
+                             + self.rosout.lines.text(t0))
+
+    def test_2_a_class_only_detection_counts_for_the_rooms_one_instance(self):
+        got, _ = self.send("table_2_west", ["coke", "cereal"], [detection("cereal_box", "")])
+        self.assertEqual(got, [("cereal", "true"), ("coke", "false")],
+                         "a cereal_box detected by class only is the kitchen's one cereal box, seen")
+
+    def test_3_a_searched_class_stands_for_its_instance(self):
+        got, _ = self.send("table_1_north", ["sodacan"], [detection("sodacan", "coke")])
+        self.assertEqual(got, [("coke", "true")], "searched sodacan: the kitchen's sodacan is the coke")
+
+    def test_4_an_unknown_instance_name_is_refused_by_name(self):
+        got, t0 = self.send("table_2_east", ["coke", "cereal"],
+                            [detection("sodacan", "coke"), detection("sodacan", "unicorn_7")])
+        self.assertEqual(got, [("cereal", "false"), ("coke", "true")])
+        self.assertIsNotNone(self.said("unicorn_7", t0), "the unknown instance is refused by name in the log; it "
+                             "said:\n" + self.rosout.lines.text(t0))
+
+
+if __name__ == "__main__":
+    rospy.init_node("check_semantic_map_readings")
+    rostest.rosrun("objsearch", "check_semantic_map_readings", Readings, sys.argv)
