@@ -12,7 +12,7 @@
 <launch>
   <arg name="truth" default="cereal:table_1 coke:table_2" doc="where the objects really are (object:place ...)"/>
   <arg name="seed" default="1" doc="seed of the simulated detector's noise and of the occlusions"/>
-  <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists; relative: in $ROS_HOME)"/>
+  <arg name="kb" default="" doc="the semantic map's knowledge base (continued when it exists; relative: in $ROS_HOME); default semantic_map_kb.pl prefixed by the namespace"/>
   <arg name="fresh" default="false" doc="true: start the knowledge base from the map, keeping the old file as KB.old"/>
   <arg name="rviz" default="false" doc="open rviz on the search"/>
   <arg name="map" value="$(find objsearch)/maps/kitchen.pl"/>

@@ -81,13 +81,20 @@ pub fn sleep(d: Duration) -> bool {
     false
 }
 
-/// The default knowledge-base file of the semantic map in this node's namespace: `semantic_map_kb.pl` in the
-/// root namespace, `robot1_semantic_map_kb.pl` in `/robot1` (namespaced maps never share a file by default).
-pub fn default_kb_file() -> String {
-    kb_file_for(&rosrust::name())
+/// The semantic map's knowledge-base file for this node: the `~kb` parameter, or, when it is unset or empty
+/// (the launch files' default), the default file of this node's namespace: `semantic_map_kb.pl` in the root
+/// namespace, `robot1_semantic_map_kb.pl` in `/robot1` (namespaced maps never share a file by default). A
+/// relative path is in the working directory ($ROS_HOME under roslaunch).
+pub fn kb_file() -> PathBuf {
+    let kb = string("~kb", "");
+    PathBuf::from(if kb.is_empty() {
+        kb_file_for(&rosrust::name())
+    } else {
+        kb
+    })
 }
 
-/// [`default_kb_file`] for the node named `full_name` (e.g. `/robot1/semantic_map`).
+/// The default of [`kb_file`] for the node named `full_name` (e.g. `/robot1/semantic_map`).
 fn kb_file_for(full_name: &str) -> String {
     let ns = full_name.rsplit_once('/').map_or("", |(ns, _)| ns);
     let prefix: String = ns

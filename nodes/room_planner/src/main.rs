@@ -170,10 +170,7 @@ fn run() -> Result<(), String> {
     )?;
     node_support::init("room_planner")?;
     let room = node_support::string("~room", "kitchen");
-    let kb_path = PathBuf::from(node_support::string(
-        "~kb",
-        &node_support::default_kb_file(),
-    ));
+    let kb_path: PathBuf = node_support::kb_file();
     let server_timeout = node_support::positive("~server_timeout", 30.0)?;
     let default_layout = map_path.with_extension("layout.yaml");
     let layout_path = node_support::string("~layout", &default_layout.to_string_lossy());

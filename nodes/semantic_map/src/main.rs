@@ -2,11 +2,11 @@
 //! ProbLog reasoning and its file).
 //!
 //! Usage: `semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
-//! [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (default
-//! `semantic_map_kb.pl` in the node's working directory, `$ROS_HOME` under roslaunch, prefixed by the node's
-//! namespace: `robot1_semantic_map_kb.pl` in `/robot1`) or starts it from `MAP.pl`; `~fresh` starts it from
-//! `MAP.pl` even when the file exists (the old file is kept as `FILE.old`). A corrupt file is reported and left
-//! alone (exit status 1). At start it says which file it continues and how many observations it holds.
+//! [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (unset or
+//! empty: `semantic_map_kb.pl` in the node's working directory, `$ROS_HOME` under roslaunch, prefixed by the
+//! node's namespace: `robot1_semantic_map_kb.pl` in `/robot1`) or starts it from `MAP.pl`; `~fresh` starts it
+//! from `MAP.pl` even when the file exists (the old file is kept as `FILE.old`). A corrupt file is reported and
+//! left alone (exit status 1). At start it says which file it continues and how many observations it holds.
 //!
 //! Subscribes `detections` (objsearch_msgs/DetectionArray): a reading taken from one of the map's viewpoints
 //! (the waypoint of `~layout` nearest to `sensor_pose_map`, within `~viewpoint_tolerance` metres) becomes
@@ -52,10 +52,7 @@ fn run() -> Result<(), String> {
          [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]",
     )?;
     node_support::init("semantic_map")?;
-    let kb_path = PathBuf::from(node_support::string(
-        "~kb",
-        &node_support::default_kb_file(),
-    ));
+    let kb_path = node_support::kb_file();
     let fresh = rosrust::param("~fresh")
         .and_then(|p| p.get::<bool>().ok())
         .unwrap_or(false);
