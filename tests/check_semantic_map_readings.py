@@ -7,7 +7,9 @@ good items give, from that viewpoint:
 - a detection by class only (empty instance_id) counts as a sighting of the room's one instance of that class
   (it used to be recorded as "not seen");
 - a class in `searched` stands for its instance;
-- a detection with an unknown instance_id is refused by name, the rest recorded.
+- a detection with an unknown instance_id is refused by name, the rest recorded;
+and two of item 7's: a reading stamped 0 is recorded at the present and its log line says at which time (it used
+to say "at 0"), and the beliefs on object_beliefs name each object's class (object_class used to be empty).
 
 Private parameter: kb (the knowledge-base file the node writes)."""
 import os
@@ -24,6 +26,9 @@ sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 import watch  # noqa: E402
 
 EVIDENCE = re.compile(r"^evidence\(seen\((\w+),(\w+),-?\d+,-?\d+\),(true|false)\)\.$", re.M)
+TIMED = re.compile(r"^evidence\(seen\((\w+),(\w+),-?\d+,(-?\d+)\),(true|false)\)\.$", re.M)
+SECONDS_PER_UNIT = 60  # semantic_map.launch's default
+CLASSES = {"coke": "sodacan", "cereal": "cereal_box"}  # maps/objects.pl
 # The kitchen's viewpoints (maps/kitchen.layout.yaml): one per reading, so that the readings' evidence is apart.
 VIEWPOINTS = {"table_1_south": (2.0, 1.6), "table_1_north": (2.0, 3.4), "table_2_west": (3.5, 1.8),
               "table_2_east": (5.5, 1.8)}
@@ -53,11 +58,12 @@ class Readings(unittest.TestCase):
         with open(self.kb) as f:
             return EVIDENCE.findall(f.read())
 
-    def send(self, viewpoint, searched, detections):
-        """Sends one reading from `viewpoint`; the evidence from there, once the file changed (or after 5 s)."""
+    def send(self, viewpoint, searched, detections, stamp=None):
+        """Sends one reading from `viewpoint` (stamped now unless `stamp` is given); the evidence from there, once
+        the file changed (or after 5 s)."""
         before = self.evidence()
         msg = DetectionArray(searched=searched, detections=detections, has_sensor_pose_map=True)
-        msg.header.stamp = rospy.Time.now()
+        msg.header.stamp = rospy.Time.now() if stamp is None else stamp
         msg.header.frame_id = "base_link"
         msg.sensor_pose_map.position.x, msg.sensor_pose_map.position.y = VIEWPOINTS[viewpoint]
         msg.sensor_pose_map.orientation.w = 1.0
@@ -94,6 +100,24 @@ class Readings(unittest.TestCase):
         self.assertEqual(got, [("cereal", "false"), ("coke", "true")])
         self.assertIsNotNone(self.said("unicorn_7", t0), "the unknown instance is refused by name in the log; it "
                              "said:\n" + self.rosout.lines.text(t0))
+
+    def test_5_a_zero_stamp_is_recorded_at_the_present_and_said_so(self):
+        present = int(time.time() // SECONDS_PER_UNIT)
+        got, t0 = self.send("table_1_south", ["coke", "cereal"], [detection("cereal_box", "cereal")],
+                            stamp=rospy.Time(0))
+        self.assertEqual(got, [("cereal", "true"), ("coke", "false")])
+        with open(self.kb) as f:
+            times = {int(t) for o, w, t, seen in TIMED.findall(f.read()) if w == "table_1_south" and seen == "true"}
+        self.assertTrue(times and all(abs(t - present) <= 1 for t in times),
+                        "stamp 0 is the present (%d), recorded at %s" % (present, sorted(times)))
+        line = self.rosout.lines.find(self.rosout.of("/semantic_map") + r".*table_1_south.*cereal", t0)
+        self.assertIsNotNone(line, "no log line for the reading; it said:\n" + self.rosout.lines.text(t0))
+        self.assertIn(str(max(times)), line[1], "the log line names the time the reading was recorded at")
+
+    def test_6_the_beliefs_name_each_objects_class(self):
+        beliefs = rospy.wait_for_message("object_beliefs", BeliefArray, timeout=10).beliefs
+        self.assertEqual(sorted((b.object, b.object_class) for b in beliefs),
+                         sorted(CLASSES.items()), "object_class of every belief on object_beliefs")
 
 
 if __name__ == "__main__":
