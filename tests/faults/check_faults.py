@@ -24,7 +24,9 @@ import rostest
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 import cases  # noqa: E402
+import watch  # noqa: E402
 
 TABLE = os.path.join(os.path.dirname(os.path.realpath(__file__)), "nodes.yaml")
 ROWS = []
@@ -196,6 +198,7 @@ class Faults(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("check_faults")
+        cls.rosout = watch.Rosout()
         root = rospkg.RosPack().get_path("objsearch")
         cls.logdir = os.path.join(os.environ.get("ROS_HOME", tempfile.gettempdir()), "faults")
         os.makedirs(cls.logdir, exist_ok=True)
@@ -249,6 +252,7 @@ class Faults(unittest.TestCase):
         variants = list(cases.variants(good))
         env = {"good": good}
         problems = []
+        meaning_problems = []
         answered = unanswered = 0
         wait = float(spec_in.get("case_wait", 0.15))
         state = spec.get("state")
@@ -330,6 +334,8 @@ class Faults(unittest.TestCase):
                     break
             if answers:
                 answers.wait_quiet(1.0, 30.0)  # the node has worked off every case before the good message
+            if "meaning" in spec_in and node.alive():
+                meaning_problems = self.run_meaning(node, spec_in, pub, answers, good, send_good)
             if node.alive():
                 why = send_good()
                 if why:
@@ -350,6 +356,43 @@ class Faults(unittest.TestCase):
             ("died" if "died" in p else "state" if "state" in p else "no answer" if "answer" in p else p)
             for p in problems)
         ROWS.append((node.name, name, len(variants), answered, unanswered, outcome))
+        return problems + meaning_problems
+
+    def run_meaning(self, node, spec_in, pub, answers, good, send_good):
+        """The input's semantically malformed cases (`meaning: module:function` of tests/faults/, returning
+        (label, message, reason) triples): after each, the node must log a line matching `reason` (the reason it
+        refuses the message) and must not answer it. Adds the row "TOPIC (meaning)" to the table (answered: the cases
+        answered instead of skipped)."""
+        module, function = spec_in["meaning"].split(":")
+        triples = getattr(__import__(module), function)(good)
+        problems = []
+        why = send_good()  # the node has answered everything before: an answer from now on is to a case
+        if why:
+            problems.append("before the meaning cases " + why)
+        silent = 0
+        for label, msg, reason in triples:
+            t0 = time.time()
+            count = answers.count if answers else 0
+            pub.publish(Unique.apply(msg))
+            pattern = "(?i)" + self.rosout.of("/" + node.name) + ".*(?:%s)" % reason
+            line = self.rosout.lines.wait_for(pattern, float(spec_in.get("meaning_wait", 10)), t0)
+            if line is None:
+                problems.append("case %s: no log line giving the reason (/%s/), it said: %s"
+                                % (label, reason, self.rosout.lines.text(t0) or "nothing"))
+            time.sleep(0.3)
+            if answers and answers.count > count:
+                problems.append("case %s: answered (%d detections) instead of skipped"
+                                % (label, len(getattr(answers.last, "detections", []))))
+            else:
+                silent += 1
+            if not node.alive():
+                problems.append("died after case %s" % label)
+                break
+        kinds = ["died" if "died" in p else "answered" if "answered" in p else "no answer" if "no answer" in p
+                 else "no reason logged" for p in problems]
+        outcome = "; ".join(sorted(set(kinds))) or "ok"
+        answered = len(triples) - silent
+        ROWS.append((node.name, "%s (meaning)" % spec_in.get("topic"), len(triples), answered, silent, outcome))
         return problems
 
     def kill_and_restart(self, node, state):

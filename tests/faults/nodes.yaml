@@ -25,6 +25,11 @@
 #           true; service inputs {expect}: over the response `r`
 #     state: the exact set of tuples the node's state must hold after the input (the good evidence)
 #     case_wait: seconds to wait for an answer after each malformed case (default 0.15)
+#     meaning: module:function (a Python file of tests/faults/) returning (label, message, reason) cases that are
+#           well-formed but wrong in meaning (e.g. clouds:malformed): after each the node must log a line matching
+#           the regex `reason` (its reason for refusing it) and must not answer it; the table's row "TOPIC (meaning)"
+#           counts the cases, those with the reason logged and those answered
+#     meaning_wait: seconds to wait for that log line (default 10)
 #
 # Example, for a new node (rgbd_sim: takes base_pose_ground_truth, answers on detections):
 #   - node: rgbd_sim
@@ -180,6 +185,7 @@ nodes:
       - topic: points
         type: sensor_msgs/PointCloud2
         good_from: check_object_recognition_3d:milk_cloud
+        meaning: clouds:malformed
         case_wait: 0.5
         answer:
           topic: detections
