@@ -1,9 +1,13 @@
 #!/usr/bin/python3
 """rostest checker: the POMDP-IR loop over ROS ends with committed answers that are the truth, the robot took
-them from real views, the semantic map, fed the same reports, agrees, and the rviz markers show the answers.
+them from real views, the semantic map, fed the same reports, agrees, the rviz markers show the answers, and the
+planner's result line (its log, /rosout) names every object it committed with the place (issue #20 item 7).
 
 Private parameter: truth (object -> place).
 """
+import os
+import re
+import sys
 import unittest
 
 import rospy
@@ -11,11 +15,15 @@ import rostest
 from objsearch_msgs.msg import BeliefArray, DetectionArray
 from visualization_msgs.msg import MarkerArray
 
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+import watch  # noqa: E402
+
 
 class CheckRoomPlanner(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.truth = rospy.get_param("~truth")
+        cls.rosout = watch.Rosout()
         cls.reports = []
         rospy.Subscriber("detections", DetectionArray, cls.reports.append)
         cls.planner = rospy.wait_for_message("planner_beliefs", BeliefArray, timeout=200.0)
@@ -59,6 +67,16 @@ class CheckRoomPlanner(unittest.TestCase):
                 self.assertIn("%s %.2f (answer)" % (b.object, p), labels[b.committed])
                 marked += 1
         self.assertEqual(marked, sum(m.text.count("(answer)") for m in markers))
+
+    def test_the_result_line_names_each_committed_object_and_its_place(self):
+        committed = [(b.object, b.committed) for b in self.planner.beliefs if b.committed]
+        self.assertTrue(committed)
+        pattern = self.rosout.of("/room_planner") + "".join(
+            r"(?=.*\b%s\b.*\b%s\b)" % (re.escape(o), re.escape(p)) for o, p in committed)
+        line = self.rosout.lines.find(pattern)
+        self.assertIsNotNone(line, "no line of room_planner names %s; its lines:\n%s" % (
+            ", ".join("%s at %s" % c for c in committed),
+            "\n".join(s for _, s in self.rosout.lines.since() if s.split(" ")[1:2] == ["/room_planner:"])))
 
 
 if __name__ == "__main__":
