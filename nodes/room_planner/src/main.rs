@@ -126,10 +126,7 @@ fn run() -> Result<(), String> {
     )?;
     node_support::init("room_planner")?;
     let room = node_support::string("~room", "kitchen");
-    let kb_path = PathBuf::from(node_support::string(
-        "~kb",
-        &node_support::default_kb_file(),
-    ));
+    let kb_path: PathBuf = node_support::kb_file();
     let timeouts = move_base_client::timeouts_from_params()?;
     let server_timeout = timeouts.server_timeout;
     let default_layout = map_path.with_extension("layout.yaml");
