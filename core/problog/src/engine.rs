@@ -56,6 +56,8 @@ pub struct Engine {
     evidence_order: Vec<AtomId>,
     uf: Vec<u32>,
     root_key: HashMap<AtomId, CompKey>,
+    /// Number of random groups each root atom depends on (its variable-order key in `recompute`).
+    support_len: HashMap<AtomId, usize>,
     comps: HashMap<CompKey, Component>,
     results: Vec<f64>,
     results_dirty: bool,
@@ -94,6 +96,7 @@ impl Engine {
             evidence_order: Vec::new(),
             uf: Vec::new(),
             root_key: HashMap::default(),
+            support_len: HashMap::default(),
             comps: HashMap::default(),
             results: Vec::new(),
             results_dirty: true,
@@ -392,6 +395,7 @@ impl Engine {
             return;
         }
         let groups = support(&self.grounder.gp, &[root]);
+        self.support_len.insert(root, groups.len());
         while self.uf.len() < self.grounder.gp.groups.len() {
             let n = self.uf.len() as u32;
             self.uf.push(n);
@@ -452,8 +456,7 @@ impl Engine {
         // introduced in dependency order (e.g. larger objects before the ones they occlude).
         let mut roots: Vec<AtomId> = ev.iter().map(|e| e.0).collect();
         if roots.len() > 1 {
-            let gp = &self.grounder.gp;
-            roots.sort_by_cached_key(|&r| (support(gp, &[r]).len(), r));
+            roots.sort_unstable_by_key(|&r| (self.support_len[&r], r));
         }
         roots.extend(qs.iter().copied());
         let bdd = self.scratch.take().unwrap_or_default();

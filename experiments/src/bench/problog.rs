@@ -26,6 +26,9 @@ pub struct Args {
     /// Largest number of objects tried in the occlusion-coupled series.
     #[arg(long, default_value_t = 13)]
     max_coupled: usize,
+    /// Leave out the plain semantic maps with more objects than this (e.g. 100: skip 400x50x4000).
+    #[arg(long)]
+    max_objects: Option<usize>,
     /// Only the small sizes (a quick check of the harness).
     #[arg(long)]
     quick: bool,
@@ -191,6 +194,9 @@ pub fn run(args: Args) -> Result<(), String> {
         ]
     };
     for &(o, p, k) in sizes {
+        if args.max_objects.is_some_and(|max| o > max) {
+            continue;
+        }
         let m = SemanticMap {
             objects: o,
             places: p,
@@ -448,7 +454,61 @@ fn plot(rows: &[Row], out: &Path) -> Result<Vec<String>, String> {
     Ok(vec![a.display().to_string(), b.display().to_string()])
 }
 
+/// CPU time this thread has used, in microseconds (`CLOCK_THREAD_CPUTIME_ID`): unlike wall time, it
+/// leaves out the time the scheduler gives other processes on a loaded machine.
+fn thread_cpu_us() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid timespec for clock_gettime to fill.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e6 + ts.tv_nsec as f64 / 1e3
+}
+
+/// Wall and thread-CPU time of one update, in microseconds.
+struct UpdateTime {
+    wall: Vec<f64>,
+    cpu: Vec<f64>,
+}
+
+impl UpdateTime {
+    fn new() -> Self {
+        UpdateTime {
+            wall: Vec::new(),
+            cpu: Vec::new(),
+        }
+    }
+
+    /// Runs `f` and records its wall and CPU time.
+    fn time<T>(&mut self, f: impl FnOnce() -> T) -> T {
+        let (t, c) = (Instant::now(), thread_cpu_us());
+        let out = f();
+        self.cpu.push(thread_cpu_us() - c);
+        self.wall.push(t.elapsed().as_secs_f64() * 1e6);
+        out
+    }
+
+    /// `median, p99, max` of wall time, then of CPU time.
+    fn summary(&self) -> String {
+        let stats = |v: &[f64]| {
+            let mut v = v.to_vec();
+            v.sort_by(|a, b| a.total_cmp(b));
+            (v[v.len() / 2], v[v.len() * 99 / 100], v[v.len() - 1])
+        };
+        let (w50, w99, wmax) = stats(&self.wall);
+        let (c50, c99, cmax) = stats(&self.cpu);
+        format!(
+            "wall median {w50:.1} us, p99 {w99:.1} us, max {wmax:.1} us; \
+             thread CPU median {c50:.1} us, p99 {c99:.1} us, max {cmax:.1} us ({} updates)",
+            self.wall.len()
+        )
+    }
+}
+
 /// Adds observations one at a time to the loaded 100x20x400 program and re-queries all objects.
+/// Each update is timed by the wall clock and by this thread's CPU time: on a shared machine a
+/// wall time of a few milliseconds is usually a scheduler time slice given to another process.
 fn incremental_update() -> Result<String, String> {
     let m = SemanticMap {
         objects: 100,
@@ -461,40 +521,36 @@ fn incremental_update() -> Result<String, String> {
     let mut engine = problog::Engine::from_source(&m.program()).map_err(|e| e.to_string())?;
     let n_queries = engine.probabilities().map_err(|e| e.to_string())?.len();
     let load = t0.elapsed().as_secs_f64();
-    let mut add_times = Vec::new();
-    let mut retract_times = Vec::new();
+    let mut add = UpdateTime::new();
+    let mut retract = UpdateTime::new();
     for k in 400..600 {
         let o = m.observation(k);
         let (atom, _) = problog::engine::parse_atom(&o.atom()).map_err(|e| e.to_string())?;
-        let t = Instant::now();
-        engine
-            .add_evidence(&atom, o.seen)
-            .map_err(|e| e.to_string())?;
-        let p = engine.probabilities().map_err(|e| e.to_string())?;
-        std::hint::black_box(p);
-        add_times.push(t.elapsed().as_secs_f64() * 1e6);
+        add.time(|| -> Result<(), problog::Error> {
+            engine.add_evidence(&atom, o.seen)?;
+            std::hint::black_box(engine.probabilities()?);
+            Ok(())
+        })
+        .map_err(|e| e.to_string())?;
         if k % 2 == 0 {
-            let t = Instant::now();
-            engine.retract_evidence(&atom).map_err(|e| e.to_string())?;
-            std::hint::black_box(engine.probabilities().map_err(|e| e.to_string())?);
-            retract_times.push(t.elapsed().as_secs_f64() * 1e6);
+            retract
+                .time(|| -> Result<(), problog::Error> {
+                    engine.retract_evidence(&atom)?;
+                    std::hint::black_box(engine.probabilities()?);
+                    Ok(())
+                })
+                .map_err(|e| e.to_string())?;
             engine
                 .add_evidence(&atom, o.seen)
                 .map_err(|e| e.to_string())?;
             engine.probabilities().map_err(|e| e.to_string())?;
         }
     }
-    let stats = |v: &mut Vec<f64>| {
-        v.sort_by(|a, b| a.total_cmp(b));
-        (v[v.len() / 2], v[v.len() * 99 / 100], v[v.len() - 1])
-    };
-    let (a50, a99, amax) = stats(&mut add_times);
-    let (r50, r99, rmax) = stats(&mut retract_times);
     Ok(format!(
         "incremental evidence on 100x20x400 (in-process; load + first answer {load:.3} s, {n_queries} is_in queries):\n  \
-         add one seen/4 observation + re-query all: median {a50:.1} us, p99 {a99:.1} us, max {amax:.1} us ({} updates)\n  \
-         retract one observation + re-query all:    median {r50:.1} us, p99 {r99:.1} us, max {rmax:.1} us ({} updates)",
-        add_times.len(),
-        retract_times.len()
+         add one seen/4 observation + re-query all: {}\n  \
+         retract one observation + re-query all:    {}",
+        add.summary(),
+        retract.summary()
     ))
 }
