@@ -31,7 +31,25 @@ pub enum Error {
     /// The evidence has probability zero (the message says "inconsistent evidence").
     #[error("{0}")]
     InconsistentEvidence(String),
+    /// An error in a consulted file, named by that file (`file:line:col: message`).
+    #[error("{}", in_file_text(.file, .error))]
+    InFile {
+        /// The file.
+        file: String,
+        /// The error in it.
+        error: Box<Error>,
+    },
     /// A resource limit was hit (recursion depth, term size, decision-diagram size).
     #[error("limit exceeded: {0}")]
     Limit(String),
+}
+
+/// `file:line:col: message` when the error starts with a position, else `file: message`.
+fn in_file_text(file: &str, error: &Error) -> String {
+    let text = error.to_string();
+    if text.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("{file}:{text}")
+    } else {
+        format!("{file}: {text}")
+    }
 }

@@ -12,13 +12,14 @@ const STACK_BYTES: usize = 1 << 30;
 /// `problog FILE.pl` prints, or the error message prefixed with the file (`file:line:col: message` for errors
 /// with a position). Meant for a process that ends after printing: the engine's memory is not freed.
 pub fn run_file(file: &Path) -> Result<String, String> {
-    let src = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let name = file.display().to_string();
+    let path = file.to_path_buf();
     std::thread::Builder::new()
         .stack_size(STACK_BYTES)
         .spawn(move || -> Result<String, String> {
             let describe = |e: Error| describe(&name, &e);
-            let mut engine = Engine::from_source(&src).map_err(describe)?;
+            let program = crate::program::Program::from_file(&path).map_err(describe)?;
+            let mut engine = Engine::new(program).map_err(describe)?;
             let rows = engine.query_all().map_err(describe)?;
             // The process ends right after printing: skip freeing the ground program and tables.
             std::mem::forget(engine);
@@ -32,6 +33,7 @@ pub fn run_file(file: &Path) -> Result<String, String> {
 /// `e` prefixed with the file name: `file:line:col: message` when the message starts with a position.
 fn describe(file: &str, e: &Error) -> String {
     match e {
+        Error::InFile { .. } => e.to_string(),
         Error::Syntax { .. } | Error::Clause { .. } => format!("{file}:{e}"),
         Error::Grounding(m) | Error::Probability(m) | Error::InconsistentEvidence(m)
             if m.starts_with(|c: char| c.is_ascii_digit()) =>

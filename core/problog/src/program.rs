@@ -2,6 +2,7 @@
 //! disjunctions, queries and evidence, with first-argument indexing.
 
 use rustc_hash::FxHashMap as HashMap;
+use std::path::{Path, PathBuf};
 
 use crate::builtins::Builtin;
 use crate::parser::{parse_program, Loc, ParsedClause};
@@ -216,9 +217,20 @@ delete([H|T], E, [H|R]) :- E \= H, delete(T, E, R).
 delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
 "#;
 
+mod consult;
+mod cut;
+
 struct Builder {
     prog: Program,
     lists_loaded: bool,
+    /// The file whose clauses are being read (consulted files resolve against its directory).
+    file: Option<PathBuf>,
+    /// Files read so far (canonical paths), so that each is read once.
+    loaded_files: Vec<PathBuf>,
+    /// `:- use_module(library(cut))` was read.
+    cut_loaded: bool,
+    /// The `cut/1,2` targets called so far ([`cut`]).
+    cuts: Vec<cut::CutTarget>,
 }
 
 fn err(loc: Loc, msg: impl Into<String>) -> Error {
@@ -344,6 +356,9 @@ impl Builder {
     }
 
     fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
+        if let Some(files) = consult::consulted_files(d) {
+            return self.consult(&files, loc);
+        }
         if let Some((n, 1)) = d.functor() {
             if n.as_str() == "unknown" {
                 return match &d.args()[0] {
@@ -374,6 +389,10 @@ impl Builder {
                                 self.add(pc)?;
                             }
                         }
+                        return Ok(());
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("cut") {
+                        self.cut_loaded = true;
                         return Ok(());
                     }
                 }
@@ -492,6 +511,9 @@ impl Builder {
                     ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
                     ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
                     _ => {
+                        if let Some(g) = self.cut_goal(t, loc)? {
+                            return Ok(g);
+                        }
                         if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
                             return Ok(Goal::Builtin {
                                 builtin: b,
@@ -527,16 +549,39 @@ fn check_atom(t: &Term, loc: Loc, what: &str) -> Result<Term, Error> {
 }
 
 impl Program {
-    /// Parses and checks a program.
+    /// Parses and checks a program given as text (files it consults are found relative to the
+    /// working directory).
     pub fn from_source(src: &str) -> Result<Program, Error> {
+        Program::build(src, None)
+    }
+
+    /// Reads, parses and checks the program in `file` (files it consults are found relative to
+    /// its directory).
+    pub fn from_file(file: &Path) -> Result<Program, Error> {
+        let src = std::fs::read_to_string(file).map_err(|e| Error::InFile {
+            file: file.display().to_string(),
+            error: Box::new(Error::Grounding(format!("cannot read the program: {e}"))),
+        })?;
+        Program::build(&src, Some(file))
+    }
+
+    fn build(src: &str, file: Option<&Path>) -> Result<Program, Error> {
         let clauses = parse_program(src)?;
         let mut b = Builder {
             prog: Program::default(),
             lists_loaded: false,
+            file: file.map(Path::to_path_buf),
+            loaded_files: file
+                .map(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.to_path_buf()))
+                .into_iter()
+                .collect(),
+            cut_loaded: false,
+            cuts: Vec::new(),
         };
         for pc in clauses {
             b.add(pc)?;
         }
+        b.finish_cuts()?;
         b.prog.mark_instantiation_sensitive();
         Ok(b.prog)
     }

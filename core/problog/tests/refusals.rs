@@ -21,11 +21,6 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "2:1",
             "module library(db)",
         ),
-        (
-            "a.\n:- use_module(library(cut)).\nquery(a).",
-            "2:1",
-            "module library(cut)",
-        ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
             "b.\na :- findall(X, b, L).\nquery(a).",

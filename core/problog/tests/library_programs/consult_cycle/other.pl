@@ -1,0 +1,4 @@
+:- consult('main.pl').
+:- consult(other).
+z :- y.
+0.5::z.

@@ -1,0 +1,3 @@
+:- consult(facts).
+a :- b, c.
+d(X) :- e(X), b.
