@@ -53,6 +53,8 @@ pub enum Builtin {
     IsList,
     /// `length/2`.
     Length,
+    /// `subquery/2,3`: a goal's probability as a number (`ground::subquery`).
+    Subquery,
     /// `between/3`.
     Between,
     /// `succ/2`.
@@ -90,6 +92,7 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("ground", 1) => Ground,
         ("is_list", 1) => IsList,
         ("length", 2) => Length,
+        ("subquery", 2 | 3) => Subquery,
         ("between", 3) => Between,
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
@@ -138,7 +141,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
             | ("atom_codes", 2)
             | ("atom_chars", 2)
             | ("atom_length", 2)
-            | ("subquery", _)
             | ("consult", 1)
             | ("use_module", _)
             | ("dbreference", 1)

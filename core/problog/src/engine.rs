@@ -88,22 +88,7 @@ impl Engine {
     /// Grounds a parsed program's queries and evidence.
     pub fn new(program: Program) -> Result<Engine, Error> {
         let prog = Rc::new(program);
-        let mut e = Engine {
-            grounder: Grounder::new(prog.clone()),
-            queries: Vec::new(),
-            query_index: HashMap::default(),
-            evidence: HashMap::default(),
-            evidence_order: Vec::new(),
-            uf: Vec::new(),
-            root_key: HashMap::default(),
-            support_len: HashMap::default(),
-            comps: HashMap::default(),
-            results: Vec::new(),
-            results_dirty: true,
-            scratch: None,
-            memo: HashMap::default(),
-            pairs: HashMap::default(),
-        };
+        let mut e = Engine::without_directives(prog.clone());
         let mut given: HashMap<&Term, bool> = HashMap::default();
         for (d, value) in &prog.evidence {
             if given.insert(&d.atom, *value).is_some_and(|v| v != *value) {
@@ -160,6 +145,27 @@ impl Engine {
             }
         }
         Ok(e)
+    }
+
+    /// An engine over `prog` that ignores its `query` and `evidence` directives (`subquery/2,3`
+    /// evaluates its goal in one).
+    pub(crate) fn without_directives(prog: Rc<Program>) -> Engine {
+        Engine {
+            grounder: Grounder::new(prog),
+            queries: Vec::new(),
+            query_index: HashMap::default(),
+            evidence: HashMap::default(),
+            evidence_order: Vec::new(),
+            uf: Vec::new(),
+            root_key: HashMap::default(),
+            support_len: HashMap::default(),
+            comps: HashMap::default(),
+            results: Vec::new(),
+            results_dirty: true,
+            scratch: None,
+            memo: HashMap::default(),
+            pairs: HashMap::default(),
+        }
     }
 
     /// The queries that rules `query(Q) :- Body` define: one per answer of the body.

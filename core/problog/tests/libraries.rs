@@ -147,6 +147,90 @@ fn random_cut_programs_match_problog() {
     check_files("random_cut", &files, 140);
 }
 
+#[test]
+fn subquery_fixtures_match_problog() {
+    let files = fixtures("subquery_");
+    check_files("subquery", &files, files.len());
+}
+
+/// Seeded random programs with `subquery/2,3`: probabilistic facts, an annotated disjunction,
+/// rules with negation, subqueries of ground and non-ground goals with random evidence lists,
+/// their results used as numbers, as flexible probabilities and inside other subqueries.
+#[test]
+fn random_subquery_programs_match_problog() {
+    use rand::{Rng, SeedableRng};
+    let dir = common::scratch_dir("random_subquery");
+    let mut files = Vec::new();
+    for seed in 0..120u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1000 + seed);
+        let mut p = || format!("{:.2}", rng.gen_range(0.05..0.95));
+        let mut src = format!(
+            "{}::a. {}::b. {}::c(1). {}::c(2).\n{}::k(x); {}::k(y).\n",
+            p(),
+            p(),
+            p(),
+            p(),
+            "0.3",
+            "0.5"
+        );
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2000 + seed);
+        let atoms = [
+            "a", "b", "c(1)", "c(2)", "k(x)", "k(y)", "d", "e(1)", "e(2)",
+        ];
+        let mut lit = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let a = atoms[rng.gen_range(0..6)];
+            if rng.gen_bool(0.3) {
+                format!("\\+ {a}")
+            } else {
+                a.to_string()
+            }
+        };
+        let (l1, l2, l3) = (lit(&mut rng), lit(&mut rng), lit(&mut rng));
+        src.push_str(&format!(
+            "d :- {l1}, {l2}.\nd :- {l3}.\ne(X) :- c(X), {}.\n",
+            lit(&mut rng)
+        ));
+        let goal = |rng: &mut rand_chacha::ChaCha8Rng| atoms[rng.gen_range(0..atoms.len())];
+        let evidence = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let n = rng.gen_range(0..3);
+            let items: Vec<String> = (0..n)
+                .map(|_| {
+                    let a = atoms[rng.gen_range(0..4)];
+                    if rng.gen_bool(0.3) {
+                        format!("\\+ {a}")
+                    } else {
+                        a.to_string()
+                    }
+                })
+                .collect();
+            format!("[{}]", items.join(", "))
+        };
+        let (g1, g2, e2) = (goal(&mut rng), goal(&mut rng), evidence(&mut rng));
+        src.push_str(&format!(
+            "s1(P) :- subquery({g1}, P).\ns2(P) :- subquery({g2}, P, {e2}).\n\
+             s3(X, P) :- subquery(e(X), P, {}).\ns4(P) :- subquery(k(Y), P).\n\
+             P::f :- subquery({}, P, {}).\nh :- subquery({}, P), P > 0.4, {}.\n\
+             n(P) :- subquery(f, P).\n",
+            evidence(&mut rng),
+            goal(&mut rng),
+            evidence(&mut rng),
+            goal(&mut rng),
+            lit(&mut rng)
+        ));
+        src.push_str("query(s1(P)). query(s2(P)). query(s3(X, P)). query(s4(P)). query(f). query(h). query(n(P)).\n");
+        if rng.gen_bool(0.3) {
+            src.push_str(&format!(
+                "evidence({}, true).\n",
+                atoms[rng.gen_range(0..4)]
+            ));
+        }
+        let f = dir.join(format!("subquery{seed}.pl"));
+        std::fs::write(&f, src).expect("write program");
+        files.push(f);
+    }
+    check_files("random_subquery", &files, 100);
+}
+
 /// consult/1 of a missing file names the consulting file, line and column; a cycle is not an
 /// error (each file is read once, as in ProbLog).
 #[test]

@@ -44,16 +44,6 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "sort/2 of a list with variables",
         ),
         ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
-        (
-            "b.\n:- consult('other.pl').\nquery(b).",
-            "2:1",
-            "directive :- consult",
-        ),
-        (
-            "b.\na :- subquery(b, P).\nquery(a).",
-            "2:1",
-            "built-in subquery/2",
-        ),
         ("b.\na :- X, b.\nquery(a).", "2:1", "variable goals"),
     ];
     for (src, pos, feature) in cases {

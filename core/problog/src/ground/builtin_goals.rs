@@ -150,6 +150,7 @@ impl Grounder {
                 self.undo(m);
                 r
             }
+            Subquery => self.subquery(args, loc, conts, lits, sink),
             Between => {
                 let lo = match self.deref(&args[0]) {
                     Term::Int(i) => i,

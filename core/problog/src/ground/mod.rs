@@ -18,6 +18,7 @@
 mod builtin_goals;
 mod ground_program;
 mod solve;
+mod subquery;
 mod tables;
 mod tabling;
 mod unify;
