@@ -35,11 +35,11 @@ fn renumber(t: &Term, map: &mut Vec<u32>) -> Term {
 
 impl Grounder {
     /// Solves `subquery/2,3` (see the module documentation).
-    pub(super) fn subquery<'g>(
+    pub(super) fn subquery(
         &mut self,
         args: &[Term],
         loc: crate::Loc,
-        conts: &mut Vec<(&'g Goal, u32)>,
+        conts: &mut Vec<(&Goal, u32)>,
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {
