@@ -177,7 +177,7 @@ fn random_subquery_programs_match_problog() {
         let atoms = [
             "a", "b", "c(1)", "c(2)", "k(x)", "k(y)", "d", "e(1)", "e(2)",
         ];
-        let mut lit = |rng: &mut rand_chacha::ChaCha8Rng| {
+        let lit = |rng: &mut rand_chacha::ChaCha8Rng| {
             let a = atoms[rng.gen_range(0..6)];
             if rng.gen_bool(0.3) {
                 format!("\\+ {a}")
