@@ -218,6 +218,7 @@ delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
 "#;
 
 mod consult;
+mod csv_db;
 mod cut;
 
 struct Builder {
@@ -231,6 +232,14 @@ struct Builder {
     cut_loaded: bool,
     /// The `cut/1,2` targets called so far ([`cut`]).
     cuts: Vec<cut::CutTarget>,
+    /// The main program's directory (`csv_load/2` resolves against it, as ProbLog does).
+    root_dir: PathBuf,
+    /// `:- use_module(library(db))` was read.
+    db_loaded: bool,
+    /// The clauses of `'$db_match'/2` were added ([`csv_db`]).
+    db_match_defined: bool,
+    /// The `'$db_alias'(plain, 'quoted')` facts added so far.
+    db_aliases: rustc_hash::FxHashSet<(Term, Term)>,
 }
 
 fn err(loc: Loc, msg: impl Into<String>) -> Error {
@@ -359,6 +368,9 @@ impl Builder {
         if let Some(files) = consult::consulted_files(d) {
             return self.consult(&files, loc);
         }
+        if let Some(r) = self.db_directive(d, loc) {
+            return r;
+        }
         if let Some((n, 1)) = d.functor() {
             if n.as_str() == "unknown" {
                 return match &d.args()[0] {
@@ -393,6 +405,10 @@ impl Builder {
                     }
                     if l.as_str() == "library" && arg.args()[0].is_atom("cut") {
                         self.cut_loaded = true;
+                        return Ok(());
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("db") {
+                        self.db_loaded = true;
                         return Ok(());
                     }
                 }
@@ -577,6 +593,12 @@ impl Program {
                 .collect(),
             cut_loaded: false,
             cuts: Vec::new(),
+            root_dir: file
+                .and_then(Path::parent)
+                .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            db_loaded: false,
+            db_match_defined: false,
+            db_aliases: Default::default(),
         };
         for pc in clauses {
             b.add(pc)?;

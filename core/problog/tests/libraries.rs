@@ -1,7 +1,8 @@
 //! Differential tests of the directives and libraries beyond the core language (issue #19):
 //! `consult/1` (files in tests/library_programs/CASE/, each case's `main.pl` run by ProbLog
-//! 2.3.0 and by us from the same file), `library(cut)` (the same fixtures plus seeded random
-//! indexed programs), compared at 1e-9 and on the printed text.
+//! 2.3.0 and by us from the same file), `library(cut)` and `subquery/2,3` (fixtures plus seeded
+//! random programs), `library(db)`'s `csv_load/2` (fixtures with their CSV files), compared at
+//! 1e-9 and on the printed text.
 
 mod common;
 
@@ -145,6 +146,12 @@ fn random_cut_programs_match_problog() {
         files.push(f);
     }
     check_files("random_cut", &files, 140);
+}
+
+#[test]
+fn db_csv_fixtures_match_problog() {
+    let files = fixtures("db_");
+    check_files("db", &files, files.len());
 }
 
 #[test]

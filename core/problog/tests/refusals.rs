@@ -17,9 +17,14 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "Python externs",
         ),
         (
-            "a.\n:- use_module(library(db)).\nquery(a).",
+            "a.\n:- use_module(library(db)).\n:- sqlite_load('x.sqlite').\nquery(a).",
+            "3:1",
+            "library(db) sqlite_load/1",
+        ),
+        (
+            "a.\n:- use_module(library(scope)).\nquery(a).",
             "2:1",
-            "module library(db)",
+            "module library(scope)",
         ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
