@@ -61,6 +61,20 @@ pub enum Builtin {
     Plus,
     /// `sort/2` (of a list of ground terms).
     Sort,
+    /// `call/N` for N = 1..8: the goal with this many extra arguments appended.
+    Call(usize),
+    /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
+    Forall,
+    /// `findall/3` with ProbLog's semantics over probabilistic facts (see `ground::findall`).
+    Findall,
+}
+
+impl Builtin {
+    /// Whether the built-in calls one of its arguments as a goal (call/N, forall/2, findall/3),
+    /// so that which predicates it reaches is only known while grounding.
+    pub fn is_meta(self) -> bool {
+        matches!(self, Builtin::Call(_) | Builtin::Forall | Builtin::Findall)
+    }
 }
 
 /// The built-in `name/arity`, if the engine implements it.
@@ -94,6 +108,9 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
         ("sort", 2) => Sort,
+        ("call", n @ 1..=8) => Call(n - 1),
+        ("forall", 2) => Forall,
+        ("findall", 3) => Findall,
         _ => return None,
     })
 }
@@ -102,9 +119,7 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
 pub fn is_unsupported(name: &str, arity: usize) -> bool {
     matches!(
         (name, arity),
-        ("findall", 3)
-            | ("findall", 4)
-            | ("forall", 2)
+        ("findall", 4)
             | ("aggregate_all", 3)
             | ("aggregate_all", 4)
             | ("clause", 2)

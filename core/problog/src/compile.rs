@@ -203,8 +203,13 @@ pub fn compile(gp: &GroundProgram, roots: &[AtomId], mut bdd: Bdd) -> Result<Com
         var_base.insert(g, weights.len() as u32);
         let probs = &gp.groups[g as usize].probs;
         let mut rest = 1.0f64;
-        for &p in probs.iter().take(max_i as usize + 1) {
-            let w = if rest <= 0.0 {
+        // The last head of a group whose probabilities sum to 1 is certain once the others are
+        // false (exactly, as in ProbLog, not 1 - 2e-16 from the rounding of `rest`).
+        let sums_to_one = (probs.iter().sum::<f64>() - 1.0).abs() < 1e-12;
+        for (i, &p) in probs.iter().take(max_i as usize + 1).enumerate() {
+            let w = if sums_to_one && i + 1 == probs.len() {
+                1.0
+            } else if rest <= 0.0 {
                 0.0
             } else {
                 (p / rest).clamp(0.0, 1.0)

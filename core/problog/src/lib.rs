@@ -31,6 +31,7 @@ pub mod engine;
 pub mod error;
 pub mod file;
 pub mod ground;
+pub mod library;
 pub mod num;
 pub mod output;
 pub mod parser;

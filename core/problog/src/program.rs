@@ -4,6 +4,7 @@
 use rustc_hash::FxHashMap as HashMap;
 
 use crate::builtins::Builtin;
+use crate::library::Library;
 use crate::parser::{parse_program, Loc, ParsedClause};
 use crate::term::{Sym, Term};
 use crate::Error;
@@ -176,49 +177,12 @@ pub struct Program {
 /// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
 pub const QUERY_RULE: &str = "'$query'";
 
-/// ProbLog's `library(lists)` predicates, written out in Prolog (our own definitions).
-const LISTS_LIBRARY: &str = r#"
-append([], L, L).
-append([X|L1], L2, [X|L3]) :- append(L1, L2, L3).
-member(X, [X|_]).
-member(X, [_|T]) :- member(X, T).
-reverse(L, R) :- lists_reverse_acc(L, [], R).
-lists_reverse_acc([], A, A).
-lists_reverse_acc([X|T], A, R) :- lists_reverse_acc(T, [X|A], R).
-nth0(I, L, E) :- lists_nth(L, 0, I, E).
-nth1(I, L, E) :- lists_nth(L, 1, I, E).
-lists_nth([X|_], B, B, X).
-lists_nth([_|T], B, I, E) :- B1 is B + 1, lists_nth(T, B1, I, E).
-last([X], X).
-last([_|T], X) :- last(T, X).
-select(X, [X|T], T).
-select(X, [H|T], [H|R]) :- select(X, T, R).
-sum_list(L, S) :- lists_sum(L, 0, S).
-lists_sum([], S, S).
-lists_sum([X|T], A, S) :- A1 is A + X, lists_sum(T, A1, S).
-max_list([X|T], M) :- lists_max(T, X, M).
-lists_max([], M, M).
-lists_max([X|T], A, M) :- A1 is max(A, X), lists_max(T, A1, M).
-min_list([X|T], M) :- lists_min(T, X, M).
-lists_min([], M, M).
-lists_min([X|T], A, M) :- A1 is min(A, X), lists_min(T, A1, M).
-numlist(L, H, []) :- L > H.
-numlist(L, H, [L|T]) :- L =< H, L1 is L + 1, numlist(L1, H, T).
-permutation([], []).
-permutation(L, [X|P]) :- select(X, L, R), permutation(R, P).
-nextto(X, Y, [X, Y|_]).
-nextto(X, Y, [_|T]) :- nextto(X, Y, T).
-same_length([], []).
-same_length([_|A], [_|B]) :- same_length(A, B).
-proper_length(L, N) :- is_list(L), length(L, N).
-delete([], _, []).
-delete([H|T], E, [H|R]) :- E \= H, delete(T, E, R).
-delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
-"#;
-
 struct Builder {
     prog: Program,
-    lists_loaded: bool,
+    /// Libraries loaded so far.
+    loaded: Vec<Library>,
+    /// Predicates of loaded libraries that are refused when called, with the reason.
+    refused: HashMap<(Sym, usize), String>,
 }
 
 fn err(loc: Loc, msg: impl Into<String>) -> Error {
@@ -367,14 +331,14 @@ impl Builder {
             if n.as_str() == "use_module" {
                 let arg = &d.args()[0];
                 if let Some((l, 1)) = arg.functor() {
-                    if l.as_str() == "library" && arg.args()[0].is_atom("lists") {
-                        if !self.lists_loaded {
-                            self.lists_loaded = true;
-                            for pc in parse_program(LISTS_LIBRARY).expect("lists library parses") {
-                                self.add(pc)?;
-                            }
+                    let lib = match &arg.args()[0] {
+                        Term::Atom(name) if l.as_str() == "library" => {
+                            Library::named(name.as_str())
                         }
-                        return Ok(());
+                        _ => None,
+                    };
+                    if let Some(lib) = lib {
+                        return self.load(lib);
                     }
                 }
                 let shown = crate::term::Show(arg).to_string();
@@ -390,6 +354,24 @@ impl Builder {
             loc,
             format!("unsupported: directive :- {}", crate::term::Show(d)),
         ))
+    }
+
+    /// Loads a library's clauses (once).
+    fn load(&mut self, lib: Library) -> Result<(), Error> {
+        if self.loaded.contains(&lib) {
+            return Ok(());
+        }
+        self.loaded.push(lib);
+        for &(name, arity, why) in lib.refused() {
+            self.refused.insert(
+                (Sym::new(name), arity),
+                format!("{}) {why}", format!("{lib:?}").to_lowercase()),
+            );
+        }
+        for pc in parse_program(lib.source()).expect("library parses") {
+            self.add(pc)?;
+        }
+        Ok(())
     }
 
     fn heads(&mut self, head: &Term, loc: Loc) -> Result<Vec<Head>, Error> {
@@ -436,79 +418,103 @@ impl Builder {
     }
 
     fn goal(&mut self, t: &Term, loc: Loc) -> Result<Goal, Error> {
-        // Flatten conjunctions and disjunctions iteratively (long bodies are common).
-        let flatten = |t: &Term, op: &str| -> Vec<Term> {
-            let mut out = Vec::new();
-            let mut cur = t.clone();
-            loop {
-                match cur.functor() {
-                    Some((n, 2)) if n.as_str() == op => {
-                        out.push(cur.args()[0].clone());
-                        let next = cur.args()[1].clone();
-                        cur = next;
-                    }
-                    _ => {
-                        out.push(cur);
-                        return out;
-                    }
+        compile_goal(t, loc, &mut |t, name, arity| {
+            if let Some(why) = self.refused.get(&(name, arity)) {
+                return Err(err(
+                    loc,
+                    format!("unsupported: {name}/{arity} (in ProbLog's library({why})"),
+                ));
+            }
+            Ok(Goal::Call {
+                term: t.clone(),
+                pred: self.pred_id(name, arity),
+                loc,
+            })
+        })
+    }
+}
+
+/// Compiles a clause body term into a goal. `call_of` gives the goal of a call to a user
+/// predicate (the program builder registers the predicate; a meta-call made while grounding looks
+/// it up). A variable goal `G` is `call(G)`.
+pub(crate) fn compile_goal(
+    t: &Term,
+    loc: Loc,
+    call_of: &mut dyn FnMut(&Term, Sym, usize) -> Result<Goal, Error>,
+) -> Result<Goal, Error> {
+    // Flatten conjunctions and disjunctions iteratively (long bodies are common).
+    let flatten = |t: &Term, op: &str| -> Vec<Term> {
+        let mut out = Vec::new();
+        let mut cur = t.clone();
+        loop {
+            match cur.functor() {
+                Some((n, 2)) if n.as_str() == op => {
+                    out.push(cur.args()[0].clone());
+                    let next = cur.args()[1].clone();
+                    cur = next;
+                }
+                _ => {
+                    out.push(cur);
+                    return out;
                 }
             }
-        };
-        match t {
-            Term::Var(_) => Err(err(loc, "unsupported: variable goals (meta-calls)")),
-            Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
-                loc,
-                format!("goal is not callable: {}", crate::term::Show(t)),
-            )),
-            Term::Atom(_) | Term::App(_) => {
-                let (name, arity) = t.functor().expect("callable");
-                match (name.as_str(), arity) {
-                    ("true", 0) => Ok(Goal::True),
-                    ("fail", 0) | ("false", 0) => Ok(Goal::Fail),
-                    (",", 2) => Ok(Goal::Conj(
-                        flatten(t, ",")
-                            .iter()
-                            .map(|g| self.goal(g, loc))
+        }
+    };
+    match t {
+        Term::Var(_) => Ok(Goal::Builtin {
+            builtin: Builtin::Call(0),
+            args: vec![t.clone()],
+            loc,
+        }),
+        Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
+            loc,
+            format!("goal is not callable: {}", crate::term::Show(t)),
+        )),
+        Term::Atom(_) | Term::App(_) => {
+            let (name, arity) = t.functor().expect("callable");
+            match (name.as_str(), arity) {
+                ("true", 0) => Ok(Goal::True),
+                ("fail", 0) | ("false", 0) => Ok(Goal::Fail),
+                (",", 2) => Ok(Goal::Conj(
+                    flatten(t, ",")
+                        .iter()
+                        .map(|g| compile_goal(g, loc, call_of))
+                        .collect::<Result<_, _>>()?,
+                )),
+                (";", 2) => {
+                    let alts = flatten(t, ";");
+                    if alts
+                        .iter()
+                        .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
+                    {
+                        return Err(err(loc, "unsupported: if-then-else (->)"));
+                    }
+                    Ok(Goal::Disj(
+                        alts.iter()
+                            .map(|g| compile_goal(g, loc, call_of))
                             .collect::<Result<_, _>>()?,
-                    )),
-                    (";", 2) => {
-                        let alts = flatten(t, ";");
-                        if alts
-                            .iter()
-                            .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
-                        {
-                            return Err(err(loc, "unsupported: if-then-else (->)"));
-                        }
-                        Ok(Goal::Disj(
-                            alts.iter()
-                                .map(|g| self.goal(g, loc))
-                                .collect::<Result<_, _>>()?,
-                        ))
-                    }
-                    ("\\+", 1) | ("not", 1) => {
-                        Ok(Goal::Not(Box::new(self.goal(&t.args()[0], loc)?)))
-                    }
-                    ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
-                    ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
-                    ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
-                    _ => {
-                        if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
-                            return Ok(Goal::Builtin {
-                                builtin: b,
-                                args: t.args().to_vec(),
-                                loc,
-                            });
-                        }
-                        if crate::builtins::is_unsupported(name.as_str(), arity) {
-                            return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
-                        }
-                        let pred = self.pred_id(name, arity);
-                        Ok(Goal::Call {
-                            term: t.clone(),
-                            pred,
+                    ))
+                }
+                ("\\+", 1) | ("not", 1) => Ok(Goal::Not(Box::new(compile_goal(
+                    &t.args()[0],
+                    loc,
+                    call_of,
+                )?))),
+                ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
+                ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
+                ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
+                _ => {
+                    if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
+                        return Ok(Goal::Builtin {
+                            builtin: b,
+                            args: t.args().to_vec(),
                             loc,
-                        })
+                        });
                     }
+                    if crate::builtins::is_unsupported(name.as_str(), arity) {
+                        return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
+                    }
+                    call_of(t, name, arity)
                 }
             }
         }
@@ -532,7 +538,8 @@ impl Program {
         let clauses = parse_program(src)?;
         let mut b = Builder {
             prog: Program::default(),
-            lists_loaded: false,
+            loaded: Vec::new(),
+            refused: HashMap::default(),
         };
         for pc in clauses {
             b.add(pc)?;
@@ -546,12 +553,16 @@ impl Program {
     fn mark_instantiation_sensitive(&mut self) {
         let mut calls: Vec<Vec<usize>> = vec![Vec::new(); self.preds.len()];
         let mut direct = vec![false; self.preds.len()];
+        // A meta-call (call/N, forall/2, findall/3) reaches predicates only known while
+        // grounding: then every predicate keeps its answers per call.
+        let mut meta = false;
         for (pid, pred) in self.preds.iter().enumerate() {
             for &(cid, _) in &pred.heads {
                 let mut stack = vec![&self.clauses[cid as usize].body];
                 while let Some(g) = stack.pop() {
                     direct[pid] |= g.is_instantiation_test();
                     match g {
+                        Goal::Builtin { builtin, .. } if builtin.is_meta() => meta = true,
                         Goal::Conj(gs) | Goal::Disj(gs) => stack.extend(gs.iter()),
                         Goal::Not(g) => stack.push(g),
                         Goal::Call { pred, .. } => calls[pid].push(*pred),
@@ -562,7 +573,11 @@ impl Program {
         }
         // Callers of sensitive predicates are sensitive, and so are the predicates they call
         // (a sensitive caller can tell apart answers that shared atoms would merge).
-        let mut sensitive = direct;
+        let mut sensitive = if meta {
+            vec![true; self.preds.len()]
+        } else {
+            direct
+        };
         let mut changed = true;
         while changed {
             changed = false;

@@ -28,16 +28,35 @@ fn unsupported_features_are_refused_with_position_and_name() {
         ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
-            "b.\na :- findall(X, b, L).\nquery(a).",
-            "2:1",
-            "built-in findall/3",
+            "b.\nc :- b.\na :- findall(X, c, L).\nquery(a).",
+            "3:1",
+            "findall/3 over a goal that calls the rules of c/0",
         ),
         (
-            "b.\na :- forall(b, b).\nquery(a).",
+            "b.\na :- findall(1, (b ; b), L).\nquery(a).",
             "2:1",
-            "built-in forall/2",
+            "findall/3 over a disjunction",
         ),
-        ("b.\na :- call(b).\nquery(a).", "2:1", "built-in call/1"),
+        (
+            "b(1).\nb(1).\na :- findall(X, b(X), L).\nquery(a).",
+            "3:1",
+            "repeated fact b(1)",
+        ),
+        (
+            "b.\na :- findall(X, b, L, T).\nquery(a).",
+            "2:1",
+            "built-in findall/4",
+        ),
+        (
+            ":- use_module(library(aggregate)).\nquery(a).",
+            "1:1",
+            "module library(aggregate)",
+        ),
+        (
+            ":- use_module(library(lists)).\na :- max_member(X, [1]).\nquery(a).",
+            "2:1",
+            "max_member/2",
+        ),
         (
             "b.\na :- msort([b], L).\nquery(a).",
             "2:1",
@@ -59,7 +78,6 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "2:1",
             "built-in subquery/2",
         ),
-        ("b.\na :- X, b.\nquery(a).", "2:1", "variable goals"),
     ];
     for (src, pos, feature) in cases {
         let msg = refusal(src);

@@ -1,5 +1,5 @@
 //! Built-in predicates as goals: unification, arithmetic, comparisons, type tests, `between/3`,
-//! `length/2` and `sort/2`.
+//! `length/2` and `sort/2` (the meta-calls are in `meta_call` and `findall`).
 
 use super::{gerr, Grounder, Lit, Sink};
 use crate::builtins::{self, Builtin, Num};
@@ -35,6 +35,9 @@ impl Grounder {
         use std::cmp::Ordering::*;
         use Builtin::*;
         match b {
+            Call(_) => self.meta_call(args, loc, conts, lits, sink),
+            Forall => self.forall(args, loc, conts, lits, sink),
+            Findall => self.findall(args, loc, conts, lits, sink),
             Unify | Is | Succ | Plus | Length => {
                 let m = self.mark();
                 let ok = match b {

@@ -13,10 +13,13 @@
 //! The module follows those seams: `ground_program` holds the output (atoms, rules, random
 //! choice groups); `unify` the variable bindings, unification and term copying; `tables` and
 //! `tabling` the call tables and linear tabling; `solve` the resolution of body goals (conjunction,
-//! disjunction, negation, calls); `builtin_goals` the built-in predicates.
+//! disjunction, negation, calls); `builtin_goals` the built-in predicates; `meta_call` call/N and forall/2; `findall`
+//! findall/3.
 
 mod builtin_goals;
+mod findall;
 mod ground_program;
+mod meta_call;
 mod solve;
 mod tables;
 mod tabling;

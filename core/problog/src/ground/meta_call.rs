@@ -1,0 +1,123 @@
+//! Meta-calls: `call/N` (N = 1..8) and `forall/2`. The goal is a term built while grounding; it is
+//! compiled like a clause body (with the grounder's own variables) and solved in place, and the
+//! rest of the clause body continues from each of its derivations. Calls through `call/N` are
+//! tabled like any other call, so cycles through `call` are positive cycles.
+
+use super::{gerr, Grounder, Lit, Sink};
+use crate::builtins::Builtin;
+use crate::program::{compile_goal, Goal};
+use crate::term::{Show, Term};
+use crate::{Error, Loc};
+
+impl Grounder {
+    /// Compiles a goal term built while grounding. Calls to predicates the program never mentions
+    /// are errors (or fail under `:- unknown(fail)`), as in ProbLog.
+    pub(super) fn runtime_goal(&self, t: &Term, loc: Loc) -> Result<Goal, Error> {
+        let prog = self.prog.clone();
+        compile_goal(
+            t,
+            loc,
+            &mut |t, name, arity| match prog.pred_ids.get(&(name, arity)) {
+                Some(&pred) => Ok(Goal::Call {
+                    term: t.clone(),
+                    pred,
+                    loc,
+                }),
+                None if prog.unknown_fails => Ok(Goal::Fail),
+                None => Err(gerr(format!(
+                    "{loc}: unknown predicate {name}/{arity}: no clauses found"
+                ))),
+            },
+        )
+    }
+
+    /// Solves `goal` (whose terms use the grounder's variables), then the continuation `conts`
+    /// from each of its derivations.
+    pub(super) fn solve_then<'g>(
+        &mut self,
+        goal: &Goal,
+        conts: &mut Vec<(&'g Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let mut inner: Vec<(&Goal, u32)> = vec![(goal, 0)];
+        let mut then = |g: &mut Grounder, l: &[Lit]| {
+            let mut l = l.to_vec();
+            g.solve(conts, &mut l, sink)
+        };
+        self.solve(&mut inner, lits, &mut then)
+    }
+
+    /// `call(G, A1, …, An)`: `G` with `A1 … An` appended to its arguments, called as a goal.
+    pub(super) fn meta_call<'g>(
+        &mut self,
+        args: &[Term],
+        loc: Loc,
+        conts: &mut Vec<(&'g Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let goal = self.full(&args[0])?;
+        let extra = &args[1..];
+        let goal = match &goal {
+            Term::Var(_) => {
+                return Err(gerr(format!(
+                    "{loc}: call/{}: instantiation error: the goal is unbound",
+                    args.len()
+                )))
+            }
+            Term::Atom(name) if !extra.is_empty() => Term::app(*name, extra.to_vec()),
+            Term::App(a) if !extra.is_empty() => {
+                let mut all = a.args.to_vec();
+                all.extend_from_slice(extra);
+                Term::app(a.name, all)
+            }
+            Term::Atom(_) | Term::App(_) => goal.clone(),
+            other => {
+                return Err(gerr(format!(
+                    "{loc}: call/{}: the goal is not callable: {}",
+                    args.len(),
+                    Show(other)
+                )))
+            }
+        };
+        check_called_goal(&goal, loc)?;
+        let g = self.runtime_goal(&goal, loc)?;
+        self.solve_then(&g, conts, lits, sink)
+    }
+
+    /// `forall(A, B)`, which ProbLog defines as `\+ (call(A), \+ call(B))`.
+    pub(super) fn forall<'g>(
+        &mut self,
+        args: &[Term],
+        loc: Loc,
+        conts: &mut Vec<(&'g Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let call = |t: &Term| Goal::Builtin {
+            builtin: Builtin::Call(0),
+            args: vec![t.clone()],
+            loc,
+        };
+        let g = Goal::Not(Box::new(Goal::Conj(vec![
+            call(&args[0]),
+            Goal::Not(Box::new(call(&args[1]))),
+        ])));
+        self.solve_then(&g, conts, lits, sink)
+    }
+}
+
+/// ProbLog's `call/N` calls its goal as a predicate: a conjunction or disjunction (also under
+/// `\+`) is an unknown predicate `,/2` or `;/2` there, so it is an error here too.
+fn check_called_goal(t: &Term, loc: Loc) -> Result<(), Error> {
+    match t.functor() {
+        Some((n, 1)) if matches!(n.as_str(), "\\+" | "not") => {
+            check_called_goal(&t.args()[0], loc)
+        }
+        Some((n, 2)) if matches!(n.as_str(), "," | ";" | "->") => Err(gerr(format!(
+            "{loc}: unknown predicate {n}/2: no clauses found (call/N does not take control constructs)"
+        ))),
+        _ => Ok(()),
+    }
+}
