@@ -2,6 +2,7 @@
 //! disjunctions, queries and evidence, with first-argument indexing.
 
 use rustc_hash::FxHashMap as HashMap;
+use std::path::{Path, PathBuf};
 
 use crate::builtins::Builtin;
 use crate::library::Library;
@@ -177,12 +178,32 @@ pub struct Program {
 /// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
 pub const QUERY_RULE: &str = "'$query'";
 
+mod consult;
+mod csv_db;
+mod cut;
+
 struct Builder {
     prog: Program,
     /// Libraries loaded so far.
     loaded: Vec<Library>,
     /// Predicates of loaded libraries that are refused when called, with the reason.
     refused: HashMap<(Sym, usize), String>,
+    /// The file whose clauses are being read (consulted files resolve against its directory).
+    file: Option<PathBuf>,
+    /// Files read so far (canonical paths), so that each is read once.
+    loaded_files: Vec<PathBuf>,
+    /// `:- use_module(library(cut))` was read.
+    cut_loaded: bool,
+    /// The `cut/1,2` targets called so far ([`cut`]).
+    cuts: Vec<cut::CutTarget>,
+    /// The main program's directory (`csv_load/2` resolves against it, as ProbLog does).
+    root_dir: PathBuf,
+    /// `:- use_module(library(db))` was read.
+    db_loaded: bool,
+    /// The clauses of `'$db_match'/2` were added ([`csv_db`]).
+    db_match_defined: bool,
+    /// The `'$db_alias'(plain, 'quoted')` facts added so far.
+    db_aliases: rustc_hash::FxHashSet<(Term, Term)>,
 }
 
 fn err(loc: Loc, msg: impl Into<String>) -> Error {
@@ -308,6 +329,12 @@ impl Builder {
     }
 
     fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
+        if let Some(files) = consult::consulted_files(d) {
+            return self.consult(&files, loc);
+        }
+        if let Some(r) = self.db_directive(d, loc) {
+            return r;
+        }
         if let Some((n, 1)) = d.functor() {
             if n.as_str() == "unknown" {
                 return match &d.args()[0] {
@@ -339,6 +366,14 @@ impl Builder {
                     };
                     if let Some(lib) = lib {
                         return self.load(lib);
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("cut") {
+                        self.cut_loaded = true;
+                        return Ok(());
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("db") {
+                        self.db_loaded = true;
+                        return Ok(());
                     }
                 }
                 let shown = crate::term::Show(arg).to_string();
@@ -419,6 +454,9 @@ impl Builder {
 
     fn goal(&mut self, t: &Term, loc: Loc) -> Result<Goal, Error> {
         compile_goal(t, loc, &mut |t, name, arity| {
+            if let Some(g) = self.cut_goal(t, loc)? {
+                return Ok(g);
+            }
             if let Some(why) = self.refused.get(&(name, arity)) {
                 return Err(err(
                     loc,
@@ -533,17 +571,46 @@ fn check_atom(t: &Term, loc: Loc, what: &str) -> Result<Term, Error> {
 }
 
 impl Program {
-    /// Parses and checks a program.
+    /// Parses and checks a program given as text (files it consults are found relative to the
+    /// working directory).
     pub fn from_source(src: &str) -> Result<Program, Error> {
+        Program::build(src, None)
+    }
+
+    /// Reads, parses and checks the program in `file` (files it consults are found relative to
+    /// its directory).
+    pub fn from_file(file: &Path) -> Result<Program, Error> {
+        let src = std::fs::read_to_string(file).map_err(|e| Error::InFile {
+            file: file.display().to_string(),
+            error: Box::new(Error::Grounding(format!("cannot read the program: {e}"))),
+        })?;
+        Program::build(&src, Some(file))
+    }
+
+    fn build(src: &str, file: Option<&Path>) -> Result<Program, Error> {
         let clauses = parse_program(src)?;
         let mut b = Builder {
             prog: Program::default(),
             loaded: Vec::new(),
             refused: HashMap::default(),
+            file: file.map(Path::to_path_buf),
+            loaded_files: file
+                .map(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.to_path_buf()))
+                .into_iter()
+                .collect(),
+            cut_loaded: false,
+            cuts: Vec::new(),
+            root_dir: file
+                .and_then(Path::parent)
+                .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            db_loaded: false,
+            db_match_defined: false,
+            db_aliases: Default::default(),
         };
         for pc in clauses {
             b.add(pc)?;
         }
+        b.finish_cuts()?;
         b.prog.mark_instantiation_sensitive();
         Ok(b.prog)
     }

@@ -17,14 +17,14 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "Python externs",
         ),
         (
-            "a.\n:- use_module(library(db)).\nquery(a).",
-            "2:1",
-            "module library(db)",
+            "a.\n:- use_module(library(db)).\n:- sqlite_load('x.sqlite').\nquery(a).",
+            "3:1",
+            "library(db) sqlite_load/1",
         ),
         (
-            "a.\n:- use_module(library(cut)).\nquery(a).",
+            "a.\n:- use_module(library(scope)).\nquery(a).",
             "2:1",
-            "module library(cut)",
+            "module library(scope)",
         ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
@@ -68,16 +68,6 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "sort/2 of a list with variables",
         ),
         ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
-        (
-            "b.\n:- consult('other.pl').\nquery(b).",
-            "2:1",
-            "directive :- consult",
-        ),
-        (
-            "b.\na :- subquery(b, P).\nquery(a).",
-            "2:1",
-            "built-in subquery/2",
-        ),
     ];
     for (src, pos, feature) in cases {
         let msg = refusal(src);

@@ -21,6 +21,7 @@ mod findall;
 mod ground_program;
 mod meta_call;
 mod solve;
+mod subquery;
 mod tables;
 mod tabling;
 mod unify;
