@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+pub mod meta;
 pub mod nonground;
 pub mod random;
 
