@@ -63,7 +63,8 @@ pub enum Builtin {
     Plus,
     /// `sort/2` (of a list of ground terms).
     Sort,
-    /// `call/N` for N = 1..8: the goal with this many extra arguments appended.
+    /// `call/N` for N = 1..8 (and `once/1`, which is `call/1` in ProbLog 2.3.0): the goal with
+    /// this many extra arguments appended.
     Call(usize),
     /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
     Forall,
@@ -112,6 +113,8 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("plus", 3) => Plus,
         ("sort", 2) => Sort,
         ("call", n @ 1..=8) => Call(n - 1),
+        // ProbLog 2.3.0's once/1 is its call/1: every answer, not just the first.
+        ("once", 1) => Call(0),
         ("forall", 2) => Forall,
         ("findall", 3) => Findall,
         _ => return None,
@@ -130,7 +133,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
             | ("sort", 4)
             | ("all", 3)
             | ("all_or_none", 3)
-            | ("once", 1)
             | ("call", _)
             | ("call_nc", _)
             | ("try_call", _)

@@ -20,3 +20,6 @@ query(w(G)).
 path(X, Y) :- e(X, Y).
 path(X, Y) :- e(X, Z), call(path, Z, Y).
 query(path(1, 1)). query(path(1, 3)). query(path(2, 2)).
+% once/1 is call/1 in ProbLog 2.3.0: both answers.
+o(X) :- once(b(X)).
+query(o(X)).
