@@ -68,6 +68,8 @@ pub enum Builtin {
     Call(usize),
     /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
     Forall,
+    /// `clause/2` (of deterministic clauses, with a callable head).
+    ClauseOf,
     /// `findall/3` with ProbLog's semantics over probabilistic facts (see `ground::findall`).
     Findall,
 }
@@ -117,6 +119,7 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("once", 1) => Call(0),
         ("forall", 2) => Forall,
         ("findall", 3) => Findall,
+        ("clause", 2) => ClauseOf,
         _ => return None,
     })
 }
@@ -128,7 +131,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
         ("findall", 4)
             | ("aggregate_all", 3)
             | ("aggregate_all", 4)
-            | ("clause", 2)
             | ("msort", 2)
             | ("sort", 4)
             | ("all", 3)

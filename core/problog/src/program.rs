@@ -59,6 +59,8 @@ pub struct Clause {
     pub heads: Vec<Head>,
     /// The body.
     pub body: Goal,
+    /// The body as ProbLog stores it, for `clause/2`; `None` for a fact (written without a body).
+    pub body_term: Option<Term>,
     /// Number of clause-local variables.
     pub nvars: u32,
     /// Where the clause starts in the source.
@@ -276,6 +278,7 @@ impl Builder {
             _ => head,
         };
         let heads = self.heads(head, loc)?;
+        let body_term = body.map(stored_body);
         let body = match body {
             Some(b) => self.goal(b, loc)?,
             None => Goal::True,
@@ -313,6 +316,7 @@ impl Builder {
         self.prog.clauses.push(Clause {
             heads,
             body,
+            body_term,
             nvars: pc.nvars,
             loc,
         });
@@ -556,6 +560,24 @@ pub(crate) fn compile_goal(
                 }
             }
         }
+    }
+}
+
+/// A clause body as ProbLog 2.3.0 stores it (what `clause/2` gives back): `not(G)` is `\+(G)`.
+fn stored_body(t: &Term) -> Term {
+    stacker::maybe_grow(32 * 1024, 1024 * 1024, || stored_body_rec(t))
+}
+
+fn stored_body_rec(t: &Term) -> Term {
+    match t.functor() {
+        Some((n, 1)) if matches!(n.as_str(), "not" | "\\+") => {
+            Term::app(Sym::new("\\+"), vec![stored_body(&t.args()[0])])
+        }
+        Some((n, 2)) if matches!(n.as_str(), "," | ";") => Term::app(
+            n,
+            vec![stored_body(&t.args()[0]), stored_body(&t.args()[1])],
+        ),
+        _ => t.clone(),
     }
 }
 

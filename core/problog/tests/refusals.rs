@@ -68,6 +68,16 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "sort/2 of a list with variables",
         ),
         ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
+        (
+            "0.3::x.\n0.5::w :- x.\ny(B) :- clause(w, B).\nquery(y(B)).",
+            "3:1",
+            "clause/2 of the probabilistic clause at 2:1",
+        ),
+        (
+            "p(X) :- X > 1.\ny(B) :- clause(p(X), B).\nquery(y(B)).",
+            "2:1",
+            "clause/2 of the clause at 1:1 with variables left unbound",
+        ),
     ];
     for (src, pos, feature) in cases {
         let msg = refusal(src);

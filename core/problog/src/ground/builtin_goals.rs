@@ -38,6 +38,7 @@ impl Grounder {
             Call(_) => self.meta_call(args, loc, conts, lits, sink),
             Forall => self.forall(args, loc, conts, lits, sink),
             Findall => self.findall(args, loc, conts, lits, sink),
+            ClauseOf => self.clause_of(args, loc, conts, lits, sink),
             Unify | Is | Succ | Plus | Length => {
                 let m = self.mark();
                 let ok = match b {

@@ -19,11 +19,11 @@ const MAX_UNCERTAIN_PROOFS: usize = 20;
 
 impl Grounder {
     /// `findall(Pattern, Goal, List)`.
-    pub(super) fn findall<'g>(
+    pub(super) fn findall(
         &mut self,
         args: &[Term],
         loc: Loc,
-        conts: &mut Vec<(&'g Goal, u32)>,
+        conts: &mut Vec<(&Goal, u32)>,
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {

@@ -1,4 +1,4 @@
-//! Meta-calls: `call/N` (N = 1..8) and `forall/2`. The goal is a term built while grounding; it is
+//! Meta-calls: `call/N` (N = 1..8) and `forall/2`, and `clause/2`. The goal is a term built while grounding; it is
 //! compiled like a clause body (with the grounder's own variables) and solved in place, and the
 //! rest of the clause body continues from each of its derivations. Calls through `call/N` are
 //! tabled like any other call, so cycles through `call` are positive cycles.
@@ -33,10 +33,10 @@ impl Grounder {
 
     /// Solves `goal` (whose terms use the grounder's variables), then the continuation `conts`
     /// from each of its derivations.
-    pub(super) fn solve_then<'g>(
+    pub(super) fn solve_then(
         &mut self,
         goal: &Goal,
-        conts: &mut Vec<(&'g Goal, u32)>,
+        conts: &mut Vec<(&Goal, u32)>,
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {
@@ -49,11 +49,11 @@ impl Grounder {
     }
 
     /// `call(G, A1, …, An)`: `G` with `A1 … An` appended to its arguments, called as a goal.
-    pub(super) fn meta_call<'g>(
+    pub(super) fn meta_call(
         &mut self,
         args: &[Term],
         loc: Loc,
-        conts: &mut Vec<(&'g Goal, u32)>,
+        conts: &mut Vec<(&Goal, u32)>,
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {
@@ -87,11 +87,11 @@ impl Grounder {
     }
 
     /// `forall(A, B)`, which ProbLog defines as `\+ (call(A), \+ call(B))`.
-    pub(super) fn forall<'g>(
+    pub(super) fn forall(
         &mut self,
         args: &[Term],
         loc: Loc,
-        conts: &mut Vec<(&'g Goal, u32)>,
+        conts: &mut Vec<(&Goal, u32)>,
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {
@@ -105,6 +105,69 @@ impl Grounder {
             Goal::Not(Box::new(call(&args[1]))),
         ])));
         self.solve_then(&g, conts, lits, sink)
+    }
+
+    /// `clause(Head, Body)` for a callable `Head`: each clause of its predicate whose head and body
+    /// unify with them (a probabilistic fact gives back its atom and `true`, certainly, as in
+    /// ProbLog). ProbLog prints the variables such an answer keeps by its internal numbering
+    /// (`V_0`) and gives probabilistic rules and ADs back in its own encoding: both refused.
+    pub(super) fn clause_of(
+        &mut self,
+        args: &[Term],
+        loc: Loc,
+        conts: &mut Vec<(&Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let head = self.full(&args[0])?;
+        let pred = match &head {
+            Term::Var(_) => {
+                return Err(gerr(format!(
+                    "{loc}: unsupported: clause/2 with an unbound head"
+                )))
+            }
+            Term::Atom(_) | Term::App(_) => self.prog.pred_of(&head),
+            other => {
+                return Err(gerr(format!(
+                    "{loc}: clause/2: the head is not callable: {}",
+                    Show(other)
+                )))
+            }
+        };
+        let Some(pred) = pred else {
+            return Ok(());
+        };
+        let prog = self.prog.clone();
+        for &(cid, hi) in &prog.preds[pred].heads {
+            let clause = &prog.clauses[cid as usize];
+            let m = self.mark();
+            let base = self.alloc(clause.nvars);
+            let h = Self::instantiate(&clause.heads[hi as usize].atom, base);
+            let b = match &clause.body_term {
+                Some(b) => Self::instantiate(b, base),
+                None => Term::atom("true"),
+            };
+            if self.unify(&args[0], &h) && self.unify(&args[1], &b) {
+                let fact = clause.heads.len() == 1 && clause.body_term.is_none();
+                if clause.is_probabilistic() && !fact {
+                    self.undo(m);
+                    return Err(gerr(format!(
+                        "{loc}: unsupported: clause/2 of the probabilistic clause at {}",
+                        clause.loc
+                    )));
+                }
+                if !self.full(&h)?.is_ground() || !self.full(&b)?.is_ground() {
+                    self.undo(m);
+                    return Err(gerr(format!(
+                        "{loc}: unsupported: clause/2 of the clause at {} with variables left unbound",
+                        clause.loc
+                    )));
+                }
+                self.solve(conts, lits, sink)?;
+            }
+            self.undo(m);
+        }
+        Ok(())
     }
 }
 
