@@ -63,10 +63,13 @@ pub enum Builtin {
     Plus,
     /// `sort/2` (of a list of ground terms).
     Sort,
-    /// `call/N` for N = 1..8: the goal with this many extra arguments appended.
+    /// `call/N` for N = 1..8 (and `once/1`, which is `call/1` in ProbLog 2.3.0): the goal with
+    /// this many extra arguments appended.
     Call(usize),
     /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
     Forall,
+    /// `clause/2` (of deterministic clauses, with a callable head).
+    ClauseOf,
     /// `findall/3` with ProbLog's semantics over probabilistic facts (see `ground::findall`).
     Findall,
 }
@@ -112,8 +115,11 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("plus", 3) => Plus,
         ("sort", 2) => Sort,
         ("call", n @ 1..=8) => Call(n - 1),
+        // ProbLog 2.3.0's once/1 is its call/1: every answer, not just the first.
+        ("once", 1) => Call(0),
         ("forall", 2) => Forall,
         ("findall", 3) => Findall,
+        ("clause", 2) => ClauseOf,
         _ => return None,
     })
 }
@@ -125,12 +131,10 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
         ("findall", 4)
             | ("aggregate_all", 3)
             | ("aggregate_all", 4)
-            | ("clause", 2)
             | ("msort", 2)
             | ("sort", 4)
             | ("all", 3)
             | ("all_or_none", 3)
-            | ("once", 1)
             | ("call", _)
             | ("call_nc", _)
             | ("try_call", _)
