@@ -53,6 +53,8 @@ pub enum Builtin {
     IsList,
     /// `length/2`.
     Length,
+    /// `subquery/2,3`: a goal's probability as a number (`ground::subquery`).
+    Subquery,
     /// `between/3`.
     Between,
     /// `succ/2`.
@@ -61,6 +63,23 @@ pub enum Builtin {
     Plus,
     /// `sort/2` (of a list of ground terms).
     Sort,
+    /// `call/N` for N = 1..8 (and `once/1`, which is `call/1` in ProbLog 2.3.0): the goal with
+    /// this many extra arguments appended.
+    Call(usize),
+    /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
+    Forall,
+    /// `clause/2` (of deterministic clauses, with a callable head).
+    ClauseOf,
+    /// `findall/3` with ProbLog's semantics over probabilistic facts (see `ground::findall`).
+    Findall,
+}
+
+impl Builtin {
+    /// Whether the built-in calls one of its arguments as a goal (call/N, forall/2, findall/3),
+    /// so that which predicates it reaches is only known while grounding.
+    pub fn is_meta(self) -> bool {
+        matches!(self, Builtin::Call(_) | Builtin::Forall | Builtin::Findall)
+    }
 }
 
 /// The built-in `name/arity`, if the engine implements it.
@@ -90,10 +109,17 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("ground", 1) => Ground,
         ("is_list", 1) => IsList,
         ("length", 2) => Length,
+        ("subquery", 2 | 3) => Subquery,
         ("between", 3) => Between,
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
         ("sort", 2) => Sort,
+        ("call", n @ 1..=8) => Call(n - 1),
+        // ProbLog 2.3.0's once/1 is its call/1: every answer, not just the first.
+        ("once", 1) => Call(0),
+        ("forall", 2) => Forall,
+        ("findall", 3) => Findall,
+        ("clause", 2) => ClauseOf,
         _ => return None,
     })
 }
@@ -102,17 +128,13 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
 pub fn is_unsupported(name: &str, arity: usize) -> bool {
     matches!(
         (name, arity),
-        ("findall", 3)
-            | ("findall", 4)
-            | ("forall", 2)
+        ("findall", 4)
             | ("aggregate_all", 3)
             | ("aggregate_all", 4)
-            | ("clause", 2)
             | ("msort", 2)
             | ("sort", 4)
             | ("all", 3)
             | ("all_or_none", 3)
-            | ("once", 1)
             | ("call", _)
             | ("call_nc", _)
             | ("try_call", _)
@@ -138,7 +160,6 @@ pub fn is_unsupported(name: &str, arity: usize) -> bool {
             | ("atom_codes", 2)
             | ("atom_chars", 2)
             | ("atom_length", 2)
-            | ("subquery", _)
             | ("consult", 1)
             | ("use_module", _)
             | ("dbreference", 1)

@@ -2,8 +2,10 @@
 //! disjunctions, queries and evidence, with first-argument indexing.
 
 use rustc_hash::FxHashMap as HashMap;
+use std::path::{Path, PathBuf};
 
 use crate::builtins::Builtin;
+use crate::library::Library;
 use crate::parser::{parse_program, Loc, ParsedClause};
 use crate::term::{Sym, Term};
 use crate::Error;
@@ -57,6 +59,8 @@ pub struct Clause {
     pub heads: Vec<Head>,
     /// The body.
     pub body: Goal,
+    /// The body as ProbLog stores it, for `clause/2`; `None` for a fact (written without a body).
+    pub body_term: Option<Term>,
     /// Number of clause-local variables.
     pub nvars: u32,
     /// Where the clause starts in the source.
@@ -176,49 +180,32 @@ pub struct Program {
 /// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
 pub const QUERY_RULE: &str = "'$query'";
 
-/// ProbLog's `library(lists)` predicates, written out in Prolog (our own definitions).
-const LISTS_LIBRARY: &str = r#"
-append([], L, L).
-append([X|L1], L2, [X|L3]) :- append(L1, L2, L3).
-member(X, [X|_]).
-member(X, [_|T]) :- member(X, T).
-reverse(L, R) :- lists_reverse_acc(L, [], R).
-lists_reverse_acc([], A, A).
-lists_reverse_acc([X|T], A, R) :- lists_reverse_acc(T, [X|A], R).
-nth0(I, L, E) :- lists_nth(L, 0, I, E).
-nth1(I, L, E) :- lists_nth(L, 1, I, E).
-lists_nth([X|_], B, B, X).
-lists_nth([_|T], B, I, E) :- B1 is B + 1, lists_nth(T, B1, I, E).
-last([X], X).
-last([_|T], X) :- last(T, X).
-select(X, [X|T], T).
-select(X, [H|T], [H|R]) :- select(X, T, R).
-sum_list(L, S) :- lists_sum(L, 0, S).
-lists_sum([], S, S).
-lists_sum([X|T], A, S) :- A1 is A + X, lists_sum(T, A1, S).
-max_list([X|T], M) :- lists_max(T, X, M).
-lists_max([], M, M).
-lists_max([X|T], A, M) :- A1 is max(A, X), lists_max(T, A1, M).
-min_list([X|T], M) :- lists_min(T, X, M).
-lists_min([], M, M).
-lists_min([X|T], A, M) :- A1 is min(A, X), lists_min(T, A1, M).
-numlist(L, H, []) :- L > H.
-numlist(L, H, [L|T]) :- L =< H, L1 is L + 1, numlist(L1, H, T).
-permutation([], []).
-permutation(L, [X|P]) :- select(X, L, R), permutation(R, P).
-nextto(X, Y, [X, Y|_]).
-nextto(X, Y, [_|T]) :- nextto(X, Y, T).
-same_length([], []).
-same_length([_|A], [_|B]) :- same_length(A, B).
-proper_length(L, N) :- is_list(L), length(L, N).
-delete([], _, []).
-delete([H|T], E, [H|R]) :- E \= H, delete(T, E, R).
-delete([H|T], E, R) :- \+ E \= H, delete(T, E, R).
-"#;
+mod consult;
+mod csv_db;
+mod cut;
 
 struct Builder {
     prog: Program,
-    lists_loaded: bool,
+    /// Libraries loaded so far.
+    loaded: Vec<Library>,
+    /// Predicates of loaded libraries that are refused when called, with the reason.
+    refused: HashMap<(Sym, usize), String>,
+    /// The file whose clauses are being read (consulted files resolve against its directory).
+    file: Option<PathBuf>,
+    /// Files read so far (canonical paths), so that each is read once.
+    loaded_files: Vec<PathBuf>,
+    /// `:- use_module(library(cut))` was read.
+    cut_loaded: bool,
+    /// The `cut/1,2` targets called so far ([`cut`]).
+    cuts: Vec<cut::CutTarget>,
+    /// The main program's directory (`csv_load/2` resolves against it, as ProbLog does).
+    root_dir: PathBuf,
+    /// `:- use_module(library(db))` was read.
+    db_loaded: bool,
+    /// The clauses of `'$db_match'/2` were added ([`csv_db`]).
+    db_match_defined: bool,
+    /// The `'$db_alias'(plain, 'quoted')` facts added so far.
+    db_aliases: rustc_hash::FxHashSet<(Term, Term)>,
 }
 
 fn err(loc: Loc, msg: impl Into<String>) -> Error {
@@ -291,6 +278,7 @@ impl Builder {
             _ => head,
         };
         let heads = self.heads(head, loc)?;
+        let body_term = body.map(stored_body);
         let body = match body {
             Some(b) => self.goal(b, loc)?,
             None => Goal::True,
@@ -328,6 +316,7 @@ impl Builder {
         self.prog.clauses.push(Clause {
             heads,
             body,
+            body_term,
             nvars: pc.nvars,
             loc,
         });
@@ -344,6 +333,12 @@ impl Builder {
     }
 
     fn directive(&mut self, d: &Term, loc: Loc) -> Result<(), Error> {
+        if let Some(files) = consult::consulted_files(d) {
+            return self.consult(&files, loc);
+        }
+        if let Some(r) = self.db_directive(d, loc) {
+            return r;
+        }
         if let Some((n, 1)) = d.functor() {
             if n.as_str() == "unknown" {
                 return match &d.args()[0] {
@@ -367,13 +362,21 @@ impl Builder {
             if n.as_str() == "use_module" {
                 let arg = &d.args()[0];
                 if let Some((l, 1)) = arg.functor() {
-                    if l.as_str() == "library" && arg.args()[0].is_atom("lists") {
-                        if !self.lists_loaded {
-                            self.lists_loaded = true;
-                            for pc in parse_program(LISTS_LIBRARY).expect("lists library parses") {
-                                self.add(pc)?;
-                            }
+                    let lib = match &arg.args()[0] {
+                        Term::Atom(name) if l.as_str() == "library" => {
+                            Library::named(name.as_str())
                         }
+                        _ => None,
+                    };
+                    if let Some(lib) = lib {
+                        return self.load(lib);
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("cut") {
+                        self.cut_loaded = true;
+                        return Ok(());
+                    }
+                    if l.as_str() == "library" && arg.args()[0].is_atom("db") {
+                        self.db_loaded = true;
                         return Ok(());
                     }
                 }
@@ -390,6 +393,24 @@ impl Builder {
             loc,
             format!("unsupported: directive :- {}", crate::term::Show(d)),
         ))
+    }
+
+    /// Loads a library's clauses (once).
+    fn load(&mut self, lib: Library) -> Result<(), Error> {
+        if self.loaded.contains(&lib) {
+            return Ok(());
+        }
+        self.loaded.push(lib);
+        for &(name, arity, why) in lib.refused() {
+            self.refused.insert(
+                (Sym::new(name), arity),
+                format!("{}) {why}", format!("{lib:?}").to_lowercase()),
+            );
+        }
+        for pc in parse_program(lib.source()).expect("library parses") {
+            self.add(pc)?;
+        }
+        Ok(())
     }
 
     fn heads(&mut self, head: &Term, loc: Loc) -> Result<Vec<Head>, Error> {
@@ -436,82 +457,127 @@ impl Builder {
     }
 
     fn goal(&mut self, t: &Term, loc: Loc) -> Result<Goal, Error> {
-        // Flatten conjunctions and disjunctions iteratively (long bodies are common).
-        let flatten = |t: &Term, op: &str| -> Vec<Term> {
-            let mut out = Vec::new();
-            let mut cur = t.clone();
-            loop {
-                match cur.functor() {
-                    Some((n, 2)) if n.as_str() == op => {
-                        out.push(cur.args()[0].clone());
-                        let next = cur.args()[1].clone();
-                        cur = next;
-                    }
-                    _ => {
-                        out.push(cur);
-                        return out;
-                    }
-                }
+        compile_goal(t, loc, &mut |t, name, arity| {
+            if let Some(g) = self.cut_goal(t, loc)? {
+                return Ok(g);
             }
-        };
-        match t {
-            Term::Var(_) => Err(err(loc, "unsupported: variable goals (meta-calls)")),
-            Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
+            if let Some(why) = self.refused.get(&(name, arity)) {
+                return Err(err(
+                    loc,
+                    format!("unsupported: {name}/{arity} (in ProbLog's library({why})"),
+                ));
+            }
+            Ok(Goal::Call {
+                term: t.clone(),
+                pred: self.pred_id(name, arity),
                 loc,
-                format!("goal is not callable: {}", crate::term::Show(t)),
-            )),
-            Term::Atom(_) | Term::App(_) => {
-                let (name, arity) = t.functor().expect("callable");
-                match (name.as_str(), arity) {
-                    ("true", 0) => Ok(Goal::True),
-                    ("fail", 0) | ("false", 0) => Ok(Goal::Fail),
-                    (",", 2) => Ok(Goal::Conj(
-                        flatten(t, ",")
-                            .iter()
-                            .map(|g| self.goal(g, loc))
-                            .collect::<Result<_, _>>()?,
-                    )),
-                    (";", 2) => {
-                        let alts = flatten(t, ";");
-                        if alts
-                            .iter()
-                            .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
-                        {
-                            return Err(err(loc, "unsupported: if-then-else (->)"));
-                        }
-                        Ok(Goal::Disj(
-                            alts.iter()
-                                .map(|g| self.goal(g, loc))
-                                .collect::<Result<_, _>>()?,
-                        ))
-                    }
-                    ("\\+", 1) | ("not", 1) => {
-                        Ok(Goal::Not(Box::new(self.goal(&t.args()[0], loc)?)))
-                    }
-                    ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
-                    ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
-                    ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
-                    _ => {
-                        if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
-                            return Ok(Goal::Builtin {
-                                builtin: b,
-                                args: t.args().to_vec(),
-                                loc,
-                            });
-                        }
-                        if crate::builtins::is_unsupported(name.as_str(), arity) {
-                            return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
-                        }
-                        let pred = self.pred_id(name, arity);
-                        Ok(Goal::Call {
-                            term: t.clone(),
-                            pred,
-                            loc,
-                        })
-                    }
+            })
+        })
+    }
+}
+
+/// Compiles a clause body term into a goal. `call_of` gives the goal of a call to a user
+/// predicate (the program builder registers the predicate; a meta-call made while grounding looks
+/// it up). A variable goal `G` is `call(G)`.
+pub(crate) fn compile_goal(
+    t: &Term,
+    loc: Loc,
+    call_of: &mut dyn FnMut(&Term, Sym, usize) -> Result<Goal, Error>,
+) -> Result<Goal, Error> {
+    // Flatten conjunctions and disjunctions iteratively (long bodies are common).
+    let flatten = |t: &Term, op: &str| -> Vec<Term> {
+        let mut out = Vec::new();
+        let mut cur = t.clone();
+        loop {
+            match cur.functor() {
+                Some((n, 2)) if n.as_str() == op => {
+                    out.push(cur.args()[0].clone());
+                    let next = cur.args()[1].clone();
+                    cur = next;
+                }
+                _ => {
+                    out.push(cur);
+                    return out;
                 }
             }
         }
+    };
+    match t {
+        Term::Var(_) => Ok(Goal::Builtin {
+            builtin: Builtin::Call(0),
+            args: vec![t.clone()],
+            loc,
+        }),
+        Term::Int(_) | Term::Float(_) | Term::Str(_) => Err(err(
+            loc,
+            format!("goal is not callable: {}", crate::term::Show(t)),
+        )),
+        Term::Atom(_) | Term::App(_) => {
+            let (name, arity) = t.functor().expect("callable");
+            match (name.as_str(), arity) {
+                ("true", 0) => Ok(Goal::True),
+                ("fail", 0) | ("false", 0) => Ok(Goal::Fail),
+                (",", 2) => Ok(Goal::Conj(
+                    flatten(t, ",")
+                        .iter()
+                        .map(|g| compile_goal(g, loc, call_of))
+                        .collect::<Result<_, _>>()?,
+                )),
+                (";", 2) => {
+                    let alts = flatten(t, ";");
+                    if alts
+                        .iter()
+                        .any(|a| matches!(a.functor(), Some((n, 2)) if n.as_str() == "->"))
+                    {
+                        return Err(err(loc, "unsupported: if-then-else (->)"));
+                    }
+                    Ok(Goal::Disj(
+                        alts.iter()
+                            .map(|g| compile_goal(g, loc, call_of))
+                            .collect::<Result<_, _>>()?,
+                    ))
+                }
+                ("\\+", 1) | ("not", 1) => Ok(Goal::Not(Box::new(compile_goal(
+                    &t.args()[0],
+                    loc,
+                    call_of,
+                )?))),
+                ("->", 2) | ("*->", 2) => Err(err(loc, "unsupported: if-then-else (->)")),
+                ("!", 0) => Err(err(loc, "unsupported: cut (!)")),
+                ("::", 2) => Err(err(loc, "probabilistic annotation inside a clause body")),
+                _ => {
+                    if let Some(b) = crate::builtins::lookup(name.as_str(), arity) {
+                        return Ok(Goal::Builtin {
+                            builtin: b,
+                            args: t.args().to_vec(),
+                            loc,
+                        });
+                    }
+                    if crate::builtins::is_unsupported(name.as_str(), arity) {
+                        return Err(err(loc, format!("unsupported: built-in {name}/{arity}")));
+                    }
+                    call_of(t, name, arity)
+                }
+            }
+        }
+    }
+}
+
+/// A clause body as ProbLog 2.3.0 stores it (what `clause/2` gives back): `not(G)` is `\+(G)`.
+fn stored_body(t: &Term) -> Term {
+    stacker::maybe_grow(32 * 1024, 1024 * 1024, || stored_body_rec(t))
+}
+
+fn stored_body_rec(t: &Term) -> Term {
+    match t.functor() {
+        Some((n, 1)) if matches!(n.as_str(), "not" | "\\+") => {
+            Term::app(Sym::new("\\+"), vec![stored_body(&t.args()[0])])
+        }
+        Some((n, 2)) if matches!(n.as_str(), "," | ";") => Term::app(
+            n,
+            vec![stored_body(&t.args()[0]), stored_body(&t.args()[1])],
+        ),
+        _ => t.clone(),
     }
 }
 
@@ -527,16 +593,46 @@ fn check_atom(t: &Term, loc: Loc, what: &str) -> Result<Term, Error> {
 }
 
 impl Program {
-    /// Parses and checks a program.
+    /// Parses and checks a program given as text (files it consults are found relative to the
+    /// working directory).
     pub fn from_source(src: &str) -> Result<Program, Error> {
+        Program::build(src, None)
+    }
+
+    /// Reads, parses and checks the program in `file` (files it consults are found relative to
+    /// its directory).
+    pub fn from_file(file: &Path) -> Result<Program, Error> {
+        let src = std::fs::read_to_string(file).map_err(|e| Error::InFile {
+            file: file.display().to_string(),
+            error: Box::new(Error::Grounding(format!("cannot read the program: {e}"))),
+        })?;
+        Program::build(&src, Some(file))
+    }
+
+    fn build(src: &str, file: Option<&Path>) -> Result<Program, Error> {
         let clauses = parse_program(src)?;
         let mut b = Builder {
             prog: Program::default(),
-            lists_loaded: false,
+            loaded: Vec::new(),
+            refused: HashMap::default(),
+            file: file.map(Path::to_path_buf),
+            loaded_files: file
+                .map(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.to_path_buf()))
+                .into_iter()
+                .collect(),
+            cut_loaded: false,
+            cuts: Vec::new(),
+            root_dir: file
+                .and_then(Path::parent)
+                .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            db_loaded: false,
+            db_match_defined: false,
+            db_aliases: Default::default(),
         };
         for pc in clauses {
             b.add(pc)?;
         }
+        b.finish_cuts()?;
         b.prog.mark_instantiation_sensitive();
         Ok(b.prog)
     }
@@ -546,12 +642,16 @@ impl Program {
     fn mark_instantiation_sensitive(&mut self) {
         let mut calls: Vec<Vec<usize>> = vec![Vec::new(); self.preds.len()];
         let mut direct = vec![false; self.preds.len()];
+        // A meta-call (call/N, forall/2, findall/3) reaches predicates only known while
+        // grounding: then every predicate keeps its answers per call.
+        let mut meta = false;
         for (pid, pred) in self.preds.iter().enumerate() {
             for &(cid, _) in &pred.heads {
                 let mut stack = vec![&self.clauses[cid as usize].body];
                 while let Some(g) = stack.pop() {
                     direct[pid] |= g.is_instantiation_test();
                     match g {
+                        Goal::Builtin { builtin, .. } if builtin.is_meta() => meta = true,
                         Goal::Conj(gs) | Goal::Disj(gs) => stack.extend(gs.iter()),
                         Goal::Not(g) => stack.push(g),
                         Goal::Call { pred, .. } => calls[pid].push(*pred),
@@ -562,7 +662,11 @@ impl Program {
         }
         // Callers of sensitive predicates are sensitive, and so are the predicates they call
         // (a sensitive caller can tell apart answers that shared atoms would merge).
-        let mut sensitive = direct;
+        let mut sensitive = if meta {
+            vec![true; self.preds.len()]
+        } else {
+            direct
+        };
         let mut changed = true;
         while changed {
             changed = false;

@@ -17,27 +17,46 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "Python externs",
         ),
         (
-            "a.\n:- use_module(library(db)).\nquery(a).",
-            "2:1",
-            "module library(db)",
+            "a.\n:- use_module(library(db)).\n:- sqlite_load('x.sqlite').\nquery(a).",
+            "3:1",
+            "library(db) sqlite_load/1",
         ),
         (
-            "a.\n:- use_module(library(cut)).\nquery(a).",
+            "a.\n:- use_module(library(scope)).\nquery(a).",
             "2:1",
-            "module library(cut)",
+            "module library(scope)",
         ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
-            "b.\na :- findall(X, b, L).\nquery(a).",
-            "2:1",
-            "built-in findall/3",
+            "b.\nc :- b.\na :- findall(X, c, L).\nquery(a).",
+            "3:1",
+            "findall/3 over a goal that calls the rules of c/0",
         ),
         (
-            "b.\na :- forall(b, b).\nquery(a).",
+            "b.\na :- findall(1, (b ; b), L).\nquery(a).",
             "2:1",
-            "built-in forall/2",
+            "findall/3 over a disjunction",
         ),
-        ("b.\na :- call(b).\nquery(a).", "2:1", "built-in call/1"),
+        (
+            "b(1).\nb(1).\na :- findall(X, b(X), L).\nquery(a).",
+            "3:1",
+            "repeated fact b(1)",
+        ),
+        (
+            "b.\na :- findall(X, b, L, T).\nquery(a).",
+            "2:1",
+            "built-in findall/4",
+        ),
+        (
+            ":- use_module(library(aggregate)).\nquery(a).",
+            "1:1",
+            "module library(aggregate)",
+        ),
+        (
+            ":- use_module(library(lists)).\na :- max_member(X, [1]).\nquery(a).",
+            "2:1",
+            "max_member/2",
+        ),
         (
             "b.\na :- msort([b], L).\nquery(a).",
             "2:1",
@@ -50,16 +69,15 @@ fn unsupported_features_are_refused_with_position_and_name() {
         ),
         ("b.\na :- (b -> b ; b).\nquery(a).", "2:1", "if-then-else"),
         (
-            "b.\n:- consult('other.pl').\nquery(b).",
-            "2:1",
-            "directive :- consult",
+            "0.3::x.\n0.5::w :- x.\ny(B) :- clause(w, B).\nquery(y(B)).",
+            "3:1",
+            "clause/2 of the probabilistic clause at 2:1",
         ),
         (
-            "b.\na :- subquery(b, P).\nquery(a).",
+            "p(X) :- X > 1.\ny(B) :- clause(p(X), B).\nquery(y(B)).",
             "2:1",
-            "built-in subquery/2",
+            "clause/2 of the clause at 1:1 with variables left unbound",
         ),
-        ("b.\na :- X, b.\nquery(a).", "2:1", "variable goals"),
     ];
     for (src, pos, feature) in cases {
         let msg = refusal(src);
