@@ -1,7 +1,8 @@
 //! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
 
 use clap::Subcommand;
-use experiments::bench::{pomdp, problog, rgbd, team, vision2d, vsearch};
+use experiments::bench::{pomdp, problog, rgbd, team, vsearch};
+use std::ffi::OsString;
 
 /// The benchmarks.
 #[derive(Subcommand)]
@@ -16,8 +17,14 @@ pub enum Bench {
     Team(team::Args),
     /// The simulated RGB-D camera and laser: frames per second of 640×480 RGB-D on one core.
     Rgbd(rgbd::Args),
-    /// 2D detection: our BRIEF (multi-view and single-view) beside OpenCV's ORB on the opencv-doc image pairs.
-    Vision2d(vision2d::Args),
+    /// 2D detection over OpenCV: our BRIEF detector beside OpenCV's ORB on the opencv-doc photos and rendered
+    /// scenes. Runs `objsearch-vision2d bench` (built by `make build`); see `objsearch vision2d bench --help`.
+    #[command(disable_help_flag = true)]
+    Vision2d {
+        /// The arguments of `objsearch-vision2d bench`.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
 }
 
 /// Runs a benchmark.
@@ -28,6 +35,10 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Pomdp(args) => pomdp::run(args),
         Bench::Team(args) => team::run(args),
         Bench::Rgbd(args) => rgbd::run(args),
-        Bench::Vision2d(args) => vision2d::run(args),
+        Bench::Vision2d { args } => {
+            let mut all = vec![OsString::from("bench")];
+            all.extend(args);
+            Err(crate::external::exec("vision2d", &all, true))
+        }
     }
 }

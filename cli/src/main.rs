@@ -8,7 +8,6 @@
 //! `ffi/*` the C++ shims.
 
 mod bench;
-mod detect2d;
 mod experiment;
 mod external;
 mod map;
@@ -54,8 +53,15 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<OsString>,
     },
-    /// Find an object image in a scene image (BRIEF keypoints, RANSAC homography); optionally draw it.
-    Detect2d(detect2d::Args),
+    /// 2D object detection over OpenCV (paper B's vs_vision): train object models from models/, detect them
+    /// in images, benchmark beside ORB. Runs the program objsearch-vision2d (built by `make build`); see its
+    /// --help.
+    #[command(disable_help_flag = true)]
+    Vision2d {
+        /// The arguments of objsearch-vision2d.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
     /// Any other NAME runs the program objsearch-NAME (beside objsearch, else on PATH) with the arguments.
     #[command(external_subcommand)]
     External(Vec<OsString>),
@@ -70,7 +76,7 @@ fn main() -> ExitCode {
         Command::Problog { file } => problog::run(&file),
         Command::Pomdp(cmd) => pomdp::run(cmd),
         Command::Perceive3d { args } => Err(external::exec("perceive3d", &args, true)),
-        Command::Detect2d(args) => detect2d::run(args),
+        Command::Vision2d { args } => Err(external::exec("vision2d", &args, true)),
         Command::External(words) => {
             let name = words[0].to_string_lossy().into_owned();
             Err(external::exec(&name, &words[1..], false))

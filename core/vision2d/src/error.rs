@@ -5,40 +5,8 @@ use std::path::PathBuf;
 /// Everything that can go wrong in 2D perception; every variant names what it is about.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Error {
-    /// An image file could not be opened or decoded.
-    #[error("{path}: cannot read image: {message}")]
-    ReadImage {
-        /// The file.
-        path: PathBuf,
-        /// What the decoder said.
-        message: String,
-    },
-    /// An image could not be written.
-    #[error("{path}: cannot write image: {message}")]
-    WriteImage {
-        /// The file.
-        path: PathBuf,
-        /// What the encoder said.
-        message: String,
-    },
-    /// An image is too small for the operation (e.g. smaller than the BRIEF patch).
-    #[error(
-        "{what} is {width}x{height} pixels, smaller than the {min}x{min} the {needed_by} needs"
-    )]
-    ImageTooSmall {
-        /// Which image.
-        what: String,
-        /// Its width.
-        width: usize,
-        /// Its height.
-        height: usize,
-        /// The minimum side length.
-        min: usize,
-        /// Which step needs that size.
-        needed_by: &'static str,
-    },
-    /// A pixel buffer does not have width × height entries.
-    #[error("pixel buffer has {len} entries, a {width}x{height} image needs {expected}")]
+    /// A pixel buffer is too short for its width, height and row stride.
+    #[error("pixel buffer has {len} bytes, a {width}x{height} image with a row stride of {stride} needs {expected}")]
     BufferSize {
         /// The buffer's length.
         len: usize,
@@ -46,8 +14,18 @@ pub enum Error {
         width: usize,
         /// The image height.
         height: usize,
-        /// width × height.
+        /// Bytes from one row to the next.
+        stride: usize,
+        /// The bytes needed.
         expected: usize,
+    },
+    /// A model file or object description could not be read or written.
+    #[error("{path}: {message}")]
+    ModelFile {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
     },
     /// Too few matches or inliers to estimate (or accept) a homography.
     #[error("not enough {what}: {found}, need at least {needed}")]

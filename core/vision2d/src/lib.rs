@@ -1,38 +1,29 @@
-//! 2D object perception, as in the papers' detector: an object image is found in a scene image by BRIEF keypoint
-//! matching (FAST-9 corners, BRIEF-256 descriptors on a σ = 2 smoothed image, Hamming matching with Lowe's ratio
-//! test and a cross-check, a RANSAC homography), with the object model trained from rotated and scaled copies of
-//! the object image so that the upright, single-scale BRIEF survives rotation and scale; and by colour (HSV H×S
-//! histograms, Bhattacharyya distance, back-projection and a colour-blob detector).
+//! 2D object perception, the part OpenCV does not provide: BRIEF-256 descriptors (Debian's OpenCV has no
+//! `xfeatures2d`) computed on 8-bit gray buffers such as OpenCV's `Mat`, brute-force Hamming matching with
+//! Lowe's ratio test and a cross-check, the object-model format (an object's folder description, its trained
+//! features and colour histogram, saved with serde), the detector's confidence, homography scoring against a
+//! known truth, and where a located object is in 3D. Image processing (conversion, smoothing, FAST, histograms,
+//! homography estimation, warps) is OpenCV's, in `ffi/vision2d-cv`.
 //!
-//! Pure Rust: images are decoded with the `image` crate (PNG and JPEG), linear algebra uses nalgebra, every random
-//! choice comes from an explicitly seeded ChaCha8 generator.
+//! Pure Rust: every random choice comes from an explicitly seeded ChaCha8 generator.
 
 #![warn(missing_docs)]
 
-mod annotate;
 mod brief;
-mod colour;
 mod error;
-mod fast;
-mod homography;
-mod image;
+mod geometry;
+mod locate;
 mod matching;
 mod model;
-mod peer;
 
-pub use annotate::annotate;
-pub use brief::{describe, BriefPattern, Descriptor, BRIEF_PAIRS, PATCH_SIZE};
-pub use colour::{
-    back_project, bhattacharyya, detect_colour_blob, BlobParams, ColourBlob, HsHistogram, HUE_BINS,
-    SAT_BINS,
-};
+pub use brief::{describe, BriefPattern, Descriptor, GrayView, BRIEF_PAIRS, PATCH_SIZE};
 pub use error::Error;
-pub use fast::{detect_fast, Keypoint};
-pub use homography::{
-    fraction_within, is_convex_quad, ransac_homography, read_opencv_homography,
-    refine_reprojection, Homography, RansacParams, RansacResult,
+pub use geometry::{
+    corner_error, fraction_within, is_convex_quad, polygon_area, read_opencv_homography, Homography,
 };
-pub use image::{load_gray, load_rgb, GrayImage, Image, RgbImage};
+pub use locate::{locate, median_depth, Pinhole, Position, RangeSource};
 pub use matching::{match_descriptors, Feature, Match, MatchParams};
-pub use model::{DetectParams, Detection, Location, ObjectModel, StageTimes, TrainParams};
-pub use peer::PeerReport;
+pub use model::{
+    confidence, ColourHint, ColourHistogram, ObjectDescription, ObjectModel, TrainParams,
+    DESCRIPTION_FILE,
+};

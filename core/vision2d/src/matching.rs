@@ -4,7 +4,7 @@ use crate::brief::Descriptor;
 use std::collections::HashMap;
 
 /// A described keypoint: where it is and its descriptor.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Feature {
     /// Position in pixels (for an object model: in the original object image).
     pub position: [f32; 2],
@@ -13,7 +13,8 @@ pub struct Feature {
 }
 
 /// How descriptors are matched.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MatchParams {
     /// Lowe's ratio: keep a match when best < ratio × second best (1.0 disables the test).
     pub ratio: f32,
@@ -87,27 +88,57 @@ unsafe fn match_with_popcnt(
     match_all(query, train, params)
 }
 
+/// How many nearest train descriptors one pass keeps per query: the ratio test's second best is the nearest of
+/// them far enough from the best (a full second pass only when all are copies of the best's point).
+const CANDIDATES: usize = 4;
+
+/// The `CANDIDATES` nearest train features of `d`, nearest first (ties: the first), as (index, distance).
+#[inline(always)]
+fn nearest_few(d: &Descriptor, among: &[Feature]) -> ([(usize, u32); CANDIDATES], usize) {
+    let mut top = [(usize::MAX, u32::MAX); CANDIDATES];
+    let mut n = 0;
+    for (i, o) in among.iter().enumerate() {
+        let distance = d.hamming(&o.descriptor);
+        if distance >= top[CANDIDATES - 1].1 {
+            continue;
+        }
+        let mut j = CANDIDATES - 1;
+        while j > 0 && top[j - 1].1 > distance {
+            top[j] = top[j - 1];
+            j -= 1;
+        }
+        top[j] = (i, distance);
+        n = (n + 1).min(CANDIDATES);
+    }
+    (top, n)
+}
+
 #[inline(always)]
 fn match_all(query: &[Feature], train: &[Feature], params: &MatchParams) -> Vec<Match> {
-    let forward: Vec<Option<(usize, u32)>> = query
+    let forward: Vec<([(usize, u32); CANDIDATES], usize)> = query
         .iter()
-        .map(|q| nearest(&q.descriptor, train))
+        .map(|q| nearest_few(&q.descriptor, train))
         .collect();
     // The cross-check only needs the nearest query of train features that are some query's nearest.
     let mut reverse: HashMap<usize, Option<usize>> = HashMap::new();
     if params.cross_check {
-        for &(best, _) in forward.iter().flatten() {
-            reverse
-                .entry(best)
-                .or_insert_with(|| nearest(&train[best].descriptor, query).map(|(i, _)| i));
+        for (top, n) in &forward {
+            if *n > 0 {
+                let best = top[0].0;
+                reverse
+                    .entry(best)
+                    .or_insert_with(|| nearest(&train[best].descriptor, query).map(|(i, _)| i));
+            }
         }
     }
     let radius2 = params.distinct_radius * params.distinct_radius;
     let mut matches = Vec::new();
     for (qi, q) in query.iter().enumerate() {
-        let Some((best, distance)) = forward[qi] else {
+        let (top, n) = &forward[qi];
+        if *n == 0 {
             continue;
-        };
+        }
+        let (best, distance) = top[0];
         if distance > params.max_distance {
             continue;
         }
@@ -116,14 +147,19 @@ fn match_all(query: &[Feature], train: &[Feature], params: &MatchParams) -> Vec<
         }
         if params.ratio < 1.0 {
             let [bx, by] = train[best].position;
-            let second = train
-                .iter()
-                .filter(|t| {
-                    let [x, y] = t.position;
-                    (x - bx) * (x - bx) + (y - by) * (y - by) > radius2
-                })
-                .map(|t| q.descriptor.hamming(&t.descriptor))
-                .min();
+            let distinct = |t: &Feature| {
+                let [x, y] = t.position;
+                (x - bx) * (x - bx) + (y - by) * (y - by) > radius2
+            };
+            let second = match top[1..*n].iter().find(|(i, _)| distinct(&train[*i])) {
+                Some(&(_, d)) => Some(d),
+                None if *n < CANDIDATES => None,
+                None => train
+                    .iter()
+                    .filter(|t| distinct(t))
+                    .map(|t| q.descriptor.hamming(&t.descriptor))
+                    .min(),
+            };
             if let Some(second) = second {
                 if distance as f32 >= params.ratio * second as f32 {
                     continue;
@@ -137,4 +173,68 @@ fn match_all(query: &[Feature], train: &[Feature], params: &MatchParams) -> Vec<
         });
     }
     matches
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn feature(x: f32, bits: [u64; 4]) -> Feature {
+        Feature {
+            position: [x, 0.0],
+            descriptor: Descriptor(bits),
+        }
+    }
+
+    #[test]
+    fn the_ratio_test_ignores_copies_of_the_best_point() {
+        // Train: the same object point seen in two views (x = 0 and 1), another point far away (x = 50).
+        let train = [
+            feature(0.0, [0b1111, 0, 0, 0]),
+            feature(1.0, [0b1111, 0, 0, 0]),
+            feature(50.0, [0xFFFF, 0, 0, 0]),
+        ];
+        let query = [feature(0.0, [0b11111, 0, 0, 0])];
+        let params = MatchParams::default();
+        let found = match_descriptors(&query, &train, &params);
+        assert_eq!(
+            found,
+            vec![Match {
+                query: 0,
+                train: 0,
+                distance: 1
+            }]
+        );
+        // Without the distinct radius the copy (as near as the best) fails the ratio test.
+        let strict = MatchParams {
+            distinct_radius: 0.0,
+            ..params.clone()
+        };
+        assert!(match_descriptors(&query, &train, &strict).is_empty());
+    }
+
+    #[test]
+    fn ambiguous_and_distant_matches_are_dropped() {
+        let train = [feature(0.0, [0, 0, 0, 0]), feature(40.0, [1, 0, 0, 0])];
+        // Distances 10 and 11: ambiguous (10 ≥ 0.8 × 11).
+        let query = [feature(0.0, [0x3FF, 0, 0, 0])];
+        assert!(match_descriptors(&query, &train, &MatchParams::default()).is_empty());
+        let far = [feature(0.0, [u64::MAX, u64::MAX, 0, 0])];
+        let loose = MatchParams {
+            ratio: 1.0,
+            ..MatchParams::default()
+        };
+        assert!(
+            match_descriptors(&far, &train, &loose).is_empty(),
+            "beyond max_distance"
+        );
+        // Cross-check: two queries want train 0, only its nearest query keeps it.
+        let queries = [
+            feature(0.0, [0, 0, 0, 0]),
+            feature(5.0, [0b1000_0000, 0, 0, 0]),
+        ];
+        let found = match_descriptors(&queries, &train[..1], &loose);
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].query, 0);
+    }
 }

@@ -1,11 +1,11 @@
 //! The speed benchmarks (`objsearch bench …`), one module each, every figure printed beside its peer: our
 //! ProbLog engine beside ProbLog 2.3.0, the POMDP solver beside SARSOP, the grid search and the team
-//! simulator beside their targets, the simulated RGB-D camera beside its 10 fps target, the 2D detector beside OpenCV's ORB.
+//! simulator beside their targets, the simulated RGB-D camera beside its 10 fps target.
+//! (The 2D detector's benchmark links OpenCV and lives in `objsearch-vision2d`, cli/vision2d.)
 
 pub mod pomdp;
 pub mod problog;
 pub mod rgbd;
 pub mod spawn;
 pub mod team;
-pub mod vision2d;
 pub mod vsearch;
