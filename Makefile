@@ -58,7 +58,7 @@ bench: build venv
 	  target/release/objsearch perceive3d --model ../shared/data/pcl/milk.pcd --scene $$scene --repeat 5 \
 	    --json build/bench/perceive3d.json; \
 	else echo "bench perceive3d: SKIP ($$scene not found)"; fi
-	target/release/objsearch bench vision2d --csv build/bench/vision2d.csv --png build/bench/vision2d.png
+	target/release/objsearch bench vision2d --csv build/bench/vision2d.csv
 
 ## lint: formatting and clippy, as CI would want them.
 lint:

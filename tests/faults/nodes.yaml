@@ -187,6 +187,22 @@ nodes:
           expect: "len(m.detections) == 1 and m.detections[0].instance_id == 'milk_1'"
           timeout: 30
 
+  - node: object_detection_2d
+    params: {models: "{share}/models/cereal {share}/models/coke"}
+    inputs:
+      - topic: camera/rgb/image_raw
+        type: sensor_msgs/Image
+        good_from: check_object_detection_2d:frame
+        before:
+          - topic: camera/rgb/camera_info
+            type: sensor_msgs/CameraInfo
+            msg: {header: {frame_id: camera_rgb_optical_frame}, width: 160, height: 120, K: [150, 0, 79.5, 0, 150, 59.5, 0, 0, 1]}
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "sorted(m.searched) == ['cereal', 'coke'] and len(m.detections) == 0"
+          timeout: 30
+
   - node: room_planner
     args: ["{share}/maps/kitchen.pl"]
     params: {room: kitchen, kb: "{tmp}/planner_kb.pl"}

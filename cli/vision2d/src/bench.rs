@@ -33,8 +33,8 @@ pub struct Args {
     /// Rendered scenes (scene i is drawn with seed i).
     #[arg(long, default_value_t = 240)]
     scenes: u64,
-    /// First scene's seed.
-    #[arg(long, default_value_t = 0)]
+    /// First scene's seed (the reported scenes start at 1000; seeds below 1000 are for development).
+    #[arg(long, default_value_t = 1000)]
     first_seed: u64,
     /// ORB features per image.
     #[arg(long, default_value_t = 1000)]

@@ -1,0 +1,16 @@
+# object_detection_2d's detector (vision2d_cv::detect::DetectParams; a field left out keeps its default).
+# launch/object_detection_2d.launch passes this file as ~config.
+scene_keypoints: 600        # strongest FAST corners kept per frame
+matching:
+  ratio: 0.8                # Lowe's ratio test
+  max_distance: 80          # largest Hamming distance of a match (of 256 bits)
+  cross_check: true
+  distinct_radius: 6.0      # px: copies of one object point from several training views do not reject each other
+estimator: magsac           # findHomography: ransac or magsac (USAC_MAGSAC)
+inlier_threshold: 2.0       # px
+max_iterations: 2000
+estimator_confidence: 0.995
+refinements: 5              # least-squares re-estimation rounds on the inliers
+min_inliers: 10
+min_area: 300.0             # px², the located quadrilateral
+max_colour_distance: 0.7    # Bhattacharyya distance between the model's and the region's hue x saturation
