@@ -16,7 +16,7 @@ use vision2d::{
 pub const HUE_BINS: usize = 30;
 /// Saturation bins of the colour histograms (few: lighting moves saturation more than hue).
 pub const SAT_BINS: usize = 8;
-/// σ (in bins) of the Gaussian smoothing of every histogram, so that a small colour shift (lighting, shading,
+/// σ (in bins) of the Gaussian smoothing of every histogram (circular along hue), so that a small colour shift (lighting, shading,
 /// blur) moves weight into neighbouring bins instead of out of the comparison; flat-coloured objects have
 /// spiky histograms that two bins' shift would make disjoint.
 pub const HISTOGRAM_SMOOTHING: f64 = 1.0;
@@ -75,16 +75,30 @@ pub fn hs_histogram_of_hsv(hsv: &Mat, mask: &Mat) -> Result<Mat, Error> {
         &Vector::from_slice(&[0.0f32, 180.0, 0.0, 256.0]),
         false,
     )?;
+    // Hue is circular (red sits at both ends of 0..180): smooth over hue rows padded by wrapping around.
+    let pad = (3.0 * HISTOGRAM_SMOOTHING).ceil() as i32;
+    let mut padded = Mat::default();
+    opencv::core::copy_make_border(
+        &hist,
+        &mut padded,
+        pad,
+        pad,
+        0,
+        0,
+        opencv::core::BORDER_WRAP,
+        opencv::core::Scalar::all(0.0),
+    )?;
     let mut smoothed = Mat::default();
     imgproc::gaussian_blur(
-        &hist,
+        &padded,
         &mut smoothed,
         Size::new(0, 0),
         HISTOGRAM_SMOOTHING,
         HISTOGRAM_SMOOTHING,
         opencv::core::BORDER_REPLICATE,
     )?;
-    let mut hist = smoothed;
+    let rows = opencv::core::Rect::new(0, pad, SAT_BINS as i32, HUE_BINS as i32);
+    let mut hist = smoothed.roi(rows)?.try_clone()?;
     let total = opencv::core::sum_elems(&hist)?[0];
     if total > 0.0 {
         let mut normalised = Mat::default();
