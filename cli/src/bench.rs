@@ -14,7 +14,7 @@ pub enum Bench {
     /// Time for our POMDP solver to reach SARSOP's 60-second lower bound on the standard models.
     Pomdp(pomdp::Args),
     /// Multirobot search: 1000 trials of one Table 1 column per method.
-    Team(team::Args),
+    Team(Box<team::Args>),
     /// The simulated RGB-D camera and laser: frames per second of 640×480 RGB-D on one core.
     Rgbd(rgbd::Args),
     /// 2D detection over OpenCV: our BRIEF detector beside OpenCV's ORB on the opencv-doc photos and rendered
@@ -33,7 +33,7 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Vsearch(args) => vsearch::run(args),
         Bench::Problog(args) => problog::run(args),
         Bench::Pomdp(args) => pomdp::run(args),
-        Bench::Team(args) => team::run(args),
+        Bench::Team(args) => team::run(*args),
         Bench::Rgbd(args) => rgbd::run(args),
         Bench::Vision2d { args } => {
             let mut all = vec![OsString::from("bench")];

@@ -6,6 +6,7 @@
 //!    confidence threshold), the cereal face's corner error, the 3D position error from the registered depth,
 //!    and frames per second with two models, from wall time and from the thread's CPU time (one core; the
 //!    machine may be shared).
+//!
 //! A detection is correct when its quadrilateral's centre lies within a quarter of the true quadrilateral's
 //! diagonal of the true centre; an object counts as present when at least half of it is visible.
 
@@ -353,7 +354,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 ));
             }
         }
-        if (seed + 1 - args.first_seed) % 40 == 0 {
+        if (seed + 1 - args.first_seed).is_multiple_of(40) {
             eprintln!(
                 "bench vision2d: {} / {} scenes",
                 seed + 1 - args.first_seed,

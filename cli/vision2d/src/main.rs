@@ -60,7 +60,7 @@ enum Command {
 }
 
 fn write_png(path: &std::path::Path, image: &opencv::core::Mat) -> Result<(), String> {
-    let ok = imgcodecs::imwrite(&path.display().to_string(), image, &Vector::new())
+    let ok = imgcodecs::imwrite(path.display().to_string(), image, &Vector::new())
         .map_err(|e| format!("{}: {e}", path.display()))?;
     if !ok {
         return Err(format!("{}: OpenCV could not write it", path.display()));

@@ -317,3 +317,41 @@ pub fn object_images(pixels_per_metre: f64) -> Result<[Mat; 2], vision2d_cv::Err
         to_mat(w, h, &rgb)?,
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenes_are_seeded_and_their_truth_is_where_the_object_is() {
+        let a = render(1000).unwrap();
+        let b = render(1000).unwrap();
+        assert_eq!(a.image.data_bytes().unwrap(), b.image.data_bytes().unwrap());
+        assert_eq!(a.truth, b.truth);
+        assert_eq!(a.truth.len(), 1, "seed 1000: the cereal alone");
+        assert!(
+            render(1003).unwrap().truth.is_empty(),
+            "every fourth scene is empty"
+        );
+        assert_eq!(render(1002).unwrap().truth.len(), 2);
+        // The truth's centre in the image is the projection of its 3D centre (up to the face's offset).
+        let k = Intrinsics::kinect();
+        for t in &a.truth {
+            let c = t.centre;
+            let (u, v) = (k.cx + k.fx * c[0] / c[2], k.cy + k.fy * c[1] / c[2]);
+            let mid = [
+                t.corners.iter().map(|p| p[0]).sum::<f64>() / 4.0,
+                t.corners.iter().map(|p| p[1]).sum::<f64>() / 4.0,
+            ];
+            assert!((u - mid[0]).hypot(v - mid[1]) < 15.0, "{t:?}");
+            assert!(t.visible > 0.0 && (0.6..1.7).contains(&c[2]), "{t:?}");
+        }
+    }
+
+    #[test]
+    fn the_object_images_have_the_objects_proportions() {
+        let [cereal, coke] = object_images(1500.0).unwrap();
+        assert_eq!((cereal.cols(), cereal.rows()), (128, 192));
+        assert_eq!((coke.cols(), coke.rows()), (99, 183));
+    }
+}

@@ -78,7 +78,7 @@ pub fn locate(
             // Apparent width: the mean length of the top and bottom edges.
             let edge = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
             let pixels = 0.5 * (edge(corners[0], corners[1]) + edge(corners[3], corners[2]));
-            if !(pixels > 1.0) {
+            if pixels.is_nan() || pixels <= 1.0 {
                 return None;
             }
             (camera.fx * face_width_m / pixels, RangeSource::KnownSize)

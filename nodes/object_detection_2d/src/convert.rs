@@ -11,8 +11,8 @@ use vision2d_cv::detect::Located;
 /// The detector name in every detection.
 pub const DETECTOR: &str = "brief_homography_colour";
 
-/// A registered depth image in metres (32FC1 metres or 16UC1 millimetres, little-endian), row-major
-/// `width × height`; fails naming the problem.
+/// A registered depth image in metres, row-major `width × height`.
+#[derive(Debug)]
 pub struct Depth {
     /// Width in pixels.
     pub width: usize,
@@ -22,7 +22,8 @@ pub struct Depth {
     pub metres: Vec<f32>,
 }
 
-/// Converts a depth image message.
+/// Converts a depth image message (32FC1 metres or 16UC1 millimetres, little-endian); fails naming the
+/// problem.
 pub fn depth(msg: &sensor_msgs::Image) -> Result<Depth, String> {
     let bytes = match msg.encoding.as_str() {
         "32FC1" => 4,
@@ -50,7 +51,7 @@ pub fn depth(msg: &sensor_msgs::Image) -> Result<Depth, String> {
         } else {
             metres.extend(
                 row.chunks_exact(2)
-                    .map(|b| u16::from_le_bytes([b[0], b[1]]) as f32 * 1e-3),
+                    .map(|b| u16::from_le_bytes([b[0], b[1]]) as f32 / 1000.0),
             );
         }
     }
