@@ -269,6 +269,25 @@ impl Layout {
         grid
     }
 
+    /// Draws door `name` into `grid` (a map of this layout) closed (its opening occupied) or open (free), as a
+    /// simulator closes a door mid-run; fails, changing nothing, for a door the layout lacks.
+    pub fn draw_door(
+        &self,
+        grid: &mut OccupancyGrid,
+        name: &str,
+        open: bool,
+    ) -> Result<(), String> {
+        let door = self.doors.iter().find(|d| d.name == name).ok_or_else(|| {
+            let names: Vec<&str> = self.doors.iter().map(|d| d.name.as_str()).collect();
+            format!(
+                "no door {name:?} in the layout (doors: {})",
+                names.join(", ")
+            )
+        })?;
+        fill(grid, &door.rect, if open { FREE } else { OCCUPIED });
+        Ok(())
+    }
+
     /// The room containing the point, if any (the first listed, when rooms overlap).
     pub fn room_at(&self, x: f64, y: f64) -> Option<&Room> {
         self.rooms.iter().find(|r| contains(&r.rect, x, y))
@@ -352,6 +371,25 @@ waypoints:
 ",
         )
         .unwrap()
+    }
+
+    #[test]
+    fn a_door_closes_and_opens_again_and_an_unknown_door_is_named() {
+        let layout = two_rooms();
+        let open = layout.draw().unwrap();
+        let mut grid = open.clone();
+        let name = layout.doors[0].name.clone();
+        let [x0, y0, x1, y1] = layout.doors[0].rect;
+        let (cx, cy) = grid
+            .world_to_cell((x0 + x1) / 2.0, (y0 + y1) / 2.0)
+            .unwrap();
+        layout.draw_door(&mut grid, &name, false).unwrap();
+        assert_eq!(grid.get(cx, cy), Some(OCCUPIED));
+        layout.draw_door(&mut grid, &name, true).unwrap();
+        assert_eq!(grid, open);
+        let err = layout.draw_door(&mut grid, "trapdoor", false).unwrap_err();
+        assert!(err.contains("trapdoor") && err.contains(&name), "{err}");
+        assert_eq!(grid, open);
     }
 
     #[test]

@@ -8,6 +8,8 @@
 //! - [`TeamPacket`]: field for field `objsearch_msgs/TeamBelief`, with a compact binary encoding.
 //! - [`run_trial`], [`run_trials`]: the team simulator (R robots, K targets, CSR, travel budget, seeded);
 //!   [`run_trial_with_changes`] with doors that close during a trial ([`MapChange`]).
+//! - [`live`]: the same search on live inputs (readings by range and bearing, packets, maps that change),
+//!   the model behind the `vs_planner` node, and the simulated detector of `grid_camera_sim`.
 //!
 //! # How the paper's §4.2 set-up is read (Table 1, Figs. 5–6)
 //! - Sensing (docs/models.md §5): one protocol for every method, an analysis at the end of each
@@ -32,6 +34,7 @@
 //!   1; CSR = 0 makes every robot search exactly as it would alone (tested).
 
 mod error;
+pub mod live;
 mod merge;
 pub mod office;
 mod packet;

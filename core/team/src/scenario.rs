@@ -5,7 +5,10 @@ use crate::error::{check, Error};
 use crate::sim::TeamConfig;
 use rand::seq::SliceRandom;
 use rand::Rng;
-use vsearch::{Belief, ConvPolicy, DistanceField, ObservationModel, SearchGrid, Traversability};
+use vsearch::{
+    Belief, ConvPolicy, DistanceField, Kernel, ObservationModel, SearchGrid, TabularPolicy,
+    Traversability,
+};
 
 /// The initial belief of every target (the same for every robot).
 ///
@@ -103,6 +106,22 @@ impl World {
             model,
             policy,
         })
+    }
+
+    /// A world on `grid` whose policy extends the kernel of side `kernel_side` (odd; at most the map's
+    /// size: smaller maps get the largest odd side that fits) extracted from the trained `baseline`, with
+    /// rotations (Eq. 7–9′): how every paper-B experiment and the live planner build their policy.
+    pub fn from_baseline(
+        grid: SearchGrid,
+        model: ObservationModel,
+        baseline: &TabularPolicy,
+        kernel_side: usize,
+    ) -> Result<Self, Error> {
+        let fit = grid.width().min(grid.height()).min(kernel_side);
+        let side = if fit.is_multiple_of(2) { fit - 1 } else { fit };
+        let kernel = Kernel::extract(baseline, side.max(1), true)?;
+        let policy = ConvPolicy::new(&kernel, &grid)?;
+        World::new(grid, model, policy)
     }
 }
 

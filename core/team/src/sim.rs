@@ -26,7 +26,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vsearch::{
     discount_by_distance, DistanceField, HotSpotParams, HotSpotPlanner, Observation, Policy,
-    SearchGrid, Sensed, Traversability, View,
+    Sensed, View,
 };
 
 /// How robots choose targets and cells (the rows of the paper's Table 1, and our extended method).
@@ -483,11 +483,19 @@ fn step_robot(
     let goal = match (robot.goal, pursued) {
         (Some(goal), Some(_)) => goal,
         _ => {
-            let Some(goal) = choose_action(world, config, planner, robot, &field, weights)? else {
+            let rules = Rules {
+                world,
+                config,
+                planner,
+            };
+            let Some(action) =
+                rules.choose_action(&mut robot.state, &mut robot.rng, &field, &[], weights)?
+            else {
                 return Ok(());
             };
-            robot.goal = Some(goal);
-            goal
+            robot.policy_calls += usize::from(action.policy_called);
+            robot.goal = Some(action.goal);
+            action.goal
         }
     };
     let next = first_step(grid, trav, &field, goal).unwrap_or(robot.cell);
@@ -530,127 +538,170 @@ fn step_robot(
     state.decay_action_map();
     Ok(())
 }
-
-/// The robot's next action by its method: sets its target and returns the goal cell (`None` when no target
-/// is left). `field` holds the distances from the robot's cell.
-fn choose_action(
-    world: &World,
-    config: &TeamConfig,
-    planner: &HotSpotPlanner,
-    robot: &mut Robot,
-    field: &DistanceField,
-    weights: &mut [f64],
-) -> Result<Option<usize>, Error> {
-    let (grid, trav) = (&world.grid, &world.trav);
-    let state = &mut robot.state;
-    let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
-    let mut territory = Vec::new();
-    let target = match config.method {
-        Method::Random => pursued.or_else(|| {
-            let open: Vec<usize> = (0..config.targets)
-                .filter(|&t| !state.discovered()[t])
-                .collect();
-            open.choose(&mut robot.rng).copied()
-        }),
-        Method::Heuristic => {
-            let peak = |t: usize| state.belief(t).get(state.belief(t).argmax());
-            (0..config.targets)
-                .filter(|&t| !state.discovered()[t])
-                .fold(None, |best: Option<usize>, t| match best {
-                    Some(b) if peak(b) >= peak(t) => Some(b),
-                    _ => Some(t),
-                })
-        }
-        Method::Proposed => {
-            territory = vec![1.0; grid.len()];
-            let paper = TargetChoice::paper(config.hot_spots.gamma);
-            state.choose_target(trav, field, &territory, &paper)
-        }
-        Method::ProposedExtensions => {
-            territory = state.territory(trav, field, &config.choice)?;
-            state.choose_target(trav, field, &territory, &config.choice)
-        }
-    };
-    state.set_current_target(target);
-    let Some(target) = target else {
-        return Ok(None);
-    };
-    let goal = match config.method {
-        Method::Random => {
-            let reachable: Vec<usize> = grid
-                .free_cells()
-                .filter(|&c| c != robot.cell && field.get(c).is_finite())
-                .collect();
-            reachable
-                .choose(&mut robot.rng)
-                .copied()
-                .unwrap_or(robot.cell)
-        }
-        Method::Heuristic => {
-            let b = state.belief(target).probs();
-            let (mut best, mut top) = (Vec::new(), 0.0);
-            for c in grid.free_cells().filter(|&c| field.get(c).is_finite()) {
-                if b[c] > top {
-                    (best, top) = (vec![c], b[c]);
-                } else if b[c] == top {
-                    best.push(c);
-                }
-            }
-            best.choose(&mut robot.rng).copied().unwrap_or(robot.cell)
-        }
-        Method::Proposed => {
-            world.policy.action_weights(state.belief(target), weights);
-            robot.policy_calls += 1;
-            if config.ablation == Ablation::NoSecondLook {
-                weights[robot.cell] = 0.0;
-            }
-            explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
-        }
-        Method::ProposedExtensions => {
-            match state.verify_cell(target, field, &territory, &config.choice) {
-                Some(cell) => cell,
-                None => {
-                    world.policy.action_weights(state.belief(target), weights);
-                    robot.policy_calls += 1;
-                    weights
-                        .iter_mut()
-                        .zip(&territory)
-                        .for_each(|(w, t)| *w *= t);
-                    // Exploring, a second look from where the robot stands is worth little.
-                    weights[robot.cell] = 0.0;
-                    explore(grid, trav, config, planner, weights, field, &mut robot.rng)?
-                }
-            }
-        }
-    };
-    Ok(Some(goal))
+/// What a robot chooses by: the world it plans on, the team configuration (method, hot-spot planning,
+/// target choice) and the hot-spot planner. One way to choose for the simulator and for a live robot
+/// ([`crate::live::LiveSearch`]).
+pub(crate) struct Rules<'a> {
+    /// The map, sensor and policy.
+    pub world: &'a World,
+    /// The method and its parameters.
+    pub config: &'a TeamConfig,
+    /// The hot-spot planner of `config.hot_spots`.
+    pub planner: &'a HotSpotPlanner,
 }
 
-/// The goal from the policy's action `weights`: the first hot spot of the best Eq. 10 path, or, with
-/// [`Ablation::NoHotSpots`], the reachable cell of the highest Eq. 9b-discounted
-/// weight (the lowest index among ties); the robot's own cell when no reachable cell has weight.
-fn explore(
-    grid: &SearchGrid,
-    trav: &Traversability,
-    config: &TeamConfig,
-    planner: &HotSpotPlanner,
-    weights: &[f64],
-    field: &DistanceField,
-    rng: &mut ChaCha8Rng,
-) -> Result<usize, Error> {
-    let robot = field.source();
-    if config.ablation == Ablation::NoHotSpots {
-        let discounted = discount_by_distance(weights, field, config.hot_spots.gamma);
-        let best = discounted
-            .iter()
-            .enumerate()
-            .filter(|&(_, &w)| w > 0.0)
-            .fold(None, |best: Option<(usize, f64)>, (j, &w)| match best {
-                Some((_, b)) if b >= w => best,
-                _ => Some((j, w)),
-            });
-        return Ok(best.map_or(robot, |(j, _)| j));
+/// A chosen action: the cell to go to and analyse, and the hot spots of the Eq. 10 path it begins (the goal
+/// alone for the methods without hot spots).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Action {
+    /// The goal cell.
+    pub goal: usize,
+    /// The hot spots in visiting order, the goal first.
+    pub route: Vec<usize>,
+    /// True when the convolutional policy was asked for action weights.
+    pub policy_called: bool,
+}
+
+impl Rules<'_> {
+    /// The robot's next action by its method: sets its target in `state` and returns the action (`None`
+    /// when no target is left). `field` holds the distances from the robot's cell; cells in `excluded` (goals
+    /// the robot could not reach) are never chosen as goals.
+    pub(crate) fn choose_action(
+        &self,
+        state: &mut TeamState,
+        rng: &mut ChaCha8Rng,
+        field: &DistanceField,
+        excluded: &[usize],
+        weights: &mut [f64],
+    ) -> Result<Option<Action>, Error> {
+        let (world, config) = (self.world, self.config);
+        let (grid, trav) = (&world.grid, &world.trav);
+        let here = field.source();
+        let pursued = state.current_target().filter(|&t| !state.discovered()[t]);
+        let mut territory = Vec::new();
+        let target = match config.method {
+            Method::Random => pursued.or_else(|| {
+                let open: Vec<usize> = (0..config.targets)
+                    .filter(|&t| !state.discovered()[t])
+                    .collect();
+                open.choose(rng).copied()
+            }),
+            Method::Heuristic => {
+                let peak = |t: usize| state.belief(t).get(state.belief(t).argmax());
+                (0..config.targets)
+                    .filter(|&t| !state.discovered()[t])
+                    .fold(None, |best: Option<usize>, t| match best {
+                        Some(b) if peak(b) >= peak(t) => Some(b),
+                        _ => Some(t),
+                    })
+            }
+            Method::Proposed => {
+                territory = vec![1.0; grid.len()];
+                let paper = TargetChoice::paper(config.hot_spots.gamma);
+                state.choose_target(trav, field, &territory, &paper)
+            }
+            Method::ProposedExtensions => {
+                territory = state.territory(trav, field, &config.choice)?;
+                state.choose_target(trav, field, &territory, &config.choice)
+            }
+        };
+        state.set_current_target(target);
+        let Some(target) = target else {
+            return Ok(None);
+        };
+        let allowed = |c: usize| field.get(c).is_finite() && !excluded.contains(&c);
+        let single = |goal: usize| Action {
+            goal,
+            route: vec![goal],
+            policy_called: false,
+        };
+        let action = match config.method {
+            Method::Random => {
+                let reachable: Vec<usize> = grid
+                    .free_cells()
+                    .filter(|&c| c != here && allowed(c))
+                    .collect();
+                single(reachable.choose(rng).copied().unwrap_or(here))
+            }
+            Method::Heuristic => {
+                let b = state.belief(target).probs();
+                let (mut best, mut top) = (Vec::new(), 0.0);
+                for c in grid.free_cells().filter(|&c| allowed(c)) {
+                    if b[c] > top {
+                        (best, top) = (vec![c], b[c]);
+                    } else if b[c] == top {
+                        best.push(c);
+                    }
+                }
+                single(best.choose(rng).copied().unwrap_or(here))
+            }
+            Method::Proposed => {
+                world.policy.action_weights(state.belief(target), weights);
+                if config.ablation == Ablation::NoSecondLook {
+                    weights[here] = 0.0;
+                }
+                excluded.iter().for_each(|&c| weights[c] = 0.0);
+                self.explore(weights, field, rng)?
+            }
+            Method::ProposedExtensions => {
+                match state
+                    .verify_cell(target, field, &territory, &config.choice)
+                    .filter(|c| !excluded.contains(c))
+                {
+                    Some(cell) => single(cell),
+                    None => {
+                        world.policy.action_weights(state.belief(target), weights);
+                        weights
+                            .iter_mut()
+                            .zip(&territory)
+                            .for_each(|(w, t)| *w *= t);
+                        // Exploring, a second look from where the robot stands is worth little.
+                        weights[here] = 0.0;
+                        excluded.iter().for_each(|&c| weights[c] = 0.0);
+                        self.explore(weights, field, rng)?
+                    }
+                }
+            }
+        };
+        Ok(Some(action))
     }
-    let path = planner.plan_with_field(grid, trav, weights, field, rng)?;
-    Ok(path.next().unwrap_or(robot))
+
+    /// The action from the policy's action `weights`: the best Eq. 10 path through hot spots, or, with
+    /// [`Ablation::NoHotSpots`], the reachable cell of the highest Eq. 9b-discounted weight (the lowest index
+    /// among ties); the robot's own cell when no reachable cell has weight.
+    fn explore(
+        &self,
+        weights: &[f64],
+        field: &DistanceField,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Action, Error> {
+        let (grid, trav, config) = (&self.world.grid, &self.world.trav, self.config);
+        let robot = field.source();
+        let route = if config.ablation == Ablation::NoHotSpots {
+            let discounted = discount_by_distance(weights, field, config.hot_spots.gamma);
+            let best = discounted
+                .iter()
+                .enumerate()
+                .filter(|&(_, &w)| w > 0.0)
+                .fold(None, |best: Option<(usize, f64)>, (j, &w)| match best {
+                    Some((_, b)) if b >= w => best,
+                    _ => Some((j, w)),
+                });
+            vec![best.map_or(robot, |(j, _)| j)]
+        } else {
+            let path = self
+                .planner
+                .plan_with_field(grid, trav, weights, field, rng)?;
+            if path.order.is_empty() {
+                vec![robot]
+            } else {
+                path.order
+            }
+        };
+        Ok(Action {
+            goal: route[0],
+            route,
+            policy_called: true,
+        })
+    }
 }

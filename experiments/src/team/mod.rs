@@ -13,7 +13,7 @@ use crate::output::progress;
 use std::path::Path;
 use std::time::Instant;
 use team::{Method, PriorSpec, SensorWorld, Summary, TargetChoice, TeamConfig, World};
-use vsearch::{ConvPolicy, HotSpotParams, Kernel, ObservationModel, SearchGrid, TabularPolicy};
+use vsearch::{HotSpotParams, ObservationModel, SearchGrid, TabularPolicy};
 
 /// Flags common to the team experiments.
 #[derive(clap::Args, Clone, Debug)]
@@ -212,11 +212,7 @@ impl Baseline {
 
     /// The world on `grid`: the kernel (at most the map's size) extended to it.
     pub fn world(&self, grid: SearchGrid) -> Result<World, team::Error> {
-        let fit = grid.width().min(grid.height()).min(self.kernel_side);
-        let side = if fit.is_multiple_of(2) { fit - 1 } else { fit };
-        let kernel = Kernel::extract(&self.policy, side.max(1), true)?;
-        let policy = ConvPolicy::new(&kernel, &grid)?;
-        World::new(grid, self.model, policy)
+        World::from_baseline(grid, self.model, &self.policy, self.kernel_side)
     }
 
     /// [`Baseline::world`] on an open `side`×`side` map, the error as a message.
