@@ -13,6 +13,7 @@ add_message_files(FILES
   BeliefArray.msg
   TeamBelief.msg
   GoalReport.msg
+  SearchResult.msg
 )
 add_service_files(FILES
   GetRoomPrior.srv

@@ -9,6 +9,7 @@ use gridmap::layout::Layout;
 use gridmap::Pose2;
 use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs, std_msgs};
 
+pub mod grid_search;
 pub mod move_base_client;
 
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
