@@ -22,6 +22,15 @@ false_positive: 0.002
 locate_sigma: 0.0
 locate_growth: 0.1
 
+# Method: proposed_extensions ("Proposed + extensions", a separate row of the team experiments: no second look
+# from the robot's own cell while exploring, teammates' targets and surroundings down-weighted, belief peaks
+# verified) or proposed (the paper's method only). On the office floor the paper's Proposed with the 7x7
+# baseline's kernel stays at its cell: the kernel has little contrast, so Eq. 9b's discount makes the robot's
+# own cell the only hot spot once its surroundings are seen (docs/models.md; measured: objsearch experiment
+# office --trials 40, accuracy 0.075 at distance 8; from (28, 7) to the conference room the team simulator
+# localises 0 of 20 targets with Proposed, 18 of 20 with the extensions).
+method: proposed_extensions
+
 # Policy and planning: baseline policy file (objsearch experiment office writes one; this one is
 # config/baseline-7x7.json, seed 1), kernel side, hot-spot seeds, hot spots in the Eq. 10 path, Eq. 9b exponent,
 # found threshold (belief in one cell), seed of the hill climbing.

@@ -398,9 +398,18 @@ fn read_setup() -> Result<LiveSetup, String> {
         .next()
         .unwrap_or("robot")
         .to_string();
+    let method = match node_support::string("~method", "proposed_extensions").as_str() {
+        "proposed" => Method::Proposed,
+        "proposed_extensions" => Method::ProposedExtensions,
+        other => {
+            return Err(format!(
+                "parameter ~method must be proposed (the paper's) or proposed_extensions, got {other:?}"
+            ))
+        }
+    };
     let d = TeamConfig::default();
     let config = TeamConfig {
-        method: Method::Proposed,
+        method,
         threshold: node_support::number("~found_threshold", d.threshold)?,
         hot_spots: HotSpotParams {
             seeds: gs::whole("~hot_spot_seeds", d.hot_spots.seeds)?,
