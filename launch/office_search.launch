@@ -6,12 +6,13 @@
      map_server's set_door to close door `close_door`; map_server publishes the map with the door drawn shut and
      base_sim, the detector and the planner all take it (the planner replans; a goal base_sim can no longer
      reach ends not-arrived and is replanned). close_door:=none keeps every door open.
-     The conference room has two doors: with the target there and its west door closing, the robot goes round
-     through the east door. base_sim drives at `speed` m/s (the real robot's 0.5 m/s makes a test slow).
+     The conference room has two doors: with every door open the robot enters it through the east door, next to
+     the target (measured: found in 43 s, 31 m); with the east door closing 8 s after the launch it goes round
+     through the west door. base_sim drives at `speed` m/s (the real robot's 0.5 m/s makes a test slow).
      rviz:=true shows the map, the robot, the target's heat map, the hot-spot plan and the goal
      (launch/office_search.rviz; the heat-map display follows the target named coke).
      roslaunch objsearch office_search.launch [target:=coke] [x:=40.5 y:=13.0] [start_x:=28.0 start_y:=7.0]
-       [close_door:=conference_room_door_1] [close_after:=12] [seed:=1] [speed:=2.0] [rviz:=true] -->
+       [close_door:=conference_room_door_2] [close_after:=8] [seed:=1] [speed:=2.0] [rviz:=true] -->
 <launch>
   <arg name="target" default="coke" doc="the target's name"/>
   <arg name="x" default="40.5" doc="where the target is: x in the map frame (m)"/>
@@ -19,8 +20,8 @@
   <arg name="start_x" default="28.0" doc="the robot's start x (m): in the corridor, west of the conference room"/>
   <arg name="start_y" default="7.0" doc="the robot's start y (m)"/>
   <arg name="start_yaw" default="0.0" doc="the robot's start heading (rad)"/>
-  <arg name="close_door" default="conference_room_door_1" doc="the door that closes mid-run (a door of maps/office_floor.layout.yaml), or none"/>
-  <arg name="close_after" default="12" doc="seconds after the launch when the door closes"/>
+  <arg name="close_door" default="conference_room_door_2" doc="the door that closes mid-run (a door of maps/office_floor.layout.yaml), or none"/>
+  <arg name="close_after" default="8" doc="seconds after the launch when the door closes"/>
   <arg name="seed" default="1" doc="seed of the simulated detector's noise"/>
   <arg name="speed" default="2.0" doc="base_sim's top speed (m/s)"/>
   <arg name="rviz" default="false" doc="open rviz on the search"/>

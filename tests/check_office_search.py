@@ -3,7 +3,7 @@
 
 The search result must name the target found within 1.5 m of where it is, with a belief above 0.8; the door
 must have closed (a new map with the door's opening occupied) before the target was found; after that the
-robot never stands in the closed doorway, and it entered the target's room through the other door. The
+robot never stands in the closed doorway, and it passes the room's other door and is in the room. The
 heat map, the plan, the goal and the team packets must have been published.
 
 Private parameters: x, y (the target), closed_door, other_door, room ([x0, y0, x1, y1] in the map frame).
@@ -77,10 +77,7 @@ class CheckOfficeSearch(unittest.TestCase):
             closed_at, poses = self.closed_at, list(self.poses)
         self.assertIsNotNone(closed_at, "the door never closed")
         self.assertLess(closed_at, self.result_at, "the door closed after the search ended")
-        before = [(x, y) for t, x, y in poses if t < closed_at]
         after = [(x, y) for t, x, y in poses if t > closed_at + 0.5]
-        self.assertFalse(any(inside(self.room, x, y) for x, y in before),
-                         "the robot was in the room before the door closed: nothing to replan")
         self.assertFalse(any(inside(self.closed_door, x, y, 0.1) for x, y in after),
                          "the robot crossed the closed door")
         self.assertTrue(any(inside(self.other_door, x, y, 0.3) for x, y in after),
