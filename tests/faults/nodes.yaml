@@ -252,3 +252,27 @@ nodes:
           topic: scan
           type: sensor_msgs/LaserScan
           expect: "len(m.ranges) > 0"
+
+  - node: vs_planner
+    params: {baseline: "{share}/config/baseline-7x7.json", targets: coke, robot_id: robot1}
+    companions:
+      - {node: map_server, args: ["{share}/maps/office_floor.yaml"], ready: {service: static_map}}
+      - {node: base_sim, params: {x: 28.0, y: 7.0}}
+    ready: {topic: belief_map/coke, type: nav_msgs/OccupancyGrid}
+    inputs:
+      - topic: detections
+        type: objsearch_msgs/DetectionArray
+        good:
+          header: {frame_id: base_link, stamp: $now}
+          sensor_pose_map: {position: {x: 28.0, y: 7.0}, orientation: {w: 1.0}}
+          has_sensor_pose_map: true
+          searched: [coke]
+          detections: []
+        answer:
+          topic: team_belief
+          type: objsearch_msgs/TeamBelief
+          expect: "m.robot_id == 'robot1' and len(m.beliefs) == 48 * 15"
+      - topic: map
+        type: nav_msgs/OccupancyGrid
+        good_from_topic: map
+        answer: {topic: belief_map/coke, type: nav_msgs/OccupancyGrid, expect: "len(m.data) == 48 * 15"}
