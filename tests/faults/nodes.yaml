@@ -276,3 +276,14 @@ nodes:
         type: nav_msgs/OccupancyGrid
         good_from_topic: map
         answer: {topic: belief_map/coke, type: nav_msgs/OccupancyGrid, expect: "len(m.data) == 48 * 15"}
+
+  - node: team_relay
+    params: {robots: "robot1 robot2", csr: 1.0, seed: 1}
+    inputs:
+      - topic: /robot1/team_belief
+        type: objsearch_msgs/TeamBelief
+        good: {header: {frame_id: map, stamp: $now}, robot_id: robot1, sequence: 1}
+        answer:
+          topic: /robot2/teammate_beliefs
+          type: objsearch_msgs/TeamBelief
+          expect: "m.robot_id == 'robot1'"
