@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -70,8 +71,8 @@ octomap::OcTreeKey key_of(const octomap::OcTree &tree, double x, double y, doubl
   return key;
 }
 
-/// Header fields of a .bt file, parsed the way octomap::AbstractOcTree::readHeader does.
-struct BinaryHeader {
+/// Header fields of a .bt or .ot file, parsed the way octomap::AbstractOcTree::readHeader does.
+struct FileHeader {
   std::string id;
   unsigned long long size = 0;
   double resolution = 0.0;
@@ -79,16 +80,19 @@ struct BinaryHeader {
 };
 
 const char *const kBinaryFileHeader = "# Octomap OcTree binary file";
+const char *const kFullFileHeader = "# Octomap OcTree file";
 
-BinaryHeader parse_binary_header(const std::string &bytes, const std::string &path) {
+FileHeader parse_header(const std::string &bytes, const std::string &path, int32_t format) {
+  const bool binary = format == OCTO_SHIM_BINARY;
+  const char *const expected = binary ? kBinaryFileHeader : kFullFileHeader;
   const std::string first_line = bytes.substr(0, bytes.find('\n'));
-  if (first_line.compare(0, std::strlen(kBinaryFileHeader), kBinaryFileHeader) != 0)
-    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is not an OctoMap binary tree: its first line is not \"" +
-                               kBinaryFileHeader + "\"");
+  if (first_line.compare(0, std::strlen(expected), expected) != 0)
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is not an OctoMap " + (binary ? "binary (.bt)" : "full (.ot)") +
+                               " tree: its first line is not \"" + expected + "\"");
   std::istringstream s(bytes);
   std::string line;
   std::getline(s, line);
-  BinaryHeader header;
+  FileHeader header;
   bool data_found = false, size_found = false;
   std::string token;
   while (!data_found && (s >> token)) {
@@ -142,6 +146,80 @@ void scan_node(const std::string &bytes, std::size_t &offset, unsigned depth, un
   for (unsigned i = 0; i < inner; ++i) scan_node(bytes, offset, depth + 1, nodes, path);
 }
 
+/// Walks one node of the full (.ot) node stream (a 4-byte float log-odds value, then a byte with one bit per
+/// existing child, then the children's records), counting nodes; fails on a short stream, a non-finite value or
+/// too deep a tree.
+void scan_full_node(const std::string &bytes, std::size_t &offset, unsigned depth, unsigned long long &nodes,
+                    const std::string &path) {
+  if (offset + sizeof(float) + 1 > bytes.size())
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is truncated: the node data ends after " + std::to_string(nodes) +
+                               " nodes");
+  float value;
+  std::memcpy(&value, bytes.data() + offset, sizeof value);
+  const unsigned char children = static_cast<unsigned char>(bytes[offset + sizeof value]);
+  offset += sizeof value + 1;
+  ++nodes;
+  if (!std::isfinite(value))
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is corrupt: node " + std::to_string(nodes) + " has a non-finite value");
+  if (children != 0 && depth >= 16)
+    fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is corrupt: its nodes nest deeper than octomap's 16 levels");
+  for (unsigned child = 0; child < 8; ++child)
+    if (children & (1u << child)) scan_full_node(bytes, offset, depth + 1, nodes, path);
+}
+
+/// The number of nodes the node stream of a file of `format` holds from `offset` (checking it on the way).
+unsigned long long scan_nodes(const std::string &bytes, std::size_t offset, int32_t format, bool empty,
+                              const std::string &path) {
+  unsigned long long nodes = 0;
+  if (empty) return nodes;
+  if (format == OCTO_SHIM_BINARY) {
+    nodes = 1;  // the root
+    scan_node(bytes, offset, 0, nodes, path);
+  } else {
+    scan_full_node(bytes, offset, 0, nodes, path);
+  }
+  return nodes;
+}
+
+void require_format(int32_t format) {
+  if (format != OCTO_SHIM_BINARY && format != OCTO_SHIM_FULL)
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "unknown file format " + std::to_string(format));
+}
+
+void check_probability(double p, const char *what) {
+  if (!(p > 0.0 && p < 1.0))
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string(what) + " must lie strictly between 0 and 1, got " +
+                                              std::to_string(p));
+}
+
+/// The pose as octomap's, after checking it is finite with a unit quaternion.
+octomap::pose6d pose_of(const OctoShimPose &pose) {
+  const double *t = pose.translation, *q = pose.rotation;
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(t[i]))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "sensor origin " + point_text(t[0], t[1], t[2]) + " is not finite");
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(std::isfinite(norm) && std::fabs(norm - 1.0) < 1e-3)) {
+    std::ostringstream text;
+    text << "sensor pose: rotation (w " << q[0] << ", x " << q[1] << ", y " << q[2] << ", z " << q[3]
+         << ") is not a unit quaternion";
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, text.str());
+  }
+  return octomap::pose6d(octomap::point3d(static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2])),
+                         octomath::Quaternion(static_cast<float>(q[0]), static_cast<float>(q[1]),
+                                              static_cast<float>(q[2]), static_cast<float>(q[3])));
+}
+
+/// Index range [first, last] of the cells along one axis whose centres lie in [lo, hi), clipped to [0, n); the
+/// cell containing the middle when the interval holds no centre (a leaf smaller than a cell). Empty: first > last.
+void cell_range(double lo, double hi, double origin, double resolution, long n, long &first, long &last) {
+  first = static_cast<long>(std::ceil((lo - origin) / resolution - 0.5));
+  last = static_cast<long>(std::ceil((hi - origin) / resolution - 0.5)) - 1;
+  if (last < first) first = last = static_cast<long>(std::floor((0.5 * (lo + hi) - origin) / resolution));
+  first = std::max(first, 0L);
+  last = std::min(last, n - 1);
+}
+
 std::string read_whole_file(const std::string &path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) fail(OBJSEARCH_SHIM_IO, "cannot open '" + path + "': " + std::strerror(errno));
@@ -170,30 +248,80 @@ int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, ObjsearchShimE
 
 void octo_shim_tree_free(OctoShimTree *tree) { delete tree; }
 
-int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points,
-                                     const double *origin, double max_range, size_t *inserted,
+int32_t octo_shim_set_sensor_model(OctoShimTree *tree, const OctoShimSensorModel *model, ObjsearchShimError *err) {
+  return guarded(err, [&] {
+    require(tree, "tree");
+    require(model, "sensor model");
+    const OctoShimSensorModel &m = *model;
+    check_probability(m.prob_hit, "prob_hit");
+    check_probability(m.prob_miss, "prob_miss");
+    check_probability(m.clamping_min, "clamping_min");
+    check_probability(m.clamping_max, "clamping_max");
+    check_probability(m.occupancy_threshold, "occupancy_threshold");
+    if (!(m.prob_miss < 0.5 && m.prob_hit > 0.5))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "prob_miss must be below 0.5 and prob_hit above it, got miss " +
+                                                std::to_string(m.prob_miss) + ", hit " + std::to_string(m.prob_hit));
+    if (!(m.clamping_min < m.occupancy_threshold && m.occupancy_threshold < m.clamping_max))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
+           "need clamping_min < occupancy_threshold < clamping_max, got " + std::to_string(m.clamping_min) + ", " +
+               std::to_string(m.occupancy_threshold) + ", " + std::to_string(m.clamping_max));
+    tree->tree.setProbHit(m.prob_hit);
+    tree->tree.setProbMiss(m.prob_miss);
+    tree->tree.setClampingThresMin(m.clamping_min);
+    tree->tree.setClampingThresMax(m.clamping_max);
+    tree->tree.setOccupancyThres(m.occupancy_threshold);
+  });
+}
+
+int32_t octo_shim_sensor_model(const OctoShimTree *tree, OctoShimSensorModel *out, ObjsearchShimError *err) {
+  return guarded(err, [&] {
+    require(tree, "tree");
+    require(out, "output pointer");
+    const octomap::OcTree &t = tree->tree;
+    *out = OctoShimSensorModel{t.getProbHit(), t.getProbMiss(), t.getClampingThresMin(), t.getClampingThresMax(),
+                               t.getOccupancyThres()};
+  });
+}
+
+int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points, const OctoShimPose *sensor,
+                                     double max_range, int32_t discretize, int32_t lazy, size_t *inserted,
                                      ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
-    require(origin, "origin");
+    require(sensor, "sensor pose");
     require(inserted, "inserted count");
     *inserted = 0;
     if (num_points > 0) require(xyz, "xyz buffer");
     if (std::isnan(max_range)) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "max_range is NaN");
-    key_of(tree->tree, origin[0], origin[1], origin[2], "sensor origin");
+    const octomap::pose6d frame = pose_of(*sensor);
+    const octomap::point3d origin = frame.trans();
+    key_of(tree->tree, origin.x(), origin.y(), origin.z(), "sensor origin");
     octomap::Pointcloud scan;
     scan.reserve(num_points);
+    std::vector<std::size_t> index;  // input index of each kept point, for the error message
+    index.reserve(num_points);
     for (std::size_t i = 0; i < num_points; ++i) {
       const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
       if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) continue;
-      key_of(tree->tree, x, y, z, "point " + std::to_string(i));
       scan.push_back(x, y, z);
+      index.push_back(i);
+    }
+    scan.transform(frame);
+    for (std::size_t j = 0; j < scan.size(); ++j) {
+      const octomap::point3d &p = scan[j];
+      key_of(tree->tree, p.x(), p.y(), p.z(), "point " + std::to_string(index[j]));
     }
     ConsoleCapture console;
-    tree->tree.insertPointCloud(scan, octomap::point3d(static_cast<float>(origin[0]), static_cast<float>(origin[1]),
-                                                       static_cast<float>(origin[2])),
-                                max_range);
+    tree->tree.insertPointCloud(scan, origin, max_range, lazy != 0, discretize != 0);
     *inserted = scan.size();
+  });
+}
+
+int32_t octo_shim_prune(OctoShimTree *tree, ObjsearchShimError *err) {
+  return guarded(err, [&] {
+    require(tree, "tree");
+    tree->tree.updateInnerOccupancy();
+    tree->tree.prune();
   });
 }
 
@@ -211,16 +339,30 @@ int32_t octo_shim_query(const OctoShimTree *tree, double x, double y, double z, 
   });
 }
 
-int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, ObjsearchShimError *err) {
+int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, const OctoShimBox *box, OctoShimLeaves *out,
+                                  ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(out, "output pointer");
     *out = OctoShimLeaves{nullptr, 0};
     std::vector<OctoShimLeaf> leaves;
-    for (auto it = tree->tree.begin_leafs(), end = tree->tree.end_leafs(); it != end; ++it) {
-      if (!tree->tree.isNodeOccupied(*it)) continue;
-      const octomap::point3d centre = it.getCoordinate();
-      leaves.push_back(OctoShimLeaf{centre.x(), centre.y(), centre.z(), it.getSize(), it->getOccupancy()});
+    const octomap::OcTree &t = tree->tree;
+    auto keep = [&](const octomap::OcTreeNode &node, const octomap::point3d &centre, double size) {
+      if (t.isNodeOccupied(node))
+        leaves.push_back(OctoShimLeaf{centre.x(), centre.y(), centre.z(), size, node.getOccupancy()});
+    };
+    if (box == nullptr) {
+      for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) keep(*it, it.getCoordinate(), it.getSize());
+    } else {
+      for (int i = 0; i < 3; ++i)
+        if (!(box->min[i] <= box->max[i]))
+          fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "bounding box: min " + point_text(box->min[0], box->min[1], box->min[2]) +
+                                                    " is not below max " +
+                                                    point_text(box->max[0], box->max[1], box->max[2]));
+      const octomap::OcTreeKey lo = key_of(t, box->min[0], box->min[1], box->min[2], "bounding box corner");
+      const octomap::OcTreeKey hi = key_of(t, box->max[0], box->max[1], box->max[2], "bounding box corner");
+      for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it)
+        keep(*it, it.getCoordinate(), it.getSize());
     }
     if (leaves.empty()) return;
     out->leaves = static_cast<OctoShimLeaf *>(std::malloc(leaves.size() * sizeof(OctoShimLeaf)));
@@ -248,14 +390,51 @@ int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, ObjsearchS
   });
 }
 
-int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, ObjsearchShimError *err) {
+int32_t octo_shim_project(const OctoShimTree *tree, const OctoShimGrid *grid, double z_min, double z_max,
+                          int8_t *cells, ObjsearchShimError *err) {
+  return guarded(err, [&] {
+    require(tree, "tree");
+    require(grid, "grid");
+    const OctoShimGrid &g = *grid;
+    if (g.width == 0 || g.height == 0) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "grid has no cells");
+    require(cells, "cell buffer");
+    if (!(std::isfinite(g.resolution) && g.resolution > 0))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "grid resolution must be finite and positive");
+    if (!(z_min < z_max))
+      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "height band: z_min " + std::to_string(z_min) + " is not below z_max " +
+                                                std::to_string(z_max));
+    const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
+    std::fill(cells, cells + n, static_cast<int8_t>(-1));
+    const octomap::OcTree &t = tree->tree;
+    if (t.getRoot() == nullptr) return;
+    const double x_max = g.origin_x + g.width * g.resolution, y_max = g.origin_y + g.height * g.resolution;
+    const octomap::OcTreeKey lo = key_of(t, g.origin_x, g.origin_y, z_min, "grid corner");
+    const octomap::OcTreeKey hi = key_of(t, x_max, y_max, z_max, "grid corner");
+    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
+      const double half = 0.5 * it.getSize();
+      const octomap::point3d c = it.getCoordinate();
+      long i0, i1, j0, j1;
+      cell_range(c.x() - half, c.x() + half, g.origin_x, g.resolution, g.width, i0, i1);
+      cell_range(c.y() - half, c.y() + half, g.origin_y, g.resolution, g.height, j0, j1);
+      const int8_t value = t.isNodeOccupied(*it) ? 100 : 0;
+      for (long j = j0; j <= j1; ++j)
+        for (long i = i0; i <= i1; ++i) {
+          int8_t &cell = cells[static_cast<std::size_t>(j) * g.width + static_cast<std::size_t>(i)];
+          if (value > cell) cell = value;
+        }
+    }
+  });
+}
+
+int32_t octo_shim_write_file(const OctoShimTree *tree, const char *path, int32_t format, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(tree, "tree");
     require(path, "path");
+    require_format(format);
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     if (!file) fail(OBJSEARCH_SHIM_IO, std::string("cannot open '") + path + "' for writing: " + std::strerror(errno));
     ConsoleCapture console;
-    const bool written = tree->tree.writeBinaryConst(file);
+    const bool written = format == OCTO_SHIM_BINARY ? tree->tree.writeBinaryConst(file) : tree->tree.write(file);
     file.close();
     if (!written || file.fail()) {
       const std::string why = console.text();
@@ -264,27 +443,30 @@ int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, Objse
   });
 }
 
-int32_t octo_shim_read_binary(const char *path_c, OctoShimTree **out, ObjsearchShimError *err) {
+int32_t octo_shim_read_file(const char *path_c, int32_t format, OctoShimTree **out, ObjsearchShimError *err) {
   return guarded(err, [&] {
     require(path_c, "path");
     require(out, "output pointer");
+    require_format(format);
     *out = nullptr;
     const std::string path(path_c);
     const std::string bytes = read_whole_file(path);
-    const BinaryHeader header = parse_binary_header(bytes, path);
-    unsigned long long nodes = 0;
-    std::size_t offset = header.data_offset;
-    if (header.size > 0) {
-      nodes = 1;  // the root
-      scan_node(bytes, offset, 0, nodes, path);
-    }
+    const FileHeader header = parse_header(bytes, path, format);
+    const unsigned long long nodes = scan_nodes(bytes, header.data_offset, format, header.size == 0, path);
     if (nodes != header.size)
       fail(OBJSEARCH_SHIM_FORMAT, "'" + path + "' is corrupt: its header declares " + std::to_string(header.size) +
                                  " nodes, the data holds " + std::to_string(nodes));
     std::unique_ptr<OctoShimTree> tree(new OctoShimTree(header.resolution));
-    std::istringstream stream(bytes);
     ConsoleCapture console;
-    if (!tree->tree.readBinary(stream)) {
+    std::istringstream stream(bytes);
+    bool read;
+    if (format == OCTO_SHIM_BINARY) {
+      read = tree->tree.readBinary(stream);
+    } else {
+      stream.seekg(static_cast<std::streamoff>(header.data_offset));
+      read = header.size == 0 || tree->tree.readData(stream);
+    }
+    if (!read) {
       const std::string why = console.text();
       fail(OBJSEARCH_SHIM_FORMAT, "octomap rejected '" + path + "'" + (why.empty() ? "" : ": " + why));
     }

@@ -59,21 +59,70 @@ int32_t octo_shim_tree_new(double resolution, OctoShimTree **out, ObjsearchShimE
 /** Frees a tree; NULL is ignored. */
 void octo_shim_tree_free(OctoShimTree *tree);
 
+/** The sensor model of a tree: probabilities of the voxel update on a hit and a miss, clamping limits of the
+ * occupancy probability, and the threshold from which a voxel counts as occupied. */
+typedef struct OctoShimSensorModel {
+  double prob_hit;
+  double prob_miss;
+  double clamping_min;
+  double clamping_max;
+  double occupancy_threshold;
+} OctoShimSensorModel;
+
+/** A rigid transform: translation (m) and unit quaternion (w, x, y, z). */
+typedef struct OctoShimPose {
+  double translation[3];
+  double rotation[4];
+} OctoShimPose;
+
+/** An axis-aligned box (m): min <= max on every axis. */
+typedef struct OctoShimBox {
+  double min[3];
+  double max[3];
+} OctoShimBox;
+
+/** A 2D grid in the tree's xy plane: `width` x `height` cells of edge `resolution`, cell (0, 0)'s corner at
+ * (origin_x, origin_y), row-major from there (nav_msgs/OccupancyGrid's layout). */
+typedef struct OctoShimGrid {
+  double origin_x;
+  double origin_y;
+  double resolution;
+  uint32_t width;
+  uint32_t height;
+} OctoShimGrid;
+
+/** Sets the tree's sensor model: 0 < prob_miss < 0.5 < prob_hit < 1, 0 < clamping_min < occupancy_threshold
+ * < clamping_max < 1. */
+int32_t octo_shim_set_sensor_model(OctoShimTree *tree, const OctoShimSensorModel *model, ObjsearchShimError *err);
+
+/** The tree's sensor model. */
+int32_t octo_shim_sensor_model(const OctoShimTree *tree, OctoShimSensorModel *out, ObjsearchShimError *err);
+
 /**
- * octomap::OcTree::insertPointCloud: casts a ray from `origin` (3 doubles) to each of the `num_points` xyz float
- * triples, marking the traversed voxels free and the end points occupied. Non-finite points are skipped;
- * `max_range` < 0 means unlimited. `inserted` receives the number of points used.
+ * octomap::OcTree::insertPointCloud of `num_points` xyz float triples given in the sensor's frame, whose pose in
+ * the tree's frame is `sensor` (octomap's Pointcloud::transform moves them, the ray origin is the sensor's
+ * position): each ray marks the voxels it crosses free and its end voxel occupied. Non-finite points are
+ * skipped; `max_range` < 0 means unlimited; `discretize` != 0 casts one ray per end voxel instead of one per
+ * point (octomap's discretize option); `lazy` != 0 leaves the inner nodes stale and the tree unpruned until
+ * octo_shim_prune (octomap's lazy_eval). `inserted` receives the number of points used. Fails, leaving the tree
+ * unchanged, when a transformed point or the origin lies outside the tree's range.
  */
-int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points,
-                                     const double *origin, double max_range, size_t *inserted,
+int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points, const OctoShimPose *sensor,
+                                     double max_range, int32_t discretize, int32_t lazy, size_t *inserted,
                                      ObjsearchShimError *err);
+
+/** Brings the inner nodes up to date (octomap::OcTree::updateInnerOccupancy, needed after lazy insertions) and
+ * prunes the tree: merges every node whose eight children are equal leaves (octomap::OcTree::prune). */
+int32_t octo_shim_prune(OctoShimTree *tree, ObjsearchShimError *err);
 
 /** Occupancy of the voxel containing (x, y, z). */
 int32_t octo_shim_query(const OctoShimTree *tree, double x, double y, double z, OctoShimOccupancy *out,
                         ObjsearchShimError *err);
 
-/** All occupied leaves (pruned leaves are bigger than the resolution). */
-int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, OctoShimLeaves *out, ObjsearchShimError *err);
+/** The occupied leaves (pruned leaves are bigger than the resolution): all of them when `box` is NULL, else
+ * those intersecting the box. */
+int32_t octo_shim_occupied_leaves(const OctoShimTree *tree, const OctoShimBox *box, OctoShimLeaves *out,
+                                  ObjsearchShimError *err);
 
 /** Frees the array of octo_shim_occupied_leaves and zeroes it; safe on a zeroed value. */
 void octo_shim_leaves_release(OctoShimLeaves *leaves);
@@ -81,11 +130,24 @@ void octo_shim_leaves_release(OctoShimLeaves *leaves);
 /** Size figures of the tree. */
 int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, ObjsearchShimError *err);
 
-/** Writes the tree's maximum-likelihood map as an OctoMap binary file (.bt); the tree is not modified. */
-int32_t octo_shim_write_binary(const OctoShimTree *tree, const char *path, ObjsearchShimError *err);
+/**
+ * Projects the leaves between heights z_min and z_max onto `grid`, writing width * height cells to `cells`:
+ * 100 where an occupied leaf lies over the cell within the band, else 0 where a free one does, else -1
+ * (never observed). z_min < z_max.
+ */
+int32_t octo_shim_project(const OctoShimTree *tree, const OctoShimGrid *grid, double z_min, double z_max,
+                          int8_t *cells, ObjsearchShimError *err);
 
-/** Reads an OctoMap binary file (.bt) into a new tree, after checking its header and node stream. */
-int32_t octo_shim_read_binary(const char *path, OctoShimTree **out, ObjsearchShimError *err);
+/** OctoMap's two file formats: .bt (maximum-likelihood, each leaf free or occupied) and .ot (full
+ * probabilities). */
+typedef enum OctoShimFormat { OCTO_SHIM_BINARY = 0, OCTO_SHIM_FULL = 1 } OctoShimFormat;
+
+/** Writes the tree as an OctoMap file of `format`; the tree is not modified. */
+int32_t octo_shim_write_file(const OctoShimTree *tree, const char *path, int32_t format, ObjsearchShimError *err);
+
+/** Reads an OctoMap file of `format` into a new tree, after checking its header and node stream (a sensor
+ * model is not stored in either format: the tree gets octomap's defaults). */
+int32_t octo_shim_read_file(const char *path, int32_t format, OctoShimTree **out, ObjsearchShimError *err);
 
 #ifdef __cplusplus
 }

@@ -2,13 +2,17 @@
 //!
 //! The C++ side (`shim/octomap_shim.cpp`) wraps one `octomap::OcTree` behind an opaque handle and the C header
 //! `shim/octomap_shim.h`; [`sys`] holds the raw bindgen bindings. [`OcTree`] is the safe owner of such a tree:
-//! build it at a resolution, insert point clouds by ray casting from the sensor origin
-//! ([`OcTree::insert_point_cloud`]), query points ([`OcTree::occupancy`]), list the occupied leaves
-//! ([`OcTree::occupied_leaves`]) and store it as an OctoMap binary file ([`OcTree::write_bt`],
-//! [`OcTree::read_bt`]).
+//! build it at a resolution with a [`SensorModel`] (hit and miss probabilities, clamping), integrate point
+//! clouds and laser scans by octomap's own ray casting from the sensor's pose ([`OcTree::insert_point_cloud`],
+//! [`OcTree::insert_scan`]), prune it, query points ([`OcTree::occupancy`]), list the occupied leaves in a
+//! bounding box ([`OcTree::occupied_leaves`]), project a height band onto a 2D occupancy grid
+//! ([`OcTree::project`]), measure it ([`OcTree::stats`]) and store it in OctoMap's files ([`OcTree::write`],
+//! [`OcTree::read`]: `.bt` and `.ot`).
 //!
 //! Every shim entry point catches all C++ exceptions and checks its inputs (points inside the tree's range,
-//! `.bt` headers and node streams) before octomap sees them; failures come back as an [`ShimError`].
+//! file headers and node streams) before octomap sees them; failures come back as an [`ShimError`].
+
+mod types;
 
 use std::ffi::CString;
 use std::os::unix::ffi::OsStrExt;
@@ -23,6 +27,9 @@ shim_support::bindings!(
 );
 
 pub use shim_support::{ShimError, ShimErrorKind};
+pub use types::{
+    BoundingBox, FileFormat, GridGeometry, HeightBand, Insertion, LaserScan, Pose, SensorModel,
+};
 
 /// Occupancy of the voxel containing a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,49 +91,117 @@ impl OcTree {
         OcTree::adopt(raw)
     }
 
-    /// Reads an OctoMap binary file (`.bt`, as written by [`OcTree::write_bt`] or octomap's tools).
-    pub fn read_bt(path: impl AsRef<Path>) -> Result<Self, ShimError> {
+    /// An empty tree at `resolution` with the sensor model `model`.
+    pub fn with_sensor_model(resolution: f64, model: &SensorModel) -> Result<Self, ShimError> {
+        let mut tree = OcTree::new(resolution)?;
+        tree.set_sensor_model(model)?;
+        Ok(tree)
+    }
+
+    /// Replaces the sensor model (see [`SensorModel`] for the constraints on its numbers).
+    pub fn set_sensor_model(&mut self, model: &SensorModel) -> Result<(), ShimError> {
+        let raw = model.to_sys();
+        call(|err| unsafe { sys::octo_shim_set_sensor_model(self.raw.as_ptr(), &raw, err) })
+    }
+
+    /// The sensor model in use.
+    pub fn sensor_model(&self) -> Result<SensorModel, ShimError> {
+        let mut raw = SensorModel::default().to_sys();
+        call(|err| unsafe { sys::octo_shim_sensor_model(self.raw.as_ptr(), &mut raw, err) })?;
+        Ok(SensorModel::from_sys(&raw))
+    }
+
+    /// Reads an OctoMap file of `format` (as written by [`OcTree::write`] or octomap's tools); the tree gets
+    /// octomap's default sensor model (neither format stores one).
+    pub fn read(path: impl AsRef<Path>, format: FileFormat) -> Result<Self, ShimError> {
         let path = c_path(path.as_ref())?;
         let mut raw = std::ptr::null_mut();
-        call(|err| unsafe { sys::octo_shim_read_binary(path.as_ptr(), &mut raw, err) })?;
+        call(|err| unsafe {
+            sys::octo_shim_read_file(path.as_ptr(), format.to_sys(), &mut raw, err)
+        })?;
         OcTree::adopt(raw)
     }
 
-    /// Writes the tree's maximum-likelihood map (each leaf free or occupied) as an OctoMap binary file.
-    pub fn write_bt(&self, path: impl AsRef<Path>) -> Result<(), ShimError> {
+    /// Writes the tree as an OctoMap file of `format`: [`FileFormat::Binary`] (`.bt`) keeps the
+    /// maximum-likelihood map (each leaf free or occupied), [`FileFormat::Full`] (`.ot`) the probabilities.
+    pub fn write(&self, path: impl AsRef<Path>, format: FileFormat) -> Result<(), ShimError> {
         let path = c_path(path.as_ref())?;
-        call(|err| unsafe { sys::octo_shim_write_binary(self.raw.as_ptr(), path.as_ptr(), err) })
+        call(|err| unsafe {
+            sys::octo_shim_write_file(self.raw.as_ptr(), path.as_ptr(), format.to_sys(), err)
+        })
     }
 
-    /// Integrates one scan (`octomap::OcTree::insertPointCloud`): every ray from `origin` to a point of `xyz`
-    /// (flat x, y, z triples) marks the voxels it crosses free and its end voxel occupied; rays longer than
-    /// `max_range` are cut there and mark no end point. Non-finite points (no return) are skipped. Returns the
-    /// number of points inserted; fails, leaving the tree unchanged, if a point lies outside the tree's range.
+    /// Integrates one scan (`octomap::OcTree::insertPointCloud`): `xyz` (flat x, y, z triples) is in the frame
+    /// of a sensor at `sensor` in the tree's frame; every ray from the sensor's position to a point marks the
+    /// voxels it crosses free and its end voxel occupied; rays longer than the insertion's `max_range` are cut
+    /// there and mark no end point. Non-finite points (no return) are skipped. Returns the number of points
+    /// inserted; fails, leaving the tree unchanged, if a point lies outside the tree's range.
     pub fn insert_point_cloud(
         &mut self,
         xyz: &[f32],
-        origin: [f64; 3],
-        max_range: Option<f64>,
+        sensor: &Pose,
+        insertion: Insertion,
     ) -> Result<usize, ShimError> {
         if xyz.len() % 3 != 0 {
-            return Err(ShimError {
-                kind: ShimErrorKind::InvalidArgument,
-                message: format!("xyz holds {} values, not a multiple of 3", xyz.len()),
-            });
+            return Err(ShimError::invalid_argument(format!(
+                "xyz holds {} values, not a multiple of 3",
+                xyz.len()
+            )));
         }
+        let pose = sensor.to_sys();
         let mut inserted = 0;
         call(|err| unsafe {
             sys::octo_shim_insert_point_cloud(
                 self.raw.as_ptr(),
                 xyz.as_ptr(),
                 xyz.len() / 3,
-                origin.as_ptr(),
-                max_range.unwrap_or(-1.0),
+                &pose,
+                insertion.max_range.unwrap_or(-1.0),
+                i32::from(insertion.discretize),
+                i32::from(insertion.lazy),
                 &mut inserted,
                 err,
             )
         })?;
         Ok(inserted)
+    }
+
+    /// Integrates a planar laser scan taken at `sensor` (the scanner's frame: beams in its xy plane, angles
+    /// from its x axis): its returns within the scan's valid range become a point cloud inserted as by
+    /// [`OcTree::insert_point_cloud`]. Returns the number of beams inserted.
+    pub fn insert_scan(
+        &mut self,
+        scan: &LaserScan,
+        sensor: &Pose,
+        insertion: Insertion,
+    ) -> Result<usize, ShimError> {
+        let xyz = scan.points()?;
+        self.insert_point_cloud(&xyz, sensor, insertion)
+    }
+
+    /// Brings the inner nodes up to date (needed after [`Insertion::lazy`] insertions) and prunes the tree:
+    /// every node whose eight children are equal leaves becomes one leaf (less memory, the same map).
+    pub fn prune(&mut self) -> Result<(), ShimError> {
+        call(|err| unsafe { sys::octo_shim_prune(self.raw.as_ptr(), err) })
+    }
+
+    /// Projects the leaves within `band` onto `grid`: one value per cell, row-major (nav_msgs/OccupancyGrid's
+    /// layout): 100 where an occupied leaf lies over the cell, else 0 where a free one does, else -1 (never
+    /// observed). Fails if the grid or the band reaches outside the tree's range.
+    pub fn project(&self, grid: &GridGeometry, band: HeightBand) -> Result<Vec<i8>, ShimError> {
+        let raw = grid.to_sys()?;
+        let mut cells = vec![-1i8; grid.width as usize * grid.height as usize];
+        call(|err| unsafe {
+            sys::octo_shim_project(
+                self.raw.as_ptr(),
+                &raw,
+                band.z_min,
+                band.z_max,
+                cells.as_mut_ptr(),
+                err,
+            )
+        })?;
+        Ok(cells)
     }
 
     /// Occupancy of the voxel containing `point`; fails if the point lies outside the tree's range.
@@ -156,13 +231,19 @@ impl OcTree {
         })
     }
 
-    /// Every occupied leaf, in octomap's leaf-iterator order.
-    pub fn occupied_leaves(&self) -> Result<Vec<Leaf>, ShimError> {
+    /// The occupied leaves, in octomap's leaf-iterator order: all of them, or those intersecting `within`.
+    pub fn occupied_leaves(&self, within: Option<&BoundingBox>) -> Result<Vec<Leaf>, ShimError> {
         let mut out = Leaves(sys::OctoShimLeaves {
             leaves: std::ptr::null_mut(),
             count: 0,
         });
-        call(|err| unsafe { sys::octo_shim_occupied_leaves(self.raw.as_ptr(), &mut out.0, err) })?;
+        let raw_box = within.map(|b| b.to_sys());
+        let box_ptr = raw_box
+            .as_ref()
+            .map_or(std::ptr::null(), |b| b as *const sys::OctoShimBox);
+        call(|err| unsafe {
+            sys::octo_shim_occupied_leaves(self.raw.as_ptr(), box_ptr, &mut out.0, err)
+        })?;
         if out.0.count == 0 {
             return Ok(Vec::new());
         }

@@ -1,7 +1,7 @@
 //! A real scan through both shims: PCL reads the milk carton (a crop of a Kinect frame, in the camera's frame),
 //! octomap integrates it from the camera origin.
 
-use octomap_sys::{OcTree, Occupancy};
+use octomap_sys::{Insertion, OcTree, Occupancy, Pose};
 use pcl_sys::PointCloud;
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -14,14 +14,15 @@ fn milk_scan_occupies_exactly_its_end_point_voxels() {
     let milk = PointCloud::read_pcd(path).unwrap();
     let mut tree = OcTree::new(RESOLUTION).unwrap();
     assert_eq!(
-        tree.insert_point_cloud(milk.xyz(), [0.0; 3], None).unwrap(),
+        tree.insert_point_cloud(milk.xyz(), &Pose::at([0.0; 3]), Insertion::default())
+            .unwrap(),
         milk.len()
     );
 
     // octomap's voxel of a coordinate: floor(coordinate / resolution).
     let cell = |p: [f32; 3]| p.map(|v| (f64::from(v) * (1.0 / RESOLUTION)).floor() as i64);
     let end_points: HashSet<_> = milk.points().map(cell).collect();
-    let leaves = tree.occupied_leaves().unwrap();
+    let leaves = tree.occupied_leaves(None).unwrap();
     let volume: f64 = leaves.iter().map(|l| (l.size / RESOLUTION).powi(3)).sum();
     let stats = tree.stats().unwrap();
     println!(

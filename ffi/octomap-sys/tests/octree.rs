@@ -1,6 +1,6 @@
-//! Ray casting, queries, leaf iteration and .bt files of the octomap shim.
+//! Ray casting, queries, leaf iteration and .bt files of the octomap shim (the mapping calls: tests/mapping.rs).
 
-use octomap_sys::{OcTree, Occupancy, ShimErrorKind};
+use octomap_sys::{FileFormat, Insertion, OcTree, Occupancy, Pose, ShimErrorKind};
 
 const RESOLUTION: f64 = 0.05;
 /// A 21 × 21 wall of points at x ≈ 2.0 m, one per voxel (points at voxel centres), seen from the origin.
@@ -20,7 +20,7 @@ fn scanned_tree() -> OcTree {
     let mut xyz = wall();
     xyz.extend([f32::NAN, 0.0, 1.0]); // a missing return is skipped
     assert_eq!(
-        tree.insert_point_cloud(&xyz, [0.0, 0.0, 0.0], None)
+        tree.insert_point_cloud(&xyz, &Pose::at([0.0; 3]), Insertion::default())
             .unwrap(),
         441
     );
@@ -54,7 +54,7 @@ fn ray_casting_marks_free_space_and_occupied_end_points() {
     assert_eq!(tree.occupancy([3.0, 0.0, 0.0]).unwrap(), Occupancy::Unknown);
     assert_eq!(tree.occupancy([1.0, 2.0, 0.0]).unwrap(), Occupancy::Unknown);
 
-    let leaves = tree.occupied_leaves().unwrap();
+    let leaves = tree.occupied_leaves(None).unwrap();
     assert_eq!(leaves.len(), 441, "one occupied leaf per wall point");
     for leaf in &leaves {
         assert!((leaf.size - RESOLUTION).abs() < 1e-9);
@@ -67,7 +67,7 @@ fn ray_casting_marks_free_space_and_occupied_end_points() {
 
     // A second identical scan makes the end points more certain.
     let before = tree.stats().unwrap();
-    tree.insert_point_cloud(&wall(), [0.0, 0.0, 0.0], None)
+    tree.insert_point_cloud(&wall(), &Pose::at([0.0; 3]), Insertion::default())
         .unwrap();
     let twice = probability(tree.occupancy([2.03, 0.01, 0.01]).unwrap());
     assert!(twice > 0.8 && twice < 0.9, "{twice}");
@@ -86,9 +86,13 @@ fn ray_casting_marks_free_space_and_occupied_end_points() {
 #[test]
 fn max_range_cuts_rays_without_end_points() {
     let mut tree = OcTree::new(RESOLUTION).unwrap();
-    tree.insert_point_cloud(&wall(), [0.0, 0.0, 0.0], Some(1.0))
+    let cut = Insertion {
+        max_range: Some(1.0),
+        ..Insertion::default()
+    };
+    tree.insert_point_cloud(&wall(), &Pose::at([0.0; 3]), cut)
         .unwrap();
-    assert!(tree.occupied_leaves().unwrap().is_empty());
+    assert!(tree.occupied_leaves(None).unwrap().is_empty());
     assert!(matches!(
         tree.occupancy([0.5, 0.01, 0.01]).unwrap(),
         Occupancy::Free { .. }
@@ -104,16 +108,26 @@ fn bt_round_trip_preserves_occupied_leaves() {
     let tree = scanned_tree();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("wall.bt");
-    tree.write_bt(&path).unwrap();
-    let back = OcTree::read_bt(&path).unwrap();
+    tree.write(&path, FileFormat::Binary).unwrap();
+    let back = OcTree::read(&path, FileFormat::Binary).unwrap();
     println!(
         "wall.bt: {} bytes, {:?}",
         std::fs::metadata(&path).unwrap().len(),
         back.stats().unwrap()
     );
     let key = |l: &octomap_sys::Leaf| (l.centre.map(f64::to_bits), l.size.to_bits());
-    let mut original: Vec<_> = tree.occupied_leaves().unwrap().iter().map(key).collect();
-    let mut restored: Vec<_> = back.occupied_leaves().unwrap().iter().map(key).collect();
+    let mut original: Vec<_> = tree
+        .occupied_leaves(None)
+        .unwrap()
+        .iter()
+        .map(key)
+        .collect();
+    let mut restored: Vec<_> = back
+        .occupied_leaves(None)
+        .unwrap()
+        .iter()
+        .map(key)
+        .collect();
     original.sort_unstable();
     restored.sort_unstable();
     assert_eq!(original.len(), 441);
@@ -131,8 +145,11 @@ fn bt_round_trip_preserves_occupied_leaves() {
     assert_eq!(back.occupancy([3.0, 0.0, 0.0]).unwrap(), Occupancy::Unknown);
 
     let empty_path = dir.path().join("empty.bt");
-    OcTree::new(0.1).unwrap().write_bt(&empty_path).unwrap();
-    let empty = OcTree::read_bt(&empty_path).unwrap();
+    OcTree::new(0.1)
+        .unwrap()
+        .write(&empty_path, FileFormat::Binary)
+        .unwrap();
+    let empty = OcTree::read(&empty_path, FileFormat::Binary).unwrap();
     assert_eq!(empty.stats().unwrap().num_nodes, 0);
     assert_eq!(empty.stats().unwrap().resolution, 0.1);
 }
@@ -140,19 +157,21 @@ fn bt_round_trip_preserves_occupied_leaves() {
 #[test]
 fn bad_bt_files_give_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let missing = OcTree::read_bt(dir.path().join("missing.bt")).unwrap_err();
+    let missing = OcTree::read(dir.path().join("missing.bt"), FileFormat::Binary).unwrap_err();
     assert_eq!(missing.kind, ShimErrorKind::Io);
     assert!(
         missing.message.contains("missing.bt") && missing.message.contains("No such file"),
         "{missing}"
     );
     assert_eq!(
-        OcTree::read_bt(dir.path()).unwrap_err().kind,
+        OcTree::read(dir.path(), FileFormat::Binary)
+            .unwrap_err()
+            .kind,
         ShimErrorKind::Io
     );
 
     let good = dir.path().join("good.bt");
-    scanned_tree().write_bt(&good).unwrap();
+    scanned_tree().write(&good, FileFormat::Binary).unwrap();
     let bytes = std::fs::read(&good).unwrap();
     let text_end = bytes.windows(5).position(|w| w == b"data\n").unwrap() + 5;
     let header = String::from_utf8(bytes[..text_end].to_vec()).unwrap();
@@ -208,7 +227,7 @@ fn bad_bt_files_give_clear_errors() {
     for (name, content, expected) in cases {
         let path = dir.path().join(name);
         std::fs::write(&path, content).unwrap();
-        let err = OcTree::read_bt(&path).unwrap_err();
+        let err = OcTree::read(&path, FileFormat::Binary).unwrap_err();
         println!("{name}: {err}");
         assert_eq!(err.kind, ShimErrorKind::Format, "{name}: {err}");
         assert!(
@@ -218,13 +237,15 @@ fn bad_bt_files_give_clear_errors() {
         assert!(err.message.contains(name), "{err} names the file");
     }
     let err = scanned_tree()
-        .write_bt("/nonexistent-dir/x.bt")
+        .write("/nonexistent-dir/x.bt", FileFormat::Binary)
         .unwrap_err();
     assert_eq!(err.kind, ShimErrorKind::Io);
     assert!(err.message.contains("/nonexistent-dir/x.bt"), "{err}");
-    let err = scanned_tree().write_bt("/dev/full").unwrap_err();
+    let err = scanned_tree()
+        .write("/dev/full", FileFormat::Binary)
+        .unwrap_err();
     assert!(err.message.starts_with("cannot write '/dev/full'"), "{err}");
-    let err = OcTree::read_bt("/dev/zero").unwrap_err();
+    let err = OcTree::read("/dev/zero", FileFormat::Binary).unwrap_err();
     assert!(err.message.contains("not a regular file"), "{err}");
 }
 
@@ -242,15 +263,23 @@ fn bad_arguments_give_clear_errors() {
     assert_eq!(err.kind, ShimErrorKind::InvalidArgument);
     assert!(err.message.contains("outside the octree's range"), "{err}");
     let err = tree
-        .insert_point_cloud(&[1.0, 0.0, 0.0, 5000.0, 0.0, 0.0], [0.0; 3], None)
+        .insert_point_cloud(
+            &[1.0, 0.0, 0.0, 5000.0, 0.0, 0.0],
+            &Pose::at([0.0; 3]),
+            Insertion::default(),
+        )
         .unwrap_err();
     assert!(err.message.contains("point 1"), "{err}");
     let err = tree
-        .insert_point_cloud(&[1.0, 0.0, 0.0], [f64::NAN, 0.0, 0.0], None)
+        .insert_point_cloud(
+            &[1.0, 0.0, 0.0],
+            &Pose::at([f64::NAN, 0.0, 0.0]),
+            Insertion::default(),
+        )
         .unwrap_err();
     assert!(err.message.contains("sensor origin"), "{err}");
     assert!(tree
-        .insert_point_cloud(&[1.0; 4], [0.0; 3], None)
+        .insert_point_cloud(&[1.0; 4], &Pose::at([0.0; 3]), Insertion::default())
         .unwrap_err()
         .message
         .contains("multiple of 3"));
