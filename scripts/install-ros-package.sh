@@ -2,7 +2,7 @@
 # Installs the ROS side of objsearch into the catkin-style workspace build/ws (run by `make build` after cargo):
 #   build/ws/.catkin                            marks the workspace for roslib's catkin_find
 #   build/ws/lib/objsearch/<node>               copies of the node binaries of nodes/* (from target/release)
-#   build/ws/share/objsearch/                   package.xml and links to launch/, maps/, tests/
+#   build/ws/share/objsearch/                   package.xml and links to config/, launch/, maps/, tests/
 #   build/ws/share/objsearch_msgs/              package.xml and links to msg/, srv/ (for rosmsg, rossrv)
 #   build/ws/lib/python3/dist-packages/objsearch_msgs/   genpy's Python classes (for rospy, rostopic echo)
 # scripts/ros-env.sh puts it on ROS_PACKAGE_PATH, CMAKE_PREFIX_PATH and PYTHONPATH. The repo root is never on
@@ -39,7 +39,7 @@ done
 rm -rf "$ws/share/objsearch"
 mkdir -p "$ws/share/objsearch"
 ln -s "$root/package.xml" "$ws/share/objsearch/package.xml"
-for d in launch maps tests; do ln -s "$root/$d" "$ws/share/objsearch/$d"; done
+for d in config launch maps tests; do ln -s "$root/$d" "$ws/share/objsearch/$d"; done
 
 # The message package, for rosmsg/rossrv and rospack.
 rm -rf "$ws/share/objsearch_msgs"

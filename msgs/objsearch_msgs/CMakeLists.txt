@@ -16,6 +16,7 @@ add_message_files(FILES
 add_service_files(FILES
   GetRoomPrior.srv
   MoveObject.srv
+  SaveOctomap.srv
   SetDoor.srv
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs nav_msgs)

@@ -252,3 +252,35 @@ nodes:
           topic: scan
           type: sensor_msgs/LaserScan
           expect: "len(m.ranges) > 0"
+
+  - node: mapper
+    params: {static_map_service: "", file: "{tmp}/mapper.ot", grid_origin_x: -2.0, grid_origin_y: -2.0, grid_width: 4.0, grid_height: 4.0}
+    ready: {topic: revised_map, type: nav_msgs/OccupancyGrid}
+    inputs:
+      - topic: camera/depth_registered/points
+        type: sensor_msgs/PointCloud2
+        good_from: check_mapper_faults:wall_cloud
+        case_wait: 0.6
+        answer:
+          topic: projected_map
+          type: nav_msgs/OccupancyGrid
+          expect: "100 in m.data"
+      - topic: scan
+        type: sensor_msgs/LaserScan
+        good:
+          header: {frame_id: map}
+          angle_min: -0.5
+          angle_max: 0.5
+          angle_increment: 0.1
+          range_min: 0.1
+          range_max: 5.0
+          ranges: [1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5]
+        case_wait: 0.6
+        answer:
+          topic: projected_map
+          type: nav_msgs/OccupancyGrid
+          expect: "len(m.data) == 80 * 80"
+      - service: save_octomap
+        type: objsearch_msgs/SaveOctomap
+        good: {path: "{tmp}/saved.bt"}
+        answer: {expect: "r.success"}
