@@ -88,22 +88,21 @@ def agreement(mine, theirs, seen, w, h):
     return hits, total
 
 
-def door_cells(grid):
+def door_columns(grid):
+    """The cells of the door's opening, column by column across it (x), leaving out the columns at its jambs."""
     r, ox, oy = grid.info.resolution, grid.info.origin.position.x, grid.info.origin.position.y
-    out = []
-    for j in range(grid.info.height):
-        y = oy + (j + 0.5) * r
-        if not DOOR[1] <= y <= DOOR[3]:
-            continue
-        for i in range(grid.info.width):
-            x = ox + (i + 0.5) * r
-            if DOOR[0] <= x <= DOOR[2]:
-                out.append(j * grid.info.width + i)
-    return out
+    columns = []
+    for i in range(grid.info.width):
+        x = ox + (i + 0.5) * r
+        if DOOR[0] + r < x < DOOR[2] - r:
+            columns.append([j * grid.info.width + i for j in range(grid.info.height)
+                            if DOOR[1] <= oy + (j + 0.5) * r <= DOOR[3]])
+    return columns
 
 
-def occupied_fraction(grid, index):
-    return sum(1 for k in index if grid.data[k] >= 65) / float(len(index))
+def blocked_fraction(grid, columns):
+    """The fraction of the door's columns with an occupied cell: 1 when nothing passes the opening."""
+    return sum(1 for c in columns if any(grid.data[k] >= 65 for k in c)) / float(len(columns))
 
 
 class CheckMapper(unittest.TestCase):
@@ -144,6 +143,10 @@ class CheckMapper(unittest.TestCase):
         print("mapper: %d cells seen, %d occupied: %.1f %% within one cell of the static map's walls and furniture; "
               "%d static occupied cells seen: %.1f %% within one cell of an occupied cell"
               % (len(known), total, 100 * precision, seen_walls, 100 * recall))
+        r, ox, oy = projected.info.resolution, projected.info.origin.position.x, projected.info.origin.position.y
+        stray = sorted((round(ox + (i + 0.5) * r, 3), round(oy + (j + 0.5) * r, 3)) for (i, j) in occupied
+                       if not any((i + di, j + dj) in walls for di in (-2, -1, 0, 1, 2) for dj in (-2, -1, 0, 1, 2)))
+        print("mapper: %d occupied cells more than two cells from the static map's, e.g. %s" % (len(stray), stray[::max(1, len(stray) // 25)]))
         self.assertGreater(total, 300, "the drive saw few occupied cells")
         self.assertGreaterEqual(precision, 0.95)
         self.assertGreaterEqual(recall, 0.95)
@@ -152,23 +155,24 @@ class CheckMapper(unittest.TestCase):
         self.drive(*FACING_DOOR)
         time.sleep(2.0)
         grid = self.revised.get(after=time.time() - 0.5, timeout=10.0)
-        index = door_cells(grid)
-        self.assertGreater(len(index), 20)
-        self.assertLess(occupied_fraction(grid, index), 0.5, "the door starts open")
+        columns = door_columns(grid)
+        self.assertGreater(len(columns), 10)
+        self.assertLess(blocked_fraction(grid, columns), 0.1, "the door starts open")
         rospy.wait_for_service("set_door", timeout=10.0)
         set_door = rospy.ServiceProxy("set_door", SetDoor)
+        # Closed: at least 90 % of the opening's columns blocked; open again: at most 10 %.
         for open_, limit in ((False, 5.0), (True, 10.0)):
             self.assertTrue(set_door("entrance_door", open_).success)
             start = time.time()
             while True:
                 grid = self.revised.get(after=time.time() - 0.01, timeout=10.0)
-                fraction = occupied_fraction(grid, index)
-                if (fraction > 0.5) != open_:
+                fraction = blocked_fraction(grid, columns)
+                if (fraction <= 0.1) if open_ else (fraction >= 0.9):
                     break
-                self.assertLess(time.time() - start, limit, "door still %s in the grid after %.1f s (%.0f %% occupied)"
-                                % ("open" if not open_ else "closed", limit, 100 * fraction))
-            print("mapper: the door %s shows %s in the revised grid after %.2f s (%.0f %% of its cells occupied)"
-                  % ("closed" if not open_ else "opened", "closed" if not open_ else "open", time.time() - start,
+                self.assertLess(time.time() - start, limit, "door not yet %s in the grid after %.1f s (%.0f %% blocked)"
+                                % ("open" if open_ else "closed", limit, 100 * fraction))
+            print("mapper: the door %s shows %s in the revised grid after %.2f s (%.0f %% of its opening blocked)"
+                  % ("opened" if open_ else "closed", "open" if open_ else "closed", time.time() - start,
                      100 * fraction))
 
     def test_3_save_octomap_writes_files_and_refuses_unusable_paths(self):
@@ -183,7 +187,8 @@ class CheckMapper(unittest.TestCase):
             with open(path, "rb") as f:
                 self.assertTrue(f.readline().startswith(first_line))
             self.assertGreater(os.path.getsize(path), 1000)
-        for path, expected in (("/nonexistent-dir/x.bt", "/nonexistent-dir/x.bt"), (os.path.join(folder, "x.pgm"), ".bt")):
+        for path, expected in (("/nonexistent-dir/x.bt", "cannot write /nonexistent-dir/x.bt"),
+                               (os.path.join(folder, "x.pgm"), ".bt")):
             r = save(path)
             self.assertFalse(r.success)
             self.assertIn(expected, r.message)

@@ -1,7 +1,7 @@
 //! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
 
 use clap::Subcommand;
-use experiments::bench::{pomdp, problog, rgbd, team, vision2d, vsearch};
+use experiments::bench::{octomap, pomdp, problog, rgbd, team, vision2d, vsearch};
 
 /// The benchmarks.
 #[derive(Subcommand)]
@@ -18,6 +18,8 @@ pub enum Bench {
     Rgbd(rgbd::Args),
     /// 2D detection: our BRIEF (multi-view and single-view) beside OpenCV's ORB on the opencv-doc image pairs.
     Vision2d(vision2d::Args),
+    /// The mapper's OctoMap insertion of a 640×480 cloud beside octomap's own, and the office floor's projection.
+    Octomap(octomap::Args),
 }
 
 /// Runs a benchmark.
@@ -29,5 +31,6 @@ pub fn run(bench: Bench) -> Result<(), String> {
         Bench::Team(args) => team::run(args),
         Bench::Rgbd(args) => rgbd::run(args),
         Bench::Vision2d(args) => vision2d::run(args),
+        Bench::Octomap(args) => octomap::run(args),
     }
 }

@@ -1,7 +1,9 @@
 //! The speed benchmarks (`objsearch bench …`), one module each, every figure printed beside its peer: our
 //! ProbLog engine beside ProbLog 2.3.0, the POMDP solver beside SARSOP, the grid search and the team
-//! simulator beside their targets, the simulated RGB-D camera beside its 10 fps target, the 2D detector beside OpenCV's ORB.
+//! simulator beside their targets, the simulated RGB-D camera beside its 10 fps target, the 2D detector beside OpenCV's ORB,
+//! the mapper's OctoMap insertion beside octomap's own.
 
+pub mod octomap;
 pub mod pomdp;
 pub mod problog;
 pub mod rgbd;

@@ -178,7 +178,7 @@ fn save(tree: &OcTree, path: &Path) -> Result<String, String> {
     let tmp = dir.join(format!(".{name}.new-{}", std::process::id()));
     let written = tree
         .write(&tmp, format)
-        .map_err(|e| e.to_string())
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
         .and_then(|()| {
             std::fs::File::open(&tmp)
                 .and_then(|f| f.sync_all())

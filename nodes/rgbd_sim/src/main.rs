@@ -3,10 +3,10 @@
 //!
 //! Subscribes `base_pose_ground_truth` (nav_msgs/Odometry, from base_sim: the base's pose in the map) and `map`
 //! (nav_msgs/OccupancyGrid: a door whose opening is mostly occupied in a new map is closed, one that is free is
-//! opened). Publishes, at `~rate` once a pose has arrived, each only while it has subscribers and all with one
-//! stamp: `camera/rgb/image_raw` (rgb8), `camera/depth/image_raw` (32FC1, metres, NaN = no reading; registered
-//! to the colour camera), `camera/rgb/camera_info`, `camera/depth_registered/points` (organised XYZRGB
-//! PointCloud2), all in the optical frame, and `scan` (sensor_msgs/LaserScan) in the laser frame. Latched on
+//! opened). Publishes, at `~rate` once a pose has arrived, each only while it has subscribers and all with the
+//! stamp of the pose they were rendered from: `camera/rgb/image_raw` (rgb8), `camera/depth/image_raw` (32FC1,
+//! metres, NaN = no reading; registered to the colour camera), `camera/rgb/camera_info`,
+//! `camera/depth_registered/points` (organised XYZRGB PointCloud2), all in the optical frame, and `scan` (sensor_msgs/LaserScan) in the laser frame. Latched on
 //! `/tf_static`: base → camera_link → optical frame, base → laser (REP 103/105). Serves `move_object`
 //! (objsearch_msgs/MoveObject) and `set_door` (objsearch_msgs/SetDoor).
 //!
@@ -51,6 +51,9 @@ impl Sim {
         self.scene = self.world.scene();
     }
 }
+
+/// The base's pose in the map (x, y, yaw) and the time it is from.
+type StampedBase = ((f64, f64, f64), rosrust::Time);
 
 /// The sensor topics.
 struct Outputs {
@@ -202,7 +205,9 @@ fn run() -> Result<(), String> {
         })
         .map_err(|e| format!("cannot publish /tf_static: {e}"))?;
 
-    let pose: Arc<Mutex<Option<(f64, f64, f64)>>> = Arc::new(Mutex::new(None));
+    // The base's pose and its stamp: every frame carries the stamp of the pose it was rendered from (else tf
+    // users such as the mapper would place it where the base was at render time, not where it was seen from).
+    let pose: Arc<Mutex<Option<StampedBase>>> = Arc::new(Mutex::new(None));
     let sub = |what: &str, e: rosrust::error::Error| format!("cannot subscribe to {what}: {e}");
     let _pose_sub = {
         let pose = pose.clone();
@@ -210,7 +215,13 @@ fn run() -> Result<(), String> {
             "base_pose_ground_truth",
             1,
             move |msg: nav_msgs::Odometry| match node_support::pose2(&msg.pose.pose) {
-                Ok(p) => *pose.lock().expect("pose lock") = Some((p.x, p.y, p.yaw)),
+                Ok(p) => {
+                    let stamp = match msg.header.stamp {
+                        t if t.sec == 0 && t.nsec == 0 => rosrust::now(),
+                        t => t,
+                    };
+                    *pose.lock().expect("pose lock") = Some(((p.x, p.y, p.yaw), stamp));
+                }
                 Err(why) => {
                     rosrust::ros_err!("rgbd_sim: ignoring base_pose_ground_truth: {why}");
                 }
@@ -301,9 +312,9 @@ fn run() -> Result<(), String> {
     let mut n: u64 = 0;
     while rosrust::is_ok() {
         let base = *pose.lock().expect("pose lock");
-        if let Some(base) = base {
+        if let Some((base, stamp)) = base {
             let scene = sim.lock().expect("simulation lock").scene.clone();
-            publish(&out, &rig, &params, &scene, base, n);
+            publish(&out, &rig, &params, &scene, (base, stamp), n);
             n += 1;
         }
         rate.sleep();
@@ -311,16 +322,19 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-/// One frame and one scan, each topic only when somebody listens.
+/// One frame and one scan from the base's pose at `stamp`, each topic only when somebody listens.
 fn publish(
     out: &Outputs,
     rig: &Rig,
     params: &Params,
     scene: &Scene,
-    base: (f64, f64, f64),
+    (base, stamp): StampedBase,
     n: u64,
 ) {
-    let camera_header = node_support::header(&params.optical_frame);
+    let camera_header = rosrust_msg::std_msgs::Header {
+        stamp,
+        ..node_support::header(&params.optical_frame)
+    };
     let mut sent = Ok(());
     let camera_wanted =
         out.rgb.subscriber_count() + out.depth.subscriber_count() + out.points.subscriber_count()

@@ -1,0 +1,32 @@
+/*
+ * octomap_peer.h: the benchmark's peer, octomap's own point-cloud insertion called directly from C++ (no
+ * checks, no copies beyond octomap's own), behind a C ABI for objsearch-octomap. Returns an ObjsearchShimStatus
+ * (objsearch_shim.h); no C++ exception leaves it.
+ */
+#ifndef OBJSEARCH_OCTOMAP_PEER_H
+#define OBJSEARCH_OCTOMAP_PEER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "objsearch_shim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * `runs` times: a new octomap::OcTree at `resolution`, then, timed with std::chrono::steady_clock, the finite
+ * points of `xyz` (`num_points` float triples in the sensor frame) pushed into an octomap::Pointcloud and
+ * octomap::OcTree::insertPointCloud(cloud, (0, 0, 0), frame, max_range, false, discretize != 0) with `frame`
+ * = the sensor's pose (pose[0..3] translation, pose[3..7] quaternion w, x, y, z). Writes each run's
+ * milliseconds to `ms[run]` and the last tree's number of leaves to `leaves`.
+ */
+int32_t octomap_peer_insert(const float *xyz, size_t num_points, const double *pose, double resolution, double max_range,
+                            int32_t discretize, uint32_t runs, double *ms, size_t *leaves, ObjsearchShimError *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
