@@ -16,14 +16,15 @@ extern "C" {
 #endif
 
 /**
- * `runs` times: a new octomap::OcTree at `resolution`, then, timed with std::chrono::steady_clock, the finite
- * points of `xyz` (`num_points` float triples in the sensor frame) pushed into an octomap::Pointcloud and
- * octomap::OcTree::insertPointCloud(cloud, (0, 0, 0), frame, max_range, false, discretize != 0) with `frame`
- * = the sensor's pose (pose[0..3] translation, pose[3..7] quaternion w, x, y, z). Writes each run's
- * milliseconds to `ms[run]` and the last tree's number of leaves to `leaves`.
+ * Into a new octomap::OcTree at `resolution`: the finite points of `xyz` (`num_points` float triples in the
+ * sensor frame) pushed into an octomap::Pointcloud, then octomap::OcTree::insertPointCloud(cloud, (0, 0, 0),
+ * frame, max_range, false, discretize != 0) with `frame` the sensor's pose (pose[0..3] translation, pose[3..7]
+ * quaternion w, x, y, z). Writes the milliseconds of both steps together, wall (`wall_ms`, steady_clock) and
+ * this thread's CPU (`cpu_ms`, CLOCK_THREAD_CPUTIME_ID), and the tree's number of leaves (`leaves`).
  */
 int32_t octomap_peer_insert(const float *xyz, size_t num_points, const double *pose, double resolution, double max_range,
-                            int32_t discretize, uint32_t runs, double *ms, size_t *leaves, ObjsearchShimError *err);
+                            int32_t discretize, double *wall_ms, double *cpu_ms, size_t *leaves,
+                            ObjsearchShimError *err);
 
 #ifdef __cplusplus
 }

@@ -26,9 +26,12 @@ shim_support::bindings!(
 #[derive(Parser)]
 #[command(name = "objsearch octomap", version)]
 struct Args {
-    /// The clouds (PCD); the first is the insertion benchmark's, all of them build the projection's tree.
-    #[arg(long = "cloud", required = true)]
-    clouds: Vec<PathBuf>,
+    /// The insertion benchmark's cloud (PCD).
+    #[arg(long)]
+    cloud: PathBuf,
+    /// The clouds (PCD) of the projection's tree (with --grid).
+    #[arg(long = "tree-cloud")]
+    tree_clouds: Vec<PathBuf>,
     /// Voxel edge (m).
     #[arg(long, default_value_t = 0.05)]
     resolution: f64,
@@ -42,7 +45,7 @@ struct Args {
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
     runs: u32,
     /// The projection's grid: origin x, origin y (m), width, height (cells), resolution (m).
-    #[arg(long, num_args = 5, value_names = ["X", "Y", "W", "H", "RES"])]
+    #[arg(long, num_args = 5, allow_negative_numbers = true, value_names = ["X", "Y", "W", "H", "RES"])]
     grid: Option<Vec<f64>>,
     /// The projected height band (m).
     #[arg(long, default_value_t = 0.1)]
@@ -55,6 +58,13 @@ struct Args {
     json: Option<PathBuf>,
 }
 
+/// One side's wall and CPU milliseconds.
+#[derive(Serialize)]
+struct Side {
+    wall: Times,
+    cpu: Times,
+}
+
 /// Median, fastest and slowest of some milliseconds, and all of them.
 #[derive(Serialize)]
 struct Times {
@@ -65,11 +75,10 @@ struct Times {
 }
 
 impl Times {
-    fn of(mut runs_ms: Vec<f64>) -> Times {
+    fn of(runs_ms: Vec<f64>) -> Times {
         let mut sorted = runs_ms.clone();
         sorted.sort_by(f64::total_cmp);
         let median_ms = sorted[sorted.len() / 2];
-        runs_ms.shrink_to_fit();
         Times {
             median_ms,
             min_ms: sorted[0],
@@ -87,9 +96,12 @@ struct InsertReport {
     resolution: f64,
     max_range: f64,
     discretize: bool,
-    ours: Times,
-    octomap: Times,
-    ratio: f64,
+    ours: Side,
+    octomap: Side,
+    /// Ours over octomap's own, median CPU time.
+    cpu_ratio: f64,
+    /// Ours over octomap's own, median wall time.
+    wall_ratio: f64,
     ours_leaves: usize,
     octomap_leaves: usize,
 }
@@ -107,7 +119,7 @@ struct ProjectReport {
     tree_nodes: usize,
     tree_leaves: usize,
     tree_memory_bytes: usize,
-    times: Times,
+    times: Side,
 }
 
 #[derive(Serialize)]
@@ -134,23 +146,31 @@ fn insertion(args: &Args) -> Insertion {
     }
 }
 
-/// `runs` insertions of `cloud` into new trees through octomap-sys: (milliseconds, leaves of the last tree).
-fn ours(args: &Args, cloud: &pcd::Cloud) -> Result<(Vec<f64>, usize), String> {
-    let mut ms = Vec::new();
-    let mut leaves = 0;
-    for _ in 0..args.runs {
-        let mut tree = OcTree::new(args.resolution).map_err(|e| e.to_string())?;
-        let start = Instant::now();
-        tree.insert_point_cloud(&cloud.xyz, &cloud.pose, insertion(args))
-            .map_err(|e| e.to_string())?;
-        ms.push(start.elapsed().as_secs_f64() * 1e3);
-        leaves = tree.stats().map_err(|e| e.to_string())?.num_leaf_nodes;
-    }
-    Ok((ms, leaves))
+/// This thread's CPU time (ms).
+fn thread_cpu_ms() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the live local.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 * 1e3 + t.tv_nsec as f64 * 1e-6
 }
 
-/// The same through the C++ peer.
-fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(Vec<f64>, usize), String> {
+/// One insertion of `cloud` into a new tree through octomap-sys: (wall ms, CPU ms, leaves).
+fn ours(args: &Args, cloud: &pcd::Cloud) -> Result<(f64, f64, usize), String> {
+    let mut tree = OcTree::new(args.resolution).map_err(|e| e.to_string())?;
+    let (start, cpu_start) = (Instant::now(), thread_cpu_ms());
+    tree.insert_point_cloud(&cloud.xyz, &cloud.pose, insertion(args))
+        .map_err(|e| e.to_string())?;
+    let cpu = thread_cpu_ms() - cpu_start;
+    let wall = start.elapsed().as_secs_f64() * 1e3;
+    let leaves = tree.stats().map_err(|e| e.to_string())?.num_leaf_nodes;
+    Ok((wall, cpu, leaves))
+}
+
+/// The same through the C++ peer, octomap's own call.
+fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(f64, f64, usize), String> {
     let p = &cloud.pose;
     let pose = [
         p.translation[0],
@@ -161,8 +181,7 @@ fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(Vec<f64>, usize), String> {
         p.rotation[2],
         p.rotation[3],
     ];
-    let mut ms = vec![0.0; args.runs as usize];
-    let mut leaves = 0;
+    let (mut wall, mut cpu, mut leaves) = (0.0, 0.0, 0);
     shim_support::call(|err| unsafe {
         sys::octomap_peer_insert(
             cloud.xyz.as_ptr(),
@@ -171,14 +190,14 @@ fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(Vec<f64>, usize), String> {
             args.resolution,
             args.max_range,
             i32::from(args.discretize),
-            args.runs,
-            ms.as_mut_ptr(),
+            &mut wall,
+            &mut cpu,
             &mut leaves,
             err,
         )
     })
     .map_err(|e| format!("the octomap peer: {e}"))?;
-    Ok((ms, leaves))
+    Ok((wall, cpu, leaves))
 }
 
 fn project(args: &Args, clouds: &[pcd::Cloud], grid: &[f64]) -> Result<ProjectReport, String> {
@@ -206,12 +225,13 @@ fn project(args: &Args, clouds: &[pcd::Cloud], grid: &[f64]) -> Result<ProjectRe
         tree.insert_point_cloud(&cloud.xyz, &cloud.pose, insertion(args))
             .map_err(|e| e.to_string())?;
     }
-    let mut ms = Vec::new();
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
     let mut cells = Vec::new();
     for _ in 0..args.runs {
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), thread_cpu_ms());
         cells = tree.project(&geometry, band).map_err(|e| e.to_string())?;
-        ms.push(start.elapsed().as_secs_f64() * 1e3);
+        cpu.push(thread_cpu_ms() - cpu_start);
+        wall.push(start.elapsed().as_secs_f64() * 1e3);
     }
     let stats = tree.stats().map_err(|e| e.to_string())?;
     Ok(ProjectReport {
@@ -226,60 +246,83 @@ fn project(args: &Args, clouds: &[pcd::Cloud], grid: &[f64]) -> Result<ProjectRe
         tree_nodes: stats.num_nodes,
         tree_leaves: stats.num_leaf_nodes,
         tree_memory_bytes: stats.memory_usage,
-        times: Times::of(ms),
+        times: Side {
+            wall: Times::of(wall),
+            cpu: Times::of(cpu),
+        },
     })
 }
 
 fn run(args: Args) -> Result<(), String> {
-    let clouds: Vec<pcd::Cloud> = args
-        .clouds
-        .iter()
-        .map(|p| pcd::read(p))
-        .collect::<Result<_, _>>()?;
-    let first = &clouds[0];
-    // Interleaved, so that both sides see the same machine load: a warm-up pair, then the timed runs.
-    let (_, _) = (ours(&args, first)?, peer(&args, first)?);
-    let (ours_ms, ours_leaves) = ours(&args, first)?;
-    let (peer_ms, octomap_leaves) = peer(&args, first)?;
-    let (ours, octomap) = (Times::of(ours_ms), Times::of(peer_ms));
+    let first = pcd::read(&args.cloud)?;
+    // Alternating, so that both sides see the same machine load; one untimed pair first.
+    ours(&args, &first)?;
+    peer(&args, &first)?;
+    let (mut o, mut q) = ((vec![], vec![]), (vec![], vec![]));
+    let (mut ours_leaves, mut octomap_leaves) = (0, 0);
+    for _ in 0..args.runs {
+        let (wall, cpu, leaves) = ours(&args, &first)?;
+        o.0.push(wall);
+        o.1.push(cpu);
+        ours_leaves = leaves;
+        let (wall, cpu, leaves) = peer(&args, &first)?;
+        q.0.push(wall);
+        q.1.push(cpu);
+        octomap_leaves = leaves;
+    }
+    let side = |(wall, cpu): (Vec<f64>, Vec<f64>)| Side {
+        wall: Times::of(wall),
+        cpu: Times::of(cpu),
+    };
+    let (ours, octomap) = (side(o), side(q));
     let insert = InsertReport {
-        cloud: args.clouds[0].display().to_string(),
+        cloud: args.cloud.display().to_string(),
         points: first.points,
-        finite_points: first.xyz.len() / 3,
+        finite_points: first
+            .xyz
+            .chunks(3)
+            .filter(|p| p.iter().all(|v| v.is_finite()))
+            .count(),
         resolution: args.resolution,
         max_range: args.max_range,
         discretize: args.discretize,
-        ratio: ours.median_ms / octomap.median_ms,
+        cpu_ratio: ours.cpu.median_ms / octomap.cpu.median_ms,
+        wall_ratio: ours.wall.median_ms / octomap.wall.median_ms,
         ours,
         octomap,
         ours_leaves,
         octomap_leaves,
     };
     println!(
-        "octomap insert: {} points ({} finite) at {} m, max range {} m, discretize {}: octomap-sys {:.1} ms \
-         (median of {}; {:.1}-{:.1}), octomap's own C++ call {:.1} ms ({:.1}-{:.1}), ratio {:.2}; leaves {} / {}",
+        "octomap insert: {} points ({} finite) at {} m, max range {} m, discretize {}, medians of {}: octomap-sys \
+         {:.1} ms CPU ({:.1} wall), octomap's own C++ call {:.1} ms CPU ({:.1} wall); ratio {:.2} CPU, {:.2} wall; \
+         leaves {} / {}",
         insert.points,
         insert.finite_points,
         insert.resolution,
         insert.max_range,
         insert.discretize,
-        insert.ours.median_ms,
         args.runs,
-        insert.ours.min_ms,
-        insert.ours.max_ms,
-        insert.octomap.median_ms,
-        insert.octomap.min_ms,
-        insert.octomap.max_ms,
-        insert.ratio,
+        insert.ours.cpu.median_ms,
+        insert.ours.wall.median_ms,
+        insert.octomap.cpu.median_ms,
+        insert.octomap.wall.median_ms,
+        insert.cpu_ratio,
+        insert.wall_ratio,
         insert.ours_leaves,
         insert.octomap_leaves
     );
     let project = match &args.grid {
         Some(grid) => {
+            let clouds: Vec<pcd::Cloud> = args
+                .tree_clouds
+                .iter()
+                .map(|p| pcd::read(p))
+                .collect::<Result<_, _>>()?;
             let p = project(&args, &clouds, grid)?;
             println!(
                 "octomap project: tree of {} clouds ({} nodes, {} leaves, {:.1} MB), band {}-{} m onto {} x {} cells \
-                 at {} m: {:.2} ms (median of {}; {:.2}-{:.2}); {} occupied, {} free cells",
+                 at {} m: {:.2} ms CPU ({:.2} wall; medians of {}); {} occupied, {} free cells",
                 p.clouds,
                 p.tree_nodes,
                 p.tree_leaves,
@@ -289,10 +332,9 @@ fn run(args: Args) -> Result<(), String> {
                 p.width,
                 p.height,
                 p.resolution,
-                p.times.median_ms,
+                p.times.cpu.median_ms,
+                p.times.wall.median_ms,
                 args.runs,
-                p.times.min_ms,
-                p.times.max_ms,
                 p.occupied_cells,
                 p.free_cells
             );

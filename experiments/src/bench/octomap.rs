@@ -47,10 +47,17 @@ struct Times {
 }
 
 #[derive(Deserialize)]
+struct Side {
+    wall: Times,
+    cpu: Times,
+}
+
+#[derive(Deserialize)]
 struct Insert {
-    ours: Times,
-    octomap: Times,
-    ratio: f64,
+    ours: Side,
+    octomap: Side,
+    cpu_ratio: f64,
+    wall_ratio: f64,
 }
 
 #[derive(Deserialize)]
@@ -61,7 +68,7 @@ struct Report {
 
 #[derive(Deserialize)]
 struct Project {
-    times: Times,
+    times: Side,
 }
 
 /// Writes `xyz` (the sensor's frame) as a binary PCD file with the sensor's pose as its VIEWPOINT
@@ -163,6 +170,8 @@ pub fn run(args: Args) -> Result<(), String> {
         floor_clouds.push(path);
     }
     let (grid, _) = gridmap::load_map(&args.floor_map).map_err(|e| e.to_string())?;
+    let figures = "CPU: this thread's CPU time, what one core does also on a shared machine; wall: elapsed time";
+    println!("bench octomap: {figures}");
 
     let json = out.join("octomap.json");
     let mut command = Command::new(&program);
@@ -172,7 +181,7 @@ pub fn run(args: Args) -> Result<(), String> {
         .args(
             floor_clouds
                 .iter()
-                .flat_map(|p| [PathBuf::from("--cloud"), p.clone()]),
+                .flat_map(|p| [PathBuf::from("--tree-cloud"), p.clone()]),
         )
         .args(["--resolution", &args.resolution.to_string()])
         .args(["--runs", &args.runs.to_string()])
@@ -197,21 +206,27 @@ pub fn run(args: Args) -> Result<(), String> {
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json.display()))?;
     let i = &report.insert;
     let verdict = |ok: bool| if ok { "holds" } else { "FAILS" };
-    println!(
-        "bench octomap: insertion {:.1} ms beside octomap's own {:.1} ms: < 50 ms {}, ratio {:.2} <= 1.5 {}",
-        i.ours.median_ms,
-        i.octomap.median_ms,
-        verdict(i.ours.median_ms < 50.0),
-        i.ratio,
-        verdict(i.ratio <= 1.5)
-    );
+    for (what, o, q, ratio) in [
+        ("CPU", &i.ours.cpu, &i.octomap.cpu, i.cpu_ratio),
+        ("wall", &i.ours.wall, &i.octomap.wall, i.wall_ratio),
+    ] {
+        println!(
+            "bench octomap: insertion {:.1} ms {what} beside octomap's own {:.1} ms: < 50 ms {}, ratio {ratio:.2} \
+             <= 1.5 {}",
+            o.median_ms,
+            q.median_ms,
+            verdict(o.median_ms < 50.0),
+            verdict(ratio <= 1.5)
+        );
+    }
     if let Some(p) = &report.project {
         println!(
-            "bench octomap: projection of the office floor ({} clouds) onto {} x {} cells: {:.2} ms",
+            "bench octomap: projection of the office floor ({} clouds) onto {} x {} cells: {:.2} ms CPU ({:.2} wall)",
             floor_clouds.len(),
             grid.width,
             grid.height,
-            p.times.median_ms
+            p.times.cpu.median_ms,
+            p.times.wall.median_ms
         );
     }
     println!(

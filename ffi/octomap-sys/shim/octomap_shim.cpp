@@ -410,7 +410,11 @@ int32_t octo_shim_project(const OctoShimTree *tree, const OctoShimGrid *grid, do
     const double x_max = g.origin_x + g.width * g.resolution, y_max = g.origin_y + g.height * g.resolution;
     const octomap::OcTreeKey lo = key_of(t, g.origin_x, g.origin_y, z_min, "grid corner");
     const octomap::OcTreeKey hi = key_of(t, x_max, y_max, z_max, "grid corner");
-    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
+    // Nodes no bigger than a grid cell suffice: an inner node's occupancy is its children's maximum, so it is
+    // occupied when one of them is and free when all its known ones are (the band is rounded out to that size).
+    unsigned depth = t.getTreeDepth();
+    for (double size = t.getResolution(); depth > 1 && 2 * size <= g.resolution * (1 + 1e-6); size *= 2) --depth;
+    for (auto it = t.begin_leafs_bbx(lo, hi, depth), end = t.end_leafs_bbx(); it != end; ++it) {
       const double half = 0.5 * it.getSize();
       const octomap::point3d c = it.getCoordinate();
       long i0, i1, j0, j1;

@@ -133,7 +133,8 @@ int32_t octo_shim_stats(const OctoShimTree *tree, OctoShimStats *out, ObjsearchS
 /**
  * Projects the leaves between heights z_min and z_max onto `grid`, writing width * height cells to `cells`:
  * 100 where an occupied leaf lies over the cell within the band, else 0 where a free one does, else -1
- * (never observed). z_min < z_max.
+ * (never observed). z_min < z_max. On a grid coarser than the tree, nodes of up to the cell's size are taken
+ * whole (octomap's inner occupancy, the maximum of the children), so the band is rounded out to that size.
  */
 int32_t octo_shim_project(const OctoShimTree *tree, const OctoShimGrid *grid, double z_min, double z_max,
                           int8_t *cells, ObjsearchShimError *err);

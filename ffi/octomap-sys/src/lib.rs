@@ -187,7 +187,9 @@ impl OcTree {
 
     /// Projects the leaves within `band` onto `grid`: one value per cell, row-major (nav_msgs/OccupancyGrid's
     /// layout): 100 where an occupied leaf lies over the cell, else 0 where a free one does, else -1 (never
-    /// observed). Fails if the grid or the band reaches outside the tree's range.
+    /// observed). On a grid coarser than the tree, nodes of up to a cell's size are taken whole (occupied when
+    /// one of their voxels is), which rounds the band out to that size. Fails if the grid or the band reaches
+    /// outside the tree's range.
     pub fn project(&self, grid: &GridGeometry, band: HeightBand) -> Result<Vec<i8>, ShimError> {
         let raw = grid.to_sys()?;
         let mut cells = vec![-1i8; grid.width as usize * grid.height as usize];
