@@ -88,3 +88,66 @@ pub fn read(path: &Path) -> Result<Cloud, String> {
         },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pcd(header_extra: &str, points: usize, data: &[f32]) -> Vec<u8> {
+        let mut bytes = format!(
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {points}\nHEIGHT 1\n\
+             {header_extra}POINTS {points}\nDATA binary\n"
+        )
+        .into_bytes();
+        for v in data {
+            bytes.extend(v.to_le_bytes());
+        }
+        bytes
+    }
+
+    #[test]
+    fn reads_points_and_viewpoint_and_names_bad_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.pcd");
+        let data = [1.0, 2.0, 3.0, f32::NAN, 0.0, 0.0];
+        std::fs::write(&path, pcd("VIEWPOINT 1 2 3 0 1 0 0\n", 2, &data)).unwrap();
+        let c = read(&path).unwrap();
+        assert_eq!(c.points, 2);
+        assert_eq!(&c.xyz[..3], &[1.0, 2.0, 3.0]);
+        assert!(c.xyz[3].is_nan());
+        assert_eq!(c.pose.translation, [1.0, 2.0, 3.0]);
+        assert_eq!(c.pose.rotation, [0.0, 1.0, 0.0, 0.0]);
+
+        let cases = [
+            (pcd("", 3, &data), "24 bytes of data for 3 points"),
+            (
+                pcd("VIEWPOINT 1 2\n", 2, &data),
+                "VIEWPOINT needs 7 numbers",
+            ),
+            (
+                String::from_utf8(pcd("", 2, &[]))
+                    .unwrap()
+                    .replace("DATA binary", "DATA ascii")
+                    .into_bytes(),
+                "only binary data",
+            ),
+            (
+                String::from_utf8(pcd("", 2, &[]))
+                    .unwrap()
+                    .replace("TYPE F F F", "TYPE U U U")
+                    .into_bytes(),
+                "needs TYPE F F F",
+            ),
+            (b"VERSION 0.7\n".to_vec(), "no DATA line"),
+        ];
+        for (bytes, expected) in cases {
+            std::fs::write(&path, bytes).unwrap();
+            let err = read(&path).err().unwrap();
+            assert!(err.contains(expected) && err.contains("c.pcd"), "{err}");
+        }
+        assert!(read(&dir.path().join("missing.pcd"))
+            .err()
+            .unwrap()
+            .contains("cannot read"));
+    }
+}
