@@ -54,6 +54,7 @@ bench: build venv
 	target/release/objsearch bench vsearch
 	target/release/objsearch bench team
 	target/release/objsearch bench rgbd
+	target/release/objsearch bench octomap
 	@scene=../shared/data/pcl/milk_cartoon_all_small_clorox.pcd; if [ -f $$scene ]; then \
 	  target/release/objsearch perceive3d --model ../shared/data/pcl/milk.pcd --scene $$scene --repeat 5 \
 	    --json build/bench/perceive3d.json; \
