@@ -1,7 +1,7 @@
 //! `objsearch bench …`: the speed benchmarks (crate `experiments`, module `bench`), one subcommand each.
 
 use clap::Subcommand;
-use experiments::bench::{pomdp, problog, rgbd, team, vsearch};
+use experiments::bench::{octomap, pomdp, problog, rgbd, team, vsearch};
 use std::ffi::OsString;
 
 /// The benchmarks.
@@ -25,6 +25,8 @@ pub enum Bench {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<OsString>,
     },
+    /// The mapper's OctoMap insertion of a 640×480 cloud beside octomap's own, and the office floor's projection.
+    Octomap(octomap::Args),
 }
 
 /// Runs a benchmark.
@@ -40,5 +42,6 @@ pub fn run(bench: Bench) -> Result<(), String> {
             all.extend(args);
             Err(crate::external::exec("vision2d", &all, true))
         }
+        Bench::Octomap(args) => octomap::run(args),
     }
 }
