@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 /// The PCL pkg-config modules whose libraries the shim calls into.
-const PCL_MODULES: [&str; 8] = [
+const PCL_MODULES: [&str; 10] = [
     "pcl_common",
     "pcl_io",
     "pcl_filters",
@@ -13,9 +13,13 @@ const PCL_MODULES: [&str; 8] = [
     "pcl_search",
     "pcl_recognition",
     "pcl_registration",
+    "pcl_sample_consensus",
+    "pcl_segmentation",
 ];
 
 fn main() {
+    // Part of shim/pcl_shim.cpp's translation unit (shim_build watches the .cpp and the .h).
+    println!("cargo:rerun-if-changed=shim/scene_recognition.hpp");
     let mut include_paths: Vec<PathBuf> = Vec::new();
     let mut link_paths: Vec<PathBuf> = Vec::new();
     for module in PCL_MODULES {

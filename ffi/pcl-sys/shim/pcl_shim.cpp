@@ -880,3 +880,6 @@ void pcl_shim_cloud_release(PclShimCloud *cloud) {
 }
 
 }  // extern "C"
+
+// Paper A's pipeline on a segmented scene, over the recognition helpers above.
+#include "scene_recognition.hpp"

@@ -166,6 +166,111 @@ int32_t pcl_shim_recognize(const PclShimCloudView *model, const PclShimCloudView
 /** Frees the instances of a recognition the shim filled and zeroes it; safe on a zeroed one. */
 void pcl_shim_recognition_release(PclShimRecognition *recognition);
 
+/* ---- Recognition in a segmented scene (paper A's pipeline) ------------------------------------------------- */
+
+/** A model prepared once for pcl_shim_recognize_scene: its finite points, normals, keypoints, SHOT descriptors
+ * and BOARD frames, with its recognition parameters. Opaque; free it with pcl_shim_model_free. */
+typedef struct PclShimModel PclShimModel;
+
+/** How a prepared model is recognised and verified in one cluster of a scene. */
+typedef struct PclShimModelParams {
+  /** The correspondence-grouping, ICP and inlier parameters (min_inlier_fraction: of the model's points). */
+  PclShimRecognitionParams recognition;
+  /** A hypothesis is accepted only when at least this fraction of its cluster's points lie within
+   * inlier_distance of the moved model (in (0, 1]). */
+  float min_explained_fraction;
+  /** When positive, and the scene's plane was found, this many extra hypotheses per cluster stand the model's
+   * +z axis on the plane's normal, its centroid over the cluster's, turned about the normal in equal steps
+   * (objsearch's addition for models with an up axis, such as rendered ones); 0: correspondence grouping only. */
+  int32_t plane_aligned_hypotheses;
+} PclShimModelParams;
+
+/** Prepares `cloud` as a model (see PclShimModel). Fails when the cloud has no finite point, a parameter is out
+ * of its domain, or no keypoint survives. */
+int32_t pcl_shim_model_new(const PclShimCloudView *cloud, const PclShimModelParams *params, PclShimModel **out,
+                           ObjsearchShimError *err);
+
+/** Frees a model from pcl_shim_model_new; safe on NULL. */
+void pcl_shim_model_free(PclShimModel *model);
+
+/** How pcl_shim_recognize_scene cuts the scene into object candidates. Lengths in the cloud's unit (metres). */
+typedef struct PclShimSegmentationParams {
+  /** Region of interest: the box [roi_min, roi_max] of the cloud's frame (min <= max on every axis). */
+  float roi_min[3];
+  float roi_max[3];
+  /** The scene's up direction in the cloud's frame, or all zero when unknown. When given, the dominant plane
+   * must be within plane_max_tilt of perpendicular to it and only points above the plane are kept; when
+   * unknown, any plane is taken and the points on the cloud origin's side of it are kept. */
+  float up[3];
+  /** Largest angle between the plane's normal and `up` (radians). */
+  float plane_max_tilt;
+  /** RANSAC inlier distance of the dominant plane. */
+  float plane_distance;
+  /** RANSAC iterations. */
+  int32_t plane_iterations;
+  /** The plane is removed only when it holds at least this fraction of the region's points (in [0, 1]). */
+  float min_plane_fraction;
+  /** Euclidean clustering: points closer than this join a cluster. */
+  float cluster_tolerance;
+  /** Clusters with fewer or more points are dropped. */
+  int32_t min_cluster_points;
+  int32_t max_cluster_points;
+} PclShimSegmentationParams;
+
+/** The segmentation stages of pcl_shim_recognize_scene (indices into PclShimSceneRecognition.seconds). */
+typedef enum PclShimSceneStage {
+  /** Dropping non-finite points. */
+  PCL_SHIM_SCENE_STAGE_NAN_REMOVAL = 0,
+  /** The region-of-interest box. */
+  PCL_SHIM_SCENE_STAGE_REGION = 1,
+  /** RANSAC of the dominant plane and removal of its points (and of those beneath it). */
+  PCL_SHIM_SCENE_STAGE_PLANE = 2,
+  /** Euclidean clustering of what is left. */
+  PCL_SHIM_SCENE_STAGE_CLUSTERS = 3,
+  /** Number of segmentation stages. */
+  PCL_SHIM_SCENE_STAGE_COUNT = 4
+} PclShimSceneStage;
+
+/** One accepted or rejected hypothesis of a model in a cluster. */
+typedef struct PclShimSceneInstance {
+  /** Index of the model in the array given to pcl_shim_recognize_scene. */
+  uint32_t model;
+  /** Index of the cluster (largest first). */
+  uint32_t cluster;
+  /** Pose (model to the cloud's frame), correspondences (0 for a plane-aligned hypothesis), the fraction of
+   * the model's points near the cluster, and whether both fractions reach their minimum. */
+  PclShimInstance instance;
+  /** Fraction of the cluster's points within inlier_distance of the moved model. */
+  float explained_fraction;
+} PclShimSceneInstance;
+
+/** The result of pcl_shim_recognize_scene. Instances (the best one per model and cluster, accepted first)
+ * belong to the shim: free them with pcl_shim_scene_recognition_release. */
+typedef struct PclShimSceneRecognition {
+  PclShimSceneInstance *instances;
+  size_t num_instances;
+  /** Finite points, points in the region, points of the removed plane, clusters kept. */
+  size_t finite_points;
+  size_t region_points;
+  size_t plane_points;
+  size_t num_clusters;
+  /** Wall-clock seconds of each PclShimSceneStage. */
+  double seconds[PCL_SHIM_SCENE_STAGE_COUNT];
+  /** Wall-clock seconds of each PclShimStage, summed over every model and cluster. */
+  double recognition_seconds[PCL_SHIM_STAGE_COUNT];
+} PclShimSceneRecognition;
+
+/** Paper A's pipeline: NaN removal, region of interest, dominant plane removal (RANSAC), Euclidean clusters,
+ * then in every cluster each model by correspondence grouping (plus its plane-aligned hypotheses), ICP and
+ * verification. Fails when the scene has no finite point or a parameter is out of its domain; a scene without
+ * clusters gives no instance. */
+int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_models, const PclShimCloudView *scene,
+                                 const PclShimSegmentationParams *params, PclShimSceneRecognition *out,
+                                 ObjsearchShimError *err);
+
+/** Frees the instances of a scene recognition the shim filled and zeroes it; safe on a zeroed one. */
+void pcl_shim_scene_recognition_release(PclShimSceneRecognition *recognition);
+
 /** Frees the buffers of a cloud the shim filled and zeroes it; safe on a zeroed cloud. */
 void pcl_shim_cloud_release(PclShimCloud *cloud);
 

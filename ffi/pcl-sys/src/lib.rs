@@ -5,7 +5,8 @@
 //! API: a [`PointCloud`] of flat `f32` xyz triples (plus optional 8-bit rgb) that can be read from and written to
 //! PCD files ([`PointCloud::read_pcd`], [`PointCloud::write_pcd`]) and filtered by PCL
 //! ([`PointCloud::voxel_grid`], [`PointCloud::pass_through`], [`PointCloud::remove_nans`]), and 3D keypoint
-//! recognition of a model in a scene by correspondence grouping ([`recognize`], [`RecognitionParams`]).
+//! recognition of a model in a scene by correspondence grouping ([`recognize`], [`RecognitionParams`]), and paper A's
+//! pipeline that segments the scene first and recognises prepared models per cluster ([`recognize_scene`]).
 //!
 //! Every shim entry point catches all C++ exceptions; failures come back as a [`ShimError`] carrying PCL's own
 //! diagnostic when it printed one (the shim captures PCL's console output instead of letting it reach the
@@ -18,9 +19,14 @@ use std::path::Path;
 use shim_support::call;
 
 mod recognition;
+mod scene;
 
 pub use recognition::{
     recognize, recognize_with_progress, Instance, Recognition, RecognitionParams, Stage, StageEvent,
+};
+pub use scene::{
+    recognize_scene, Model, ModelParams, SceneInstance, SceneRecognition, SceneStage,
+    SegmentationParams,
 };
 
 shim_support::bindings!(

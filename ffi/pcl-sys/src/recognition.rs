@@ -61,7 +61,7 @@ impl Default for RecognitionParams {
 }
 
 impl RecognitionParams {
-    fn to_sys(self) -> Result<sys::PclShimRecognitionParams, ShimError> {
+    pub(crate) fn to_sys(self) -> Result<sys::PclShimRecognitionParams, ShimError> {
         let count = |name: &str, value: u32| {
             i32::try_from(value).map_err(|_| {
                 ShimError::invalid_argument(format!(
