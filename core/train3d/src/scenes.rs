@@ -102,7 +102,10 @@ pub fn table_scene(targets: &[Solid], rig: &Rig, seed: u64) -> TableScene {
         for _ in 0..50 {
             let x = rng.gen_range(x_range.0..x_range.1);
             let y = rng.gen_range(-0.45..0.45);
-            if taken.iter().all(|&(tx, ty, tr)| (x - tx).hypot(y - ty) > r + tr + 0.01) {
+            if taken
+                .iter()
+                .all(|&(tx, ty, tr)| (x - tx).hypot(y - ty) > r + tr + 0.01)
+            {
                 taken.push((x, y, r));
                 return Some((x, y));
             }
@@ -159,7 +162,8 @@ pub fn table_scene(targets: &[Solid], rig: &Rig, seed: u64) -> TableScene {
         for u in 0..w {
             match frame.point(u, v) {
                 Some(p) => {
-                    let q = to_base * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+                    let q =
+                        to_base * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
                     xyz_base.extend([q.x as f32, q.y as f32, q.z as f32]);
                 }
                 None => xyz_base.extend([f32::NAN; 3]),
@@ -174,13 +178,18 @@ pub fn table_scene(targets: &[Solid], rig: &Rig, seed: u64) -> TableScene {
                 solids: vec![solid.clone()],
             };
             let full = rig.capture(&alone, base, 0);
-            let count = |f: &rgbdsim::Frame, label: u32| f.labels.iter().filter(|&&l| l == label).count();
+            let count =
+                |f: &rgbdsim::Frame, label: u32| f.labels.iter().filter(|&&l| l == label).count();
             let seen = count(&frame, i as u32);
             let whole = count(&full, 0);
             Placed {
                 name: solid.name.clone(),
                 pose_in_base: map_to_base * solid.pose,
-                visible_fraction: if whole == 0 { 0.0 } else { seen as f64 / whole as f64 },
+                visible_fraction: if whole == 0 {
+                    0.0
+                } else {
+                    seen as f64 / whole as f64
+                },
             }
         })
         .collect();

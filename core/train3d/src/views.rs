@@ -21,13 +21,13 @@ pub struct ViewRing {
 
 impl Default for ViewRing {
     /// 12 azimuths at 15° and 40° elevation from 0.8 m (the robot's camera looks down at tables from about
-    /// that far), thinned to 3 mm.
+    /// that far), thinned to 5 mm.
     fn default() -> ViewRing {
         ViewRing {
             azimuths: 12,
             elevations_deg: vec![15.0, 40.0],
             distance: 0.8,
-            voxel: 0.003,
+            voxel: 0.005,
         }
     }
 }
@@ -62,7 +62,8 @@ pub fn object_model(solid: &Solid, ring: &ViewRing) -> Vec<[f32; 3]> {
             for v in 0..k.height {
                 for u in 0..k.width {
                     if let Some(p) = frame.point(u, v) {
-                        let q = camera * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+                        let q =
+                            camera * Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
                         points.push([q.x as f32, q.y as f32, q.z as f32]);
                     }
                 }

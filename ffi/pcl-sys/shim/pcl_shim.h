@@ -245,7 +245,7 @@ typedef struct PclShimSceneInstance {
 } PclShimSceneInstance;
 
 /** The result of pcl_shim_recognize_scene. Instances (the best one per model and cluster, accepted first)
- * belong to the shim: free them with pcl_shim_scene_recognition_release. */
+ * and cluster sizes belong to the shim: free them with pcl_shim_scene_recognition_release. */
 typedef struct PclShimSceneRecognition {
   PclShimSceneInstance *instances;
   size_t num_instances;
@@ -254,6 +254,8 @@ typedef struct PclShimSceneRecognition {
   size_t region_points;
   size_t plane_points;
   size_t num_clusters;
+  /** Points of every cluster kept (num_clusters of them, largest first; NULL when there are none). */
+  size_t *cluster_points;
   /** Wall-clock seconds of each PclShimSceneStage. */
   double seconds[PCL_SHIM_SCENE_STAGE_COUNT];
   /** Wall-clock seconds of each PclShimStage, summed over every model and cluster. */

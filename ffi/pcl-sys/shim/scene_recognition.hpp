@@ -1,7 +1,7 @@
 // scene_recognition.hpp: paper A's pipeline on a whole scene (pcl_shim_recognize_scene and the prepared models
 // of pcl_shim.h). Part of pcl_shim.cpp's translation unit: included once at its end, it uses that file's
 // recognition helpers (finite_cloud, estimate_normals, uniform_keypoints, shot_descriptors, board_frames,
-// group, fraction_near, BoundedClosestPoints, Stages' clock) and keeps its own to the same anonymous namespace.
+// group, fraction_near) and keeps its own to the same anonymous namespace.
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Warray-bounds"
@@ -12,7 +12,9 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #pragma GCC diagnostic pop
 
+#include <cstdint>
 #include <memory>
+#include <unordered_map>
 
 /// A prepared model (the C header's opaque type): everything about the model that does not depend on a scene.
 struct PclShimModel {
@@ -27,6 +29,8 @@ struct PclShimModel {
   /// The model's points, for the explained fraction (cluster points moved into the model's frame).
   pcl::search::KdTree<pcl::PointXYZ> point_tree;
   Eigen::Vector3f centroid;
+  /// Largest distance of a model point from the centroid.
+  float radius;
   float min_z;
 
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
@@ -124,6 +128,14 @@ Plane dominant_plane(const Cloud &region, const PclShimSegmentationParams &p) {
   return plane;
 }
 
+/// The voxel of edge `leaf` that `q` lies in, packed into 3 x 21 bits (unique within 2 km at 1 mm).
+std::uint64_t voxel_key(const pcl::PointXYZ &q, float leaf) {
+  const auto cell = [&](float v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / leaf)) & 0x1fffff);
+  };
+  return cell(q.x) | (cell(q.y) << 21) | (cell(q.z) << 42);
+}
+
 /// The scene cut into object candidates.
 struct Segmentation {
   std::size_t finite_points = 0, region_points = 0, plane_points = 0;
@@ -179,28 +191,93 @@ Segmentation segment(const PclShimCloudView &view, const PclShimSegmentationPara
 
   start = std::chrono::steady_clock::now();
   if (!objects->empty()) {
+    // Clusters are grown over one point per occupied voxel of a third of the tolerance (a Kinect's points
+    // lie a millimetre apart, so the search would otherwise visit hundreds of neighbours per point), then every
+    // point joins its voxel's cluster.
+    const float leaf = p.cluster_tolerance / 3;
+    std::unordered_map<std::uint64_t, int> voxel_of_key;
+    std::vector<int> voxel_of_point(objects->size());
+    Cloud::Ptr voxels(new Cloud);
+    std::vector<int> voxel_count;
+    for (std::size_t i = 0; i < objects->size(); ++i) {
+      const auto &q = (*objects)[i];
+      const std::uint64_t key = voxel_key(q, leaf);
+      const auto inserted = voxel_of_key.emplace(key, static_cast<int>(voxels->size()));
+      if (inserted.second) {
+        voxels->push_back(q);
+        voxel_count.push_back(0);
+      }
+      voxel_of_point[i] = inserted.first->second;
+      ++voxel_count[inserted.first->second];
+    }
+    voxels->width = static_cast<uint32_t>(voxels->size());
+    voxels->height = 1;
+    voxels->is_dense = true;
     Tree::Ptr tree(new Tree);
-    tree->setInputCloud(objects);
+    tree->setInputCloud(voxels);
     pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
     extraction.setClusterTolerance(p.cluster_tolerance);
-    extraction.setMinClusterSize(p.min_cluster_points);
-    extraction.setMaxClusterSize(p.max_cluster_points);
+    extraction.setMinClusterSize(1);
+    extraction.setMaxClusterSize(std::numeric_limits<int>::max());
     extraction.setSearchMethod(tree);
-    extraction.setInputCloud(objects);
+    extraction.setInputCloud(voxels);
     std::vector<pcl::PointIndices> found;
-    extraction.extract(found);  // largest first
-    for (const auto &indices : found) {
-      Cloud::Ptr cluster(new Cloud);
-      for (const auto i : indices.indices) cluster->push_back((*objects)[i]);
-      cluster->width = static_cast<uint32_t>(cluster->size());
-      cluster->height = 1;
-      cluster->is_dense = true;
-      s.clusters.push_back(cluster);
+    extraction.extract(found);
+    std::vector<int> cluster_of_voxel(voxels->size(), -1);
+    std::vector<std::size_t> sizes(found.size(), 0);
+    for (std::size_t c = 0; c < found.size(); ++c)
+      for (const auto v : found[c].indices) {
+        cluster_of_voxel[v] = static_cast<int>(c);
+        sizes[c] += static_cast<std::size_t>(voxel_count[v]);
+      }
+    std::vector<Cloud::Ptr> clusters(found.size());
+    for (std::size_t c = 0; c < found.size(); ++c)
+      if (sizes[c] >= static_cast<std::size_t>(p.min_cluster_points) &&
+          sizes[c] <= static_cast<std::size_t>(p.max_cluster_points)) {
+        clusters[c].reset(new Cloud);
+        clusters[c]->reserve(sizes[c]);
+      }
+    for (std::size_t i = 0; i < objects->size(); ++i) {
+      const int c = cluster_of_voxel[voxel_of_point[i]];
+      if (c >= 0 && clusters[c]) clusters[c]->push_back((*objects)[i]);
     }
+    for (auto &cluster : clusters)
+      if (cluster) {
+        cluster->width = static_cast<uint32_t>(cluster->size());
+        cluster->height = 1;
+        cluster->is_dense = true;
+        s.clusters.push_back(cluster);
+      }
+    std::stable_sort(s.clusters.begin(), s.clusters.end(),
+                     [](const Cloud::Ptr &a, const Cloud::Ptr &b) { return a->size() > b->size(); });
   }
   seconds[PCL_SHIM_SCENE_STAGE_CLUSTERS] = seconds_since(start);
   return s;
 }
+
+/// ICP's closest-point pairing by a nearest-neighbour query, kept when within the pairing distance. Within a
+/// cluster (small, and the hypotheses over it) this beats the bounded radius search, which visits every point
+/// within the pairing distance: thousands in a Kinect cloud at the coarse pass's 4 cm.
+class NearestClosestPoints : public pcl::registration::CorrespondenceEstimation<pcl::PointXYZ, pcl::PointXYZ> {
+ public:
+  void determineCorrespondences(pcl::Correspondences &pairs, double max_distance) override {
+    if (!initCompute()) return;
+    pairs.clear();
+    pairs.reserve(indices_->size());
+    pcl::Indices nearest(1);
+    std::vector<float> squared(1);
+    const double max_squared = max_distance * max_distance;
+    for (const auto i : *indices_)
+      if (tree_->nearestKSearch((*input_)[i], 1, nearest, squared) > 0 && squared[0] <= max_squared)
+        pairs.emplace_back(i, nearest[0], squared[0]);
+    deinitCompute();
+  }
+
+  pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr clone() const override {
+    return pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(
+        new NearestClosestPoints(*this));
+  }
+};
 
 /// ICP of the model's keypoints onto `target` from `pose`, pairing points up to `distance`; the start pose
 /// when ICP does not converge.
@@ -208,7 +285,7 @@ Pose refine(const Cloud::ConstPtr &keypoints, const Cloud::ConstPtr &target, con
             const Pose &pose, float distance, int iterations) {
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setCorrespondenceEstimation(
-      pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(new BoundedClosestPoints));
+      pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(new NearestClosestPoints));
   icp.setInputSource(keypoints);
   icp.setInputTarget(target);
   icp.setSearchMethodTarget(target_tree, true);
@@ -257,6 +334,14 @@ float explained(const Cloud &cluster, const PclShimModel &model, const Pose &pos
 bool recognize_in_cluster(const PclShimModel &model, const Cloud::Ptr &cluster, const Plane &plane,
                           PclShimSceneInstance *best, double *seconds) {
   const PclShimRecognitionParams &params = model.params.recognition;
+  {
+    // A cluster wider than the whole model cannot be (only) this object: not worth a hypothesis.
+    Eigen::Vector4f c4;
+    pcl::compute3DCentroid(*cluster, c4);
+    float radius = 0;
+    for (const auto &q : *cluster) radius = std::max(radius, (q.getVector3fMap() - c4.head<3>()).norm());
+    if (radius > 1.25f * model.radius + 0.01f) return false;
+  }
   auto timed = [&](PclShimStage stage, auto body) {
     const auto start = std::chrono::steady_clock::now();
     body();
@@ -380,6 +465,8 @@ int32_t pcl_shim_model_new(const PclShimCloudView *cloud, const PclShimModelPara
     pcl::PointXYZ lo, hi;
     pcl::getMinMax3D(*model->cloud, lo, hi);
     model->min_z = lo.z;
+    model->radius = 0;
+    for (const auto &q : *model->cloud) model->radius = std::max(model->radius, (q.getVector3fMap() - model->centroid).norm());
     *out = model.release();
   });
 }
@@ -424,6 +511,11 @@ int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_m
     out->region_points = s.region_points;
     out->plane_points = s.plane_points;
     out->num_clusters = s.clusters.size();
+    if (!s.clusters.empty()) {
+      out->cluster_points = static_cast<size_t *>(std::malloc(s.clusters.size() * sizeof(size_t)));
+      if (out->cluster_points == nullptr) throw std::bad_alloc();
+      for (std::size_t c = 0; c < s.clusters.size(); ++c) out->cluster_points[c] = s.clusters[c]->size();
+    }
     std::copy(std::begin(seconds), std::end(seconds), out->seconds);
     std::copy(std::begin(recognition_seconds), std::end(recognition_seconds), out->recognition_seconds);
   });
@@ -432,6 +524,7 @@ int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_m
 void pcl_shim_scene_recognition_release(PclShimSceneRecognition *recognition) {
   if (recognition == nullptr) return;
   std::free(recognition->instances);
+  std::free(recognition->cluster_points);
   std::memset(recognition, 0, sizeof *recognition);
 }
 

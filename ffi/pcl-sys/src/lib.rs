@@ -18,9 +18,11 @@ use std::path::Path;
 
 use shim_support::call;
 
+mod models;
 mod recognition;
 mod scene;
 
+pub use models::{ModelFile, ObjectModel};
 pub use recognition::{
     recognize, recognize_with_progress, Instance, Recognition, RecognitionParams, Stage, StageEvent,
 };

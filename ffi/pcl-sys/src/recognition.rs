@@ -13,7 +13,8 @@ use crate::{sys, PointCloud};
 
 /// Tuning of [`recognize`]. Lengths are in the clouds' unit (metres). The defaults are PCL's
 /// correspondence-grouping tutorial on its milk-carton scene, followed by ICP and an inlier check at 5 mm.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RecognitionParams {
     /// Neighbours per normal estimate (k-nearest).
     pub normal_neighbours: u32,

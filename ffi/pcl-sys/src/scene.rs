@@ -12,7 +12,8 @@ use crate::recognition::{Instance, RecognitionParams, Stage};
 use crate::{sys, PointCloud};
 
 /// How a [`Model`] is recognised and verified in a cluster.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelParams {
     /// Correspondence grouping, ICP and the model-side inlier check (`min_inlier_fraction`: of the model's
     /// points that lie near the cluster).
@@ -23,6 +24,29 @@ pub struct ModelParams {
     /// When positive and the scene's plane was found: this many extra hypotheses per cluster that stand the
     /// model's +z on the plane's normal over the cluster, turned in equal steps (0: correspondence grouping only).
     pub plane_aligned_hypotheses: u32,
+}
+
+impl ModelParams {
+    /// For a model merged from rendered views all around an object (`train3d`): seen from one side, a fifth
+    /// of its points suffices, but 80 % of the cluster must lie on it; keypoints 2 cm apart on both sides and
+    /// wider descriptors (3 cm) for small clusters, 20 ICP iterations; 8 plane-aligned hypotheses (the
+    /// model's +z is up).
+    pub fn rendered() -> ModelParams {
+        ModelParams {
+            recognition: RecognitionParams {
+                model_sampling_radius: 0.02,
+                scene_sampling_radius: 0.02,
+                descriptor_radius: 0.03,
+                reference_frame_radius: 0.03,
+                icp_max_iterations: 20,
+                inlier_distance: 0.008,
+                min_inlier_fraction: 0.2,
+                ..RecognitionParams::default()
+            },
+            min_explained_fraction: 0.8,
+            plane_aligned_hypotheses: 8,
+        }
+    }
 }
 
 impl Default for ModelParams {
@@ -125,6 +149,21 @@ impl Default for SegmentationParams {
 }
 
 impl SegmentationParams {
+    /// For a cloud in a robot's base frame (+z up): objects on a horizontal surface from 0.2 to 2.5 m ahead,
+    /// 1.5 m to either side, 0.2 to 2 m above the floor; clusters of 100 to 50,000 points.
+    pub fn tabletop_in_base() -> SegmentationParams {
+        SegmentationParams {
+            roi_min: [0.2, -1.5, 0.2],
+            roi_max: [2.5, 1.5, 2.0],
+            up: Some([0.0, 0.0, 1.0]),
+            plane_max_tilt: 0.15,
+            min_plane_fraction: 0.05,
+            min_cluster_points: 100,
+            max_cluster_points: 50_000,
+            ..SegmentationParams::default()
+        }
+    }
+
     fn to_sys(self) -> Result<sys::PclShimSegmentationParams, ShimError> {
         let count = |name: &str, v: u32| {
             i32::try_from(v).map_err(|_| {
@@ -206,8 +245,8 @@ pub struct SceneRecognition {
     pub region_points: usize,
     /// Points of the removed plane (0 when no plane was removed).
     pub plane_points: usize,
-    /// Clusters kept.
-    pub clusters: usize,
+    /// Points of every cluster kept, largest first.
+    pub cluster_points: Vec<usize>,
     /// Wall-clock time of each segmentation stage.
     pub segmentation_times: [(SceneStage, Duration); 4],
     /// Wall-clock time of each recognition stage, summed over models and clusters.
@@ -272,7 +311,12 @@ pub fn recognize_scene(
         finite_points: raw.finite_points,
         region_points: raw.region_points,
         plane_points: raw.plane_points,
-        clusters: raw.num_clusters,
+        cluster_points: if raw.num_clusters == 0 {
+            Vec::new()
+        } else {
+            // SAFETY: on success the shim filled `cluster_points` with `num_clusters` sizes, valid until drop.
+            unsafe { std::slice::from_raw_parts(raw.cluster_points, raw.num_clusters) }.to_vec()
+        },
         segmentation_times: SceneStage::ALL.map(|s| (s, secs(raw.seconds[s as usize]))),
         recognition_times: Stage::ALL.map(|s| (s, secs(raw.recognition_seconds[s as usize]))),
     })

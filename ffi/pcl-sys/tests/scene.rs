@@ -30,12 +30,15 @@ fn milk_is_found_at_the_identity_after_segmentation() {
         found.finite_points,
         found.region_points,
         found.plane_points,
-        found.clusters,
+        found.cluster_points.len(),
         found.instances
     );
     assert_eq!(found.finite_points, 241_407);
     assert!(found.plane_points > 50_000, "the table is removed");
-    assert!((2..50).contains(&found.clusters), "a few object clusters");
+    assert!(
+        (2..50).contains(&found.cluster_points.len()),
+        "a few object clusters"
+    );
     let accepted: Vec<_> = found.accepted().collect();
     assert_eq!(accepted.len(), 1, "one carton: {:?}", found.instances);
     let (dt, angle) = off_identity(&accepted[0].instance.pose);
@@ -59,7 +62,10 @@ fn nothing_is_accepted_without_the_carton() {
     let without = PointCloud::from_xyz(xyz).unwrap();
     let milk = Model::new(&milk_cloud, &ModelParams::default()).unwrap();
     let found = recognize_scene(&[&milk], &without, &SegmentationParams::default()).unwrap();
-    assert!(found.clusters >= 1, "the other objects are left");
+    assert!(
+        !found.cluster_points.is_empty(),
+        "the other objects are left"
+    );
     assert_eq!(found.accepted().count(), 0, "{:?}", found.instances);
 }
 

@@ -1,0 +1,374 @@
+//! `objsearch-bench3d` (run as `objsearch bench3d …`, and by `make bench`): paper A's 3D pipeline
+//! (`pcl_sys::recognize_scene`: NaN removal, region, plane, clusters, then correspondence grouping, ICP and
+//! verification per cluster) measured beside PCL's correspondence-grouping tutorial pipeline with its default
+//! parameters (`pcl_sys::recognize`, on the whole scene).
+//!
+//! `milk`: PCL's milk-carton scene; each pipeline's per-stage median time over `--repeat` runs and the pose's
+//! distance from the truth (the identity: the model is a crop of the scene). `rendered`: recall and precision
+//! over seeded rendered table-top scenes (`train3d::scenes`) with the models of a model file, with and
+//! without objsearch's plane-aligned hypotheses.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::{Parser, Subcommand};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use pcl_sys::{
+    recognize, recognize_scene, Model, ModelFile, ModelParams, PointCloud, RecognitionParams,
+    SegmentationParams, Stage,
+};
+use rgbdsim::{Rig, World};
+
+#[derive(Parser)]
+#[command(name = "objsearch bench3d", version)]
+struct Bench3d {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// PCL's milk scene: both pipelines' stage times and pose errors.
+    Milk {
+        /// The model (PCL's milk.pcd).
+        #[arg(long)]
+        model: PathBuf,
+        /// The scene (PCL's milk_cartoon_all_small_clorox.pcd).
+        #[arg(long)]
+        scene: PathBuf,
+        /// Runs of each pipeline; medians are reported.
+        #[arg(long, default_value_t = 5)]
+        repeat: usize,
+    },
+    /// Recall and precision on rendered table-top scenes with clutter and occlusion.
+    Rendered {
+        /// The world file whose objects are the targets (their shapes).
+        #[arg(long)]
+        world: PathBuf,
+        /// The model file (objsearch train3d) with a model of each target.
+        #[arg(long)]
+        models: PathBuf,
+        /// Number of scenes.
+        #[arg(long, default_value_t = 60)]
+        scenes: u64,
+        /// Seed of the first scene (the reported seeds are 1..; parameters were tuned on 1000..).
+        #[arg(long, default_value_t = 1)]
+        first_seed: u64,
+        /// A target must show at least this fraction of itself to count in recall.
+        #[arg(long, default_value_t = 0.5)]
+        min_visible: f64,
+    },
+}
+
+fn main() -> ExitCode {
+    let result = match Bench3d::parse().command {
+        Command::Milk {
+            model,
+            scene,
+            repeat,
+        } => milk(&model, &scene, repeat.max(1)),
+        Command::Rendered {
+            world,
+            models,
+            scenes,
+            first_seed,
+            min_visible,
+        } => rendered(&world, &models, scenes, first_seed, min_visible),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("objsearch-bench3d: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// CPU seconds (user + system, all threads) this process has used, from /proc/self/stat (10 ms ticks): on an
+/// idle machine a call's wall-clock time is at most its CPU time, whatever else the machine is running now.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| {
+        fields
+            .get(i - 3)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (ticks(14) + ticks(15)) / 100.0
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
+}
+
+/// Translation (m) and rotation (degrees) between a row-major 4×4 pose and the truth (rotation, translation).
+fn pose_error(pose: &[f32; 16], r_true: &Matrix3<f64>, t_true: &Vector3<f64>) -> (f64, f64) {
+    let p = pose.map(f64::from);
+    let r = Matrix3::new(p[0], p[1], p[2], p[4], p[5], p[6], p[8], p[9], p[10]);
+    let t = Vector3::new(p[3], p[7], p[11]);
+    let delta = Rotation3::from_matrix(&(r * r_true.transpose()));
+    ((t - t_true).norm(), delta.angle().to_degrees())
+}
+
+fn milk(model_path: &PathBuf, scene_path: &PathBuf, repeat: usize) -> Result<(), String> {
+    let segmentation = SegmentationParams::default();
+    let read = |p: &PathBuf| {
+        PointCloud::read_pcd(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+    };
+    let (model, scene) = (read(model_path)?, read(scene_path)?);
+    let (r0, t0) = (Matrix3::identity(), Vector3::zeros());
+    println!(
+        "bench3d milk: model {} ({} points), scene {} ({} points), {repeat} runs each, {} threads",
+        model_path.display(),
+        model.len(),
+        scene_path.display(),
+        scene.len(),
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+
+    let mut tutorial = Vec::new();
+    let mut tutorial_cpu = Vec::new();
+    for _ in 0..repeat {
+        let cpu = cpu_seconds();
+        tutorial.push(
+            recognize(&model, &scene, &RecognitionParams::default()).map_err(|e| e.to_string())?,
+        );
+        tutorial_cpu.push(cpu_seconds() - cpu);
+    }
+    let start = Instant::now();
+    let prepared = Model::new(&model, &ModelParams::default()).map_err(|e| e.to_string())?;
+    let preparation = start.elapsed();
+    let mut paper_a = Vec::new();
+    let mut walls = Vec::new();
+    let mut paper_a_cpu = Vec::new();
+    for _ in 0..repeat {
+        let start = Instant::now();
+        let cpu = cpu_seconds();
+        paper_a
+            .push(recognize_scene(&[&prepared], &scene, &segmentation).map_err(|e| e.to_string())?);
+        walls.push(start.elapsed().as_secs_f64());
+        paper_a_cpu.push(cpu_seconds() - cpu);
+    }
+
+    let secs = |d: Duration| d.as_secs_f64();
+    println!("stage medians (s)                 PCL tutorial   paper A (segmented)");
+    for (k, stage) in pcl_sys::SceneStage::ALL.iter().enumerate() {
+        let a = median(
+            paper_a
+                .iter()
+                .map(|r| secs(r.segmentation_times[k].1))
+                .collect(),
+        );
+        println!("  {:<30} {:>12} {:>12.3}", stage.name(), "-", a);
+    }
+    for (k, stage) in Stage::ALL.iter().enumerate() {
+        let t = median(tutorial.iter().map(|r| secs(r.stage_times[k].1)).collect());
+        let a = median(
+            paper_a
+                .iter()
+                .map(|r| secs(r.recognition_times[k].1))
+                .collect(),
+        );
+        println!("  {:<30} {:>12.3} {:>12.3}", stage.name(), t, a);
+    }
+    let total_t = median(tutorial.iter().map(|r| secs(r.total_time())).collect());
+    let total_a = median(paper_a.iter().map(|r| secs(r.total_time())).collect());
+    println!("  {:<30} {:>12.3} {:>12.3}", "total", total_t, total_a);
+    println!(
+        "  {:<30} {:>12} {:>12.3}",
+        "wall clock of the call",
+        "",
+        median(walls)
+    );
+    println!(
+        "  {:<30} {:>12.3} {:>12.3}",
+        "CPU time of the call (all threads)",
+        median(tutorial_cpu),
+        median(paper_a_cpu)
+    );
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "  (load average while measuring: {})",
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    println!(
+        "  (paper A prepares the model once, before any scene: {:.3} s)",
+        secs(preparation)
+    );
+    match tutorial[0].accepted().next() {
+        Some(i) => {
+            let (dt, da) = pose_error(&i.pose, &r0, &t0);
+            println!(
+                "PCL tutorial: pose {:.2} mm, {:.3}° from the truth",
+                dt * 1e3,
+                da
+            );
+        }
+        None => println!("PCL tutorial: no instance accepted"),
+    }
+    let found = &paper_a[0];
+    println!(
+        "paper A: {} finite points, {} in the region, {} on the plane, clusters of {:?} points, {} accepted",
+        found.finite_points,
+        found.region_points,
+        found.plane_points,
+        found.cluster_points,
+        found.accepted().count()
+    );
+    match found.accepted().next() {
+        Some(i) => {
+            let (dt, da) = pose_error(&i.instance.pose, &r0, &t0);
+            println!(
+                "paper A: pose {:.2} mm, {:.3}° from the truth",
+                dt * 1e3,
+                da
+            );
+        }
+        None => println!("paper A: no instance accepted"),
+    }
+    Ok(())
+}
+
+/// Counts of one row of the rendered benchmark.
+#[derive(Default)]
+struct Score {
+    required: usize,
+    found_required: usize,
+    true_positives: usize,
+    false_positives: usize,
+    errors_m: Vec<f64>,
+    seconds: Vec<f64>,
+}
+
+fn rendered(
+    world_path: &PathBuf,
+    models_path: &PathBuf,
+    scenes: u64,
+    first_seed: u64,
+    min_visible: f64,
+) -> Result<(), String> {
+    let world = World::load(world_path).map_err(|e| e.to_string())?;
+    let all = world.scene();
+    let file = ModelFile::load(models_path)?;
+    let targets: Vec<_> = world
+        .objects()
+        .iter()
+        .filter_map(|o| all.solids.iter().find(|s| s.name == o.name).cloned())
+        .collect();
+    let rows: [(&str, bool); 2] = [
+        ("paper A (correspondence grouping)", false),
+        ("+ plane-aligned hypotheses (objsearch)", true),
+    ];
+    let mut prepared: Vec<Vec<Model>> = Vec::new();
+    for &(_, aligned) in &rows {
+        let mut models = Vec::new();
+        for m in &file.models {
+            let mut m = m.clone();
+            if !aligned {
+                m.params.plane_aligned_hypotheses = 0;
+            }
+            models.push(m.prepare()?);
+        }
+        prepared.push(models);
+    }
+    let names: Vec<&str> = file.models.iter().map(|m| m.instance.as_str()).collect();
+    let segmentation = SegmentationParams::tabletop_in_base();
+    let rig = Rig::default();
+    let mut scores: Vec<Score> = rows.iter().map(|_| Score::default()).collect();
+    for seed in first_seed..first_seed + scenes {
+        let scene = train3d::scenes::table_scene(&targets, &rig, seed);
+        let cloud = PointCloud::new(
+            scene.xyz_base.clone(),
+            None,
+            scene.width as u32,
+            scene.height as u32,
+        )
+        .map_err(|e| e.to_string())?;
+        for (row, models) in prepared.iter().enumerate() {
+            let refs: Vec<&Model> = models.iter().collect();
+            let start = Instant::now();
+            let found = recognize_scene(&refs, &cloud, &segmentation).map_err(|e| e.to_string())?;
+            let score = &mut scores[row];
+            score.seconds.push(start.elapsed().as_secs_f64());
+            eprintln!(
+                "objsearch-bench3d: scene {seed}, row {}: clusters of {:?} points, {} accepted, {:.2} s",
+                row + 1,
+                found.cluster_points,
+                found.accepted().count(),
+                start.elapsed().as_secs_f64()
+            );
+            let mut matched = vec![false; scene.targets.len()];
+            for i in found.accepted() {
+                let t = Vector3::new(
+                    f64::from(i.instance.pose[3]),
+                    f64::from(i.instance.pose[7]),
+                    f64::from(i.instance.pose[11]),
+                );
+                let hit = scene.targets.iter().enumerate().find(|(k, truth)| {
+                    !matched[*k]
+                        && truth.name == names[i.model]
+                        && (truth.pose_in_base.translation.vector - t).norm() < 0.05
+                });
+                match hit {
+                    Some((k, truth)) => {
+                        matched[k] = true;
+                        score.true_positives += 1;
+                        score
+                            .errors_m
+                            .push((truth.pose_in_base.translation.vector - t).norm());
+                    }
+                    None => score.false_positives += 1,
+                }
+            }
+            for (k, truth) in scene.targets.iter().enumerate() {
+                if truth.visible_fraction >= min_visible {
+                    score.required += 1;
+                    score.found_required += usize::from(matched[k]);
+                }
+            }
+        }
+    }
+    println!(
+        "bench3d rendered: {scenes} scenes (seeds {first_seed}..{}), targets {}, counted in recall when at least \
+         {:.0} % visible, correct within 5 cm",
+        first_seed + scenes - 1,
+        names.join(", "),
+        min_visible * 100.0
+    );
+    println!(
+        "  {:<40} {:>7} {:>9} {:>5} {:>5} {:>9} {:>9}",
+        "pipeline", "recall", "precision", "TP", "FP", "err (mm)", "time (s)"
+    );
+    for ((name, _), s) in rows.iter().zip(&scores) {
+        let recall = s.found_required as f64 / s.required.max(1) as f64;
+        let precision =
+            s.true_positives as f64 / (s.true_positives + s.false_positives).max(1) as f64;
+        println!(
+            "  {:<40} {:>7.3} {:>9.3} {:>5} {:>5} {:>9.1} {:>9.3}",
+            name,
+            recall,
+            precision,
+            s.true_positives,
+            s.false_positives,
+            median(s.errors_m.clone()) * 1e3,
+            median(s.seconds.clone())
+        );
+        println!(
+            "    ({} of {} sufficiently visible targets found; error and time are medians)",
+            s.found_required, s.required
+        );
+    }
+    Ok(())
+}
