@@ -7,14 +7,19 @@
      which file it continues and how many observations it holds, and the planner starts from its posterior.
      A run with another truth needs fresh:=true (the old file is kept as KB.old) or another kb:=FILE.
      Every node's result lines go to the terminal (output="screen"); Ctrl-C ends every node within 2 s.
+     perception:=oracle (default): camera_sim draws each view's detector outcome from the ground truth.
+     perception:=vision: the loop from pixels: rgbd_sim renders the kitchen's 3D world (the objects placed as
+     `truth` says) from the robot's camera, object_recognition_3d finds the models of objsearch train3d in its
+     point clouds (sensor pose from tf), and its answers are the views' observations.
      roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=FILE]
-       [fresh:=true] [rviz:=true] -->
+       [fresh:=true] [rviz:=true] [perception:=oracle|vision] -->
 <launch>
   <arg name="truth" default="cereal:table_1 coke:table_2" doc="where the objects really are (object:place ...)"/>
   <arg name="seed" default="1" doc="seed of the simulated detector's noise and of the occlusions"/>
   <arg name="kb" default="semantic_map_kb.pl" doc="the semantic map's knowledge base (continued when it exists; relative: in $ROS_HOME)"/>
   <arg name="fresh" default="false" doc="true: start the knowledge base from the map, keeping the old file as KB.old"/>
   <arg name="rviz" default="false" doc="open rviz on the search"/>
+  <arg name="perception" default="oracle" doc="oracle: camera_sim from the ground truth; vision: rgbd_sim and the detectors"/>
   <arg name="map" value="$(find objsearch)/maps/kitchen.pl"/>
   <include file="$(find objsearch)/launch/sim.launch"/>
   <include file="$(find objsearch)/launch/semantic_map.launch">
@@ -22,10 +27,25 @@
     <arg name="kb" value="$(arg kb)"/>
     <arg name="fresh" value="$(arg fresh)"/>
   </include>
-  <node pkg="objsearch" type="camera_sim" name="camera_sim" args="$(arg map)" required="true" output="screen">
+  <node if="$(eval perception == 'oracle')" pkg="objsearch" type="camera_sim" name="camera_sim" args="$(arg map)"
+        required="true" output="screen">
     <param name="truth" value="$(arg truth)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
+  <group if="$(eval perception == 'vision')">
+    <!-- The objects stand on the furniture `truth` names (its places are the kitchen's furniture). -->
+    <node pkg="objsearch" type="rgbd_sim" name="rgbd_sim" args="$(find objsearch)/maps/kitchen.world.yaml" required="true">
+      <param name="placements" value="$(arg truth)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="rate" value="2"/>
+    </node>
+    <!-- 3D recognition: the models objsearch train3d rendered of the world's objects (make build). -->
+    <node pkg="objsearch" type="object_recognition_3d" name="object_recognition_3d" required="true" output="screen">
+      <param name="models" value="$(find objsearch)/models3d/kitchen.json"/>
+      <remap from="points" to="camera/depth_registered/points"/>
+    </node>
+    <!-- The 2D detector (nodes/object_detection_2d, issue #16) joins here, on camera/rgb/image_raw. -->
+  </group>
   <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)" output="screen">
     <param name="room" value="kitchen"/>
     <param name="kb" value="$(arg kb)"/>

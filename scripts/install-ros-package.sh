@@ -40,6 +40,10 @@ rm -rf "$ws/share/objsearch"
 mkdir -p "$ws/share/objsearch"
 ln -s "$root/package.xml" "$ws/share/objsearch/package.xml"
 for d in launch maps tests; do ln -s "$root/$d" "$ws/share/objsearch/$d"; done
+# 3D models of the kitchen world's objects, rendered by objsearch train3d (for perception:=vision).
+mkdir -p "$ws/share/objsearch/models3d"
+"$root/target/release/objsearch-train3d" --world "$root/maps/kitchen.world.yaml" --class cereal=cereal_box \
+  --class coke=sodacan --out "$ws/share/objsearch/models3d/kitchen.json" 2> /dev/null
 
 # The message package, for rosmsg/rossrv and rospack.
 rm -rf "$ws/share/objsearch_msgs"

@@ -155,6 +155,25 @@ pub fn detection(
     let (r, t, c) = (instance.rotation(), instance.translation(), model_centroid);
     let p: [f64; 3] =
         std::array::from_fn(|i| f64::from(r[i][0] * c[0] + r[i][1] * c[1] + r[i][2] * c[2] + t[i]));
+    let pose_sensor = geometry_msgs::Pose {
+        position: geometry_msgs::Point {
+            x: p[0],
+            y: p[1],
+            z: p[2],
+        },
+        orientation: quaternion(r),
+    };
+    detection_at(&pose_sensor, instance.inlier_fraction, labels)
+}
+
+/// A detection of an object at `pose_sensor` in a camera optical frame (z forward, x right, y down:
+/// `bearing` is `atan2(-x, z)`), without a map pose (`has_pose_map` false) or an image region.
+pub fn detection_at(
+    pose_sensor: &geometry_msgs::Pose,
+    confidence: f32,
+    labels: &Labels,
+) -> objsearch_msgs::Detection {
+    let p = &pose_sensor.position;
     let identity = geometry_msgs::Quaternion {
         x: 0.0,
         y: 0.0,
@@ -164,22 +183,15 @@ pub fn detection(
     objsearch_msgs::Detection {
         object_class: labels.object_class.to_string(),
         instance_id: labels.instance_id.to_string(),
-        confidence: instance.inlier_fraction,
-        pose_sensor: geometry_msgs::Pose {
-            position: geometry_msgs::Point {
-                x: p[0],
-                y: p[1],
-                z: p[2],
-            },
-            orientation: quaternion(r),
-        },
+        confidence,
+        pose_sensor: pose_sensor.clone(),
         pose_map: geometry_msgs::Pose {
             position: geometry_msgs::Point::default(),
             orientation: identity,
         },
         has_pose_map: false,
-        range: (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() as f32,
-        bearing: (-p[0]).atan2(p[2]) as f32,
+        range: (p.x * p.x + p.y * p.y + p.z * p.z).sqrt() as f32,
+        bearing: (-p.x).atan2(p.z) as f32,
         roi: sensor_msgs::RegionOfInterest::default(),
         detector: labels.detector.to_string(),
     }

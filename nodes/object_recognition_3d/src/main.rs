@@ -1,7 +1,17 @@
 //! `object_recognition_3d`: the papers' perception as a ROS node, 3D keypoint recognition on point clouds
-//! through the Point Cloud Library (`pcl_sys::recognize`: correspondence grouping, ICP, inlier check).
+//! through the Point Cloud Library, in one of two modes.
 //!
-//! Usage: `object_recognition_3d _model:=MODEL.pcd [_object_class:=NAME] [_instance_id:=ID]
+//! **Loop mode**, `object_recognition_3d _models:=MODELS.json [_base_frame:=base_link] [_map_frame:=map]
+//! [_tf_tolerance:=0.2]`: the models of a model file (`objsearch train3d`), paper A's pipeline
+//! (`pcl_sys::recognize_scene`: NaN removal, region of interest, plane removal, Euclidean clusters, then per
+//! cluster correspondence grouping, ICP and verification) on each reading moved into `~base_frame` by tf
+//! (`/tf`, `/tf_static`; a reading whose transforms are missing or further than `~tf_tolerance` s from its
+//! stamp is reported and skipped). Each answer has `sensor_pose_map` (`has_sensor_pose_map` true), searches
+//! every model's instance, and names each instance found (`instance_id`, `object_class` from the file) with
+//! its pose in the sensor frame and in `~map_frame`; confidence is the fraction of its cluster on the model.
+//! A searched instance without a detection was searched for and not found.
+//!
+//! **Single-model mode**, `object_recognition_3d _model:=MODEL.pcd [_object_class:=NAME] [_instance_id:=ID]
 //! [_<parameter>:=VALUE ...]`, where the parameters are the fields of `pcl_sys::RecognitionParams`
 //! (`_hough_threshold:=5`, `_min_inlier_fraction:=0.9`, ...; the defaults are PCL's tutorial on its milk scene).
 //! `~object_class` defaults (also when empty) to the model file's stem. At start the model is recognised in itself, which checks
@@ -15,14 +25,20 @@
 //! an empty answer would say the object is absent.
 
 mod convert;
+mod scene_detector;
+mod tf;
 
 use std::path::Path;
 use std::process::ExitCode;
 
-use pcl_sys::{recognize, PointCloud, RecognitionParams};
-use rosrust_msg::{geometry_msgs, objsearch_msgs, sensor_msgs};
+use std::sync::{Arc, Mutex};
+
+use pcl_sys::{recognize, ModelFile, PointCloud, RecognitionParams, SegmentationParams};
+use rosrust_msg::{geometry_msgs, objsearch_msgs, sensor_msgs, tf2_msgs};
 
 use convert::{centroid, cloud_from_msg, detection, Labels};
+use scene_detector::{Known, SceneDetector};
+use tf::TfBuffer;
 
 /// The detector name in every detection.
 const DETECTOR: &str = "pcl_correspondence_grouping";
@@ -130,18 +146,95 @@ impl Detector {
 
 fn run() -> Result<(), String> {
     node_support::init("object_recognition_3d")?;
+    let models_path = node_support::string("~models", "");
     let model_path = node_support::string("~model", "");
-    if model_path.is_empty() {
-        return Err(
-            "the private parameter ~model (the model's PCD file) is not set: run with _model:=MODEL.pcd"
+    match (models_path.is_empty(), model_path.is_empty()) {
+        (false, true) => run_loop(&models_path),
+        (true, false) => run_single(&model_path),
+        (true, true) => Err(
+            "neither ~models (a model file of objsearch train3d: the loop mode) nor ~model (one PCD model) is \
+             set: run with _models:=MODELS.json or _model:=MODEL.pcd"
                 .to_string(),
-        );
+        ),
+        (false, false) => Err("both ~models and ~model are set: give one of them".to_string()),
     }
+}
+
+/// The loop mode (see the module documentation).
+fn run_loop(models_path: &str) -> Result<(), String> {
+    let file = ModelFile::load(Path::new(models_path))?;
+    let mut known = Vec::new();
+    for entry in file.models {
+        let model = entry.prepare()?;
+        let cloud = entry.cloud();
+        let centroid = centroid(&cloud)
+            .ok_or_else(|| format!("model {} has no finite point", entry.instance))?;
+        rosrust::ros_info!(
+            "object_recognition_3d: model {} (class {:?}, {} points; {})",
+            entry.instance,
+            entry.class,
+            model.points(),
+            entry.source
+        );
+        known.push(Known {
+            entry,
+            model,
+            centroid,
+        });
+    }
+    let tf = Arc::new(Mutex::new(TfBuffer::default()));
+    let detector = SceneDetector {
+        known,
+        segmentation: SegmentationParams::tabletop_in_base(),
+        tf: tf.clone(),
+        base_frame: node_support::string("~base_frame", "base_link"),
+        map_frame: node_support::string("~map_frame", "map"),
+        tf_tolerance: node_support::positive("~tf_tolerance", 0.2)?,
+        detector: "pcl_segmented_correspondence_grouping".to_string(),
+    };
+    let tf_topic = |topic: &'static str, fixed: bool| {
+        let tf = tf.clone();
+        rosrust::subscribe(topic, 100, move |msg: tf2_msgs::TFMessage| {
+            for why in tf.lock().expect("tf lock").insert(&msg, fixed) {
+                rosrust::ros_warn!("object_recognition_3d: {topic}: transform skipped: {why}");
+            }
+        })
+        .map_err(|e| format!("cannot subscribe to {topic}: {e}"))
+    };
+    let _tf = tf_topic("/tf", false)?;
+    let _tf_static = tf_topic("/tf_static", true)?;
+    let publisher = rosrust::publish::<objsearch_msgs::DetectionArray>("detections", 5)
+        .map_err(|e| format!("cannot advertise detections: {e}"))?;
+    let _points =
+        rosrust::subscribe(
+            "points",
+            1,
+            move |msg: sensor_msgs::PointCloud2| match detector.detect(&msg) {
+                Ok(answer) => {
+                    if let Err(e) = publisher.send(answer) {
+                        rosrust::ros_warn!("object_recognition_3d: cannot publish detections: {e}");
+                    }
+                }
+                Err(why) => {
+                    rosrust::ros_warn!("object_recognition_3d: reading ignored: {why}");
+                }
+            },
+        )
+        .map_err(|e| format!("cannot subscribe to points: {e}"))?;
+    rosrust::ros_info!(
+        "object_recognition_3d: loop mode, models of {models_path}, readings on `points`"
+    );
+    rosrust::spin();
+    Ok(())
+}
+
+/// The single-model mode (see the module documentation).
+fn run_single(model_path: &str) -> Result<(), String> {
     let model =
-        PointCloud::read_pcd(&model_path).map_err(|e| format!("cannot read the model: {e}"))?;
+        PointCloud::read_pcd(model_path).map_err(|e| format!("cannot read the model: {e}"))?;
     let model_centroid =
         centroid(&model).ok_or_else(|| format!("the model {model_path} has no finite point"))?;
-    let stem = Path::new(&model_path)
+    let stem = Path::new(model_path)
         .file_stem()
         .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     let params = params()?;
