@@ -38,9 +38,11 @@ test: build venv
 	@scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and
-## detector -> evidence) over ROS in the simulated apartment's kitchen (launch/kitchen_search.launch), then the
-## kitchen experiments A-D (two runs each) offline.
+## detector -> evidence) over ROS in the simulated apartment's kitchen (launch/kitchen_search.launch): first
+## from pixels (perception:=vision: rgbd_sim -> object_recognition_3d, Exp. A's two runs), then with the
+## oracle detector (camera_sim), then the kitchen experiments A-D (two runs each) offline.
 demo: build
+	@scripts/demo-vision.sh
 	@scripts/demo-sim.sh
 	@echo "demo: the kitchen experiments of paper A (A-D, two runs each), offline:"
 	target/release/objsearch experiment kitchen --exp all --out build/demo/kitchen
@@ -58,6 +60,12 @@ bench: build venv
 	  target/release/objsearch perceive3d --model ../shared/data/pcl/milk.pcd --scene $$scene --repeat 5 \
 	    --json build/bench/perceive3d.json; \
 	else echo "bench perceive3d: SKIP ($$scene not found)"; fi
+	@if [ -f ../shared/data/pcl/milk_cartoon_all_small_clorox.pcd ]; then \
+	  target/release/objsearch bench3d milk --model ../shared/data/pcl/milk.pcd \
+	    --scene ../shared/data/pcl/milk_cartoon_all_small_clorox.pcd --repeat 5; \
+	else echo "bench bench3d milk: SKIP (PCL's milk scene not found)"; fi
+	target/release/objsearch bench3d rendered --world maps/kitchen.world.yaml \
+	  --models build/ws/share/objsearch/models3d/kitchen.json --scenes 50 --first-seed 1
 	target/release/objsearch bench vision2d --csv build/bench/vision2d.csv --png build/bench/vision2d.png
 
 ## lint: formatting and clippy, as CI would want them.
