@@ -31,6 +31,11 @@ for run in 1 2; do
   kill -INT "$launch_pid" 2>/dev/null || true
   wait "$launch_pid" 2>/dev/null || true
   echo "demo: run $run: the viewpoints and what the 3D detector saw on the way (object_recognition_3d):"
-  grep -ho "room_planner: goal .*\|object_recognition_3d: [0-9]* clusters.*" "$log" | sed 's/^/  /' || true
+  # One line per goal, then the 3D detector's answers while going there and looking (repeats counted).
+  grep -ho "room_planner: goal .*\|object_recognition_3d: [0-9]* clusters.*" "$log" \
+    | sed -e 's/object_recognition_3d: .*; found \(.*\) ([0-9.]* s)$/3D detector: found \1/' -e 's/ at ([^)]*) in map//g' \
+    | uniq -c | sed -e 's/^ *\([0-9]*\) \(room_planner.*\)/  \2/' -e 's/^ *\([0-9]*\) \(3D detector.*\)/    \2 (x\1 readings)/' || true
   grep -ho "room_planner: committed after.*" "$log" || { echo "demo: run $run did not commit (see $log)"; exit 1; }
 done
+steps() { grep -ho "committed after [0-9]* steps" "$ROS_HOME/demo-vision-run$1.log" | grep -o "[0-9]*" | head -1; }
+echo "demo: Exp. A from pixels: run 1 took $(steps 1) steps, run 2 (from run 1's posterior) $(steps 2)"
