@@ -8,7 +8,7 @@
 //! over seeded rendered table-top scenes (`train3d::scenes`) with the models of a model file, with and
 //! without objsearch's plane-aligned hypotheses.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
@@ -119,11 +119,10 @@ fn pose_error(pose: &[f32; 16], r_true: &Matrix3<f64>, t_true: &Vector3<f64>) ->
     ((t - t_true).norm(), delta.angle().to_degrees())
 }
 
-fn milk(model_path: &PathBuf, scene_path: &PathBuf, repeat: usize) -> Result<(), String> {
+fn milk(model_path: &Path, scene_path: &Path, repeat: usize) -> Result<(), String> {
     let segmentation = SegmentationParams::default();
-    let read = |p: &PathBuf| {
-        PointCloud::read_pcd(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
-    };
+    let read =
+        |p: &Path| PointCloud::read_pcd(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
     let (model, scene) = (read(model_path)?, read(scene_path)?);
     let (r0, t0) = (Matrix3::identity(), Vector3::zeros());
     println!(
@@ -253,8 +252,8 @@ struct Score {
 }
 
 fn rendered(
-    world_path: &PathBuf,
-    models_path: &PathBuf,
+    world_path: &Path,
+    models_path: &Path,
     scenes: u64,
     first_seed: u64,
     min_visible: f64,

@@ -79,8 +79,8 @@ pub fn voxel_means(points: &[[f32; 3]], leaf: f64) -> Vec<[f32; 3]> {
     for p in points {
         let key = p.map(|c| (f64::from(c) / leaf).floor() as i64);
         let cell = cells.entry(key).or_insert(([0.0; 3], 0));
-        for k in 0..3 {
-            cell.0[k] += f64::from(p[k]);
+        for (sum, c) in cell.0.iter_mut().zip(p) {
+            *sum += f64::from(*c);
         }
         cell.1 += 1;
     }

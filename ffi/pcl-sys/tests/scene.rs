@@ -72,8 +72,10 @@ fn nothing_is_accepted_without_the_carton() {
 #[test]
 fn bad_parameters_are_refused_by_name() {
     let milk = bundled_milk();
-    let mut p = ModelParams::default();
-    p.min_explained_fraction = 1.5;
+    let p = ModelParams {
+        min_explained_fraction: 1.5,
+        ..ModelParams::default()
+    };
     let err = Model::new(&milk, &p).err().unwrap();
     assert!(err.to_string().contains("min_explained_fraction"), "{err}");
     let model = Model::new(&milk, &ModelParams::default()).unwrap();
@@ -82,8 +84,10 @@ fn bad_parameters_are_refused_by_name() {
     s.roi_max[2] = 1.0;
     let err = recognize_scene(&[&model], &milk, &s).unwrap_err();
     assert!(err.to_string().contains("roi_min"), "{err}");
-    let mut s = SegmentationParams::default();
-    s.cluster_tolerance = f32::NAN;
+    let s = SegmentationParams {
+        cluster_tolerance: f32::NAN,
+        ..SegmentationParams::default()
+    };
     let err = recognize_scene(&[&model], &milk, &s).unwrap_err();
     assert!(err.to_string().contains("cluster_tolerance"), "{err}");
     let nan = PointCloud::from_xyz(vec![f32::NAN; 12]).unwrap();
