@@ -30,7 +30,7 @@ fn isometry(t: &geometry_msgs::Transform) -> Result<Isometry3<f64>, String> {
     let (v, q) = (&t.translation, &t.rotation);
     let q = Quaternion::new(q.w, q.x, q.y, q.z);
     let n = q.norm();
-    if ![v.x, v.y, v.z].iter().all(|c| c.is_finite()) || !(n.is_finite() && n > 1e-6) {
+    if !([v.x, v.y, v.z].iter().all(|c| c.is_finite()) && n.is_finite() && n > 1e-6) {
         return Err("a non-finite translation or a zero rotation".into());
     }
     Ok(Isometry3::from_parts(
