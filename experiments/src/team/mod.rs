@@ -238,3 +238,14 @@ pub fn run_point(
     bar.finish_and_clear();
     Ok((summary, start.elapsed().as_secs_f64()))
 }
+
+/// Parses a row name (case-insensitive; "extensions" for Proposed + extensions).
+pub(super) fn parse_method(name: &str) -> Result<Method, String> {
+    if name.eq_ignore_ascii_case("extensions") {
+        return Ok(Method::ProposedExtensions);
+    }
+    Method::ALL
+        .into_iter()
+        .find(|m| m.name().eq_ignore_ascii_case(name))
+        .ok_or_else(|| format!("unknown method '{name}' (random, heuristic, proposed, extensions)"))
+}

@@ -10,12 +10,13 @@
 //! the doors. This module prints the table and draws the accuracy chart, the visit heat map and one trial.
 //!
 //! Measured (`objsearch experiment office`, seed 1, 1000 trials, 48×15 cells of 1 m, 352 free, 3 of 18
-//! room doors closing; about 7 s on 2 cores): accuracy at distance 1 / 2 / 4 / 8, doors open 0.290 / 0.470
-//! / 0.895 / 0.963, doors closing 0.284 / 0.469 / 0.843 / 0.889; 12 % of targets are shut in, and 3–4 % of
-//! trials end with a discovery at a wrong cell (nearly all next to the target). `--robots 2` (the second
-//! starts next to the first, CSR 0.5): 0.259 / 0.479 / 0.889 / 0.966 open, 0.260 / 0.470 / 0.836 / 0.924
-//! closing: a second robot from the same start adds little before distance 8 on this floor.
-
+//! room doors closing; 2 min 17 s wall on 2 cores beside a CI run), the paper's Proposed: accuracy at
+//! distance 1 / 2 / 4 / 8, doors open 0.059 / 0.074 / 0.079 / 0.080, doors closing 0.062 / 0.073 / 0.076 /
+//! 0.076; 12 % of targets are shut in. With the 7×7 baseline's flat kernel the robot, once it has looked
+//! around, finds its own cell the only hot spot left and stays (the same behaviour `vs_planner` shows on
+//! the floor). `--method extensions` runs our "Proposed + extensions" row instead, a separate row (same
+//! seed and trials): 0.128 / 0.242 / 0.452 / 0.923 open, 0.122 / 0.238 / 0.436 / 0.802 closing, 7 % of
+//! trials ending with a discovery at a wrong cell (4 % next to the target).
 use super::{Baseline, TeamArgs};
 use crate::chart::{self, CellPaths, Legend, LineChart, Scale, Series};
 use crate::output::{create_out_dir, progress, write_csv};
@@ -57,6 +58,9 @@ pub struct Args {
     /// Output folder for the CSV, PNGs and the trained baseline.
     #[arg(long, default_value = "results/office")]
     out: PathBuf,
+    /// The method (proposed: the paper's; extensions: our Proposed + extensions row).
+    #[arg(long, default_value = "proposed", value_parser = super::parse_method)]
+    method: Method,
     #[command(flatten)]
     team: TeamArgs,
 }
@@ -95,7 +99,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let baseline = Baseline::train(&args.team, &args.out)?;
     let mut team_args = args.team.clone();
     team_args.bias = 0.0;
-    let config = team_args.config(Method::Proposed, args.robots, 1, args.distances.clone())?;
+    let config = team_args.config(args.method, args.robots, 1, args.distances.clone())?;
     let trials = args.team.trials_or(1000);
     let bar = progress(trials as u64, "office floor");
     let start = Instant::now();
@@ -117,8 +121,9 @@ pub fn run(args: Args) -> Result<(), String> {
     let closing = accuracy(&pairs.iter().map(|p| &p.closing).collect::<Vec<_>>(), k);
     let shut_in = pairs.iter().filter(|p| p.shut_in).count();
     println!(
-        "{} robot(s), 1 target (uniform, no prior), {trials} trials, {} of {} room doors close at a random \
-         tick in the first half of the budget ({secs:.1} s)",
+        "{}, {} robot(s), 1 target (uniform, no prior), {trials} trials, {} of {} room doors close at a \
+         random tick in the first half of the budget ({secs:.1} s)",
+        args.method.name(),
         args.robots,
         args.close_doors,
         floor.closable().len()

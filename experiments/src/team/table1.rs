@@ -4,7 +4,7 @@
 //! at normalised covered distance 0.5, 1.0, 1.5, 2.0, in one of the worlds of docs/models.md §5
 //! (`--world`), with 95 % intervals, paired tests of the paper's ordering and an ablation of Proposed.
 
-use super::{run_point, Baseline, TeamArgs};
+use super::{parse_method, run_point, Baseline, TeamArgs};
 use crate::chart::{self, Legend, LineChart, Scale, Series};
 use crate::output::{create_out_dir, write_csv};
 use std::path::PathBuf;
@@ -441,17 +441,6 @@ fn paper_row(method: Method) -> Option<[f64; 4]> {
         .iter()
         .position(|&a| a == method)
         .map(|m| PAPER[m])
-}
-
-/// Parses a row name (case-insensitive; "extensions" for Proposed + extensions).
-fn parse_method(name: &str) -> Result<Method, String> {
-    if name.eq_ignore_ascii_case("extensions") {
-        return Ok(Method::ProposedExtensions);
-    }
-    Method::ALL
-        .into_iter()
-        .find(|m| m.name().eq_ignore_ascii_case(name))
-        .ok_or_else(|| format!("unknown method '{name}' (random, heuristic, proposed, extensions)"))
 }
 
 #[cfg(test)]
