@@ -22,7 +22,7 @@
 
 mod cloud;
 mod grid;
-mod tf;
+use node_support::tf;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -201,24 +201,12 @@ fn save(tree: &OcTree, path: &Path) -> Result<String, String> {
 
 /// Records every transform of a tf message; bad ones are skipped with a logged reason.
 fn take_tf(buffer: &Mutex<tf::TfBuffer>, msg: &tf2_msgs::TFMessage, is_static: bool) {
-    let mut buffer = buffer.lock().expect("tf lock");
-    for t in &msg.transforms {
-        let recorded = tf::isometry(&t.transform).and_then(|iso| {
-            buffer.insert(
-                &t.header.frame_id,
-                &t.child_frame_id,
-                t.header.stamp.seconds(),
-                iso,
-                is_static,
-            )
-        });
-        if let Err(why) = recorded {
-            rosrust::ros_warn!(
-                "mapper: ignoring transform '{}' <- '{}': {why}",
-                t.header.frame_id,
-                t.child_frame_id
-            );
-        }
+    for why in buffer
+        .lock()
+        .expect("tf lock")
+        .insert_message(msg, is_static)
+    {
+        rosrust::ros_warn!("mapper: ignoring transform {why}");
     }
 }
 

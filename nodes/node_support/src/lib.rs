@@ -11,6 +11,7 @@ use rosrust_msg::{geometry_msgs, nav_msgs, objsearch_msgs, std_msgs};
 
 pub mod grid_search;
 pub mod move_base_client;
+pub mod tf;
 
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
 /// shows it; `required="true"` nodes then bring the launch down).

@@ -19,7 +19,6 @@
 //! would say the objects are absent.
 
 mod convert;
-mod tf;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,7 +32,7 @@ use vision2d_cv::detect::{DetectParams, Detector};
 use vision2d_cv::train::load_or_train;
 
 use convert::{Depth, DETECTOR};
-use tf::TfTree;
+use node_support::tf::TfBuffer;
 
 fn main() -> ExitCode {
     node_support::run("object_detection_2d", run)
@@ -45,7 +44,7 @@ struct Inputs {
     frame: Option<sensor_msgs::Image>,
     depth: Option<(f64, Depth)>,
     camera: Option<Pinhole>,
-    tf: TfTree,
+    tf: TfBuffer,
 }
 
 /// The detector's parameters from `~config`.
@@ -129,13 +128,13 @@ fn run() -> Result<(), String> {
     )
     .map_err(|e| format!("cannot subscribe to camera/rgb/camera_info: {e}"))?;
     let mut tf_subscribers = Vec::new();
-    for topic in ["/tf", "/tf_static"] {
+    for (topic, is_static) in [("/tf", false), ("/tf_static", true)] {
         let i = inputs.clone();
         tf_subscribers.push(
             rosrust::subscribe(topic, 100, move |msg: tf2_msgs::TFMessage| {
-                let bad = i.0.lock().expect("inputs lock").tf.add(&msg.transforms);
-                if bad > 0 {
-                    rosrust::ros_warn!("object_detection_2d: {bad} malformed transforms ignored");
+                let tf = &mut i.0.lock().expect("inputs lock").tf;
+                for why in tf.insert_message(&msg, is_static) {
+                    rosrust::ros_warn!("object_detection_2d: ignoring transform {why}");
                 }
             })
             .map_err(|e| format!("cannot subscribe to {topic}: {e}"))?,
@@ -164,7 +163,11 @@ fn run() -> Result<(), String> {
             .depth
             .take()
             .filter(|(t, _)| (t - stamp).abs() <= depth_slop);
-        let sensor_in_map = guard.tf.lookup(&map_frame, &frame.header.frame_id);
+        // The newest pose (stamp 0): frames are answered newest first.
+        let sensor_in_map = guard
+            .tf
+            .lookup(&map_frame, &frame.header.frame_id, 0.0, 0.0)
+            .ok();
         drop(guard);
         let answer = answer(
             &detector,

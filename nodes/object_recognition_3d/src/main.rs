@@ -26,7 +26,6 @@
 
 mod convert;
 mod scene_detector;
-mod tf;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -37,8 +36,8 @@ use pcl_sys::{recognize, ModelFile, PointCloud, RecognitionParams, SegmentationP
 use rosrust_msg::{geometry_msgs, objsearch_msgs, sensor_msgs, tf2_msgs};
 
 use convert::{centroid, cloud_from_msg, detection, Labels};
+use node_support::tf::TfBuffer;
 use scene_detector::{Known, SceneDetector};
-use tf::TfBuffer;
 
 /// The detector name in every detection.
 const DETECTOR: &str = "pcl_correspondence_grouping";
@@ -195,7 +194,7 @@ fn run_loop(models_path: &str) -> Result<(), String> {
     let tf_topic = |topic: &'static str, fixed: bool| {
         let tf = tf.clone();
         rosrust::subscribe(topic, 100, move |msg: tf2_msgs::TFMessage| {
-            for why in tf.lock().expect("tf lock").insert(&msg, fixed) {
+            for why in tf.lock().expect("tf lock").insert_message(&msg, fixed) {
                 rosrust::ros_warn!("object_recognition_3d: {topic}: transform skipped: {why}");
             }
         })

@@ -10,7 +10,7 @@ use pcl_sys::{recognize_scene, Model, ObjectModel, PointCloud, SceneInstance, Se
 use rosrust_msg::{geometry_msgs, objsearch_msgs, sensor_msgs};
 
 use crate::convert::{self, Labels};
-use crate::tf::TfBuffer;
+use node_support::tf::TfBuffer;
 
 /// A prepared model and what a detection of it says.
 pub struct Known {

@@ -1,10 +1,10 @@
-//! A small tf buffer: the transforms of `/tf` (a few seconds of history per frame) and `/tf_static`, and the
-//! lookup of one frame's pose in another at a time, interpolating between the samples around it.
+//! The nodes' one tf buffer: the transforms of `/tf` (a few seconds of history per frame) and `/tf_static`,
+//! and the lookup of one frame's pose in another at a time, interpolating between the samples around it.
 
 use std::collections::{HashMap, VecDeque};
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
-use rosrust_msg::geometry_msgs;
+use rosrust_msg::{geometry_msgs, tf2_msgs};
 
 /// How much history a dynamic frame keeps (s).
 const HISTORY: f64 = 10.0;
@@ -50,6 +50,28 @@ fn frame(name: &str) -> &str {
 }
 
 impl TfBuffer {
+    /// Records every transform of a `/tf` (or, `is_static`, `/tf_static`) message; returns, for each one
+    /// skipped, the link and why.
+    pub fn insert_message(&mut self, msg: &tf2_msgs::TFMessage, is_static: bool) -> Vec<String> {
+        msg.transforms
+            .iter()
+            .filter_map(|t| {
+                isometry(&t.transform)
+                    .and_then(|iso| {
+                        self.insert(
+                            &t.header.frame_id,
+                            &t.child_frame_id,
+                            t.header.stamp.seconds(),
+                            iso,
+                            is_static,
+                        )
+                    })
+                    .err()
+                    .map(|why| format!("'{}' <- '{}': {why}", t.header.frame_id, t.child_frame_id))
+            })
+            .collect()
+    }
+
     /// Records `parent ← child` at `stamp` (s); a static transform replaces the frame's link for good. Fails
     /// (recording nothing) on empty frame names or a frame that would be its own parent.
     pub fn insert(
@@ -303,5 +325,32 @@ mod tests {
         t.translation.x = 0.0;
         t.rotation.w = 0.0;
         assert!(isometry(&t).unwrap_err().contains("unit quaternion"));
+    }
+
+    #[test]
+    fn a_message_records_its_good_transforms_and_names_the_bad_ones() {
+        let link = |parent: &str, child: &str, x: f64| {
+            let mut t = geometry_msgs::TransformStamped::default();
+            t.header.frame_id = parent.into();
+            t.child_frame_id = child.into();
+            t.transform.translation.x = x;
+            t.transform.rotation.w = 1.0;
+            t
+        };
+        let msg = tf2_msgs::TFMessage {
+            transforms: vec![
+                link("base_link", "camera_link", 0.2),
+                link("base_link", "laser", f64::NAN),
+                link("map", "map", 0.0),
+            ],
+        };
+        let mut buffer = TfBuffer::default();
+        let skipped = buffer.insert_message(&msg, true);
+        assert_eq!(skipped.len(), 2, "{skipped:?}");
+        assert!(skipped[0].contains("'base_link' <- 'laser'") && skipped[0].contains("not finite"));
+        assert!(skipped[1].contains("two different"));
+        let pose = buffer.lookup("base_link", "camera_link", 5.0, 0.0).unwrap();
+        assert!((pose.translation.x - 0.2).abs() < 1e-12);
+        assert!(buffer.lookup("base_link", "laser", 0.0, 0.0).is_err());
     }
 }
