@@ -5,8 +5,7 @@
 
 mod common;
 
-use common::{compare, ours, run_oracle, scratch_dir, Answer};
-use std::path::PathBuf;
+use common::{compare, ours, Answer};
 
 /// Programs checked by `cargo test`; `OBJSEARCH_FUZZ_PROGRAMS` runs more.
 const PROGRAMS: u64 = 300;
@@ -15,28 +14,13 @@ const TOL: f64 = 1e-9;
 #[test]
 fn meta_builtin_programs_match_problog() {
     let test = "fuzz_meta";
-    let Some(py) = common::oracle_python(test) else {
+    let Some(programs) = common::fuzz_programs(test, PROGRAMS, common::meta::program) else {
         return;
     };
-    let n: u64 = std::env::var("OBJSEARCH_FUZZ_PROGRAMS")
-        .ok()
-        .map(|v| v.parse().expect("OBJSEARCH_FUZZ_PROGRAMS is a number"))
-        .unwrap_or(PROGRAMS);
-    let dir = scratch_dir(test);
-    let programs: Vec<String> = (0..n).map(common::meta::program).collect();
-    let files: Vec<PathBuf> = programs
-        .iter()
-        .enumerate()
-        .map(|(s, src)| {
-            let f = dir.join(format!("meta{s}.pl"));
-            std::fs::write(&f, src).expect("write program");
-            f
-        })
-        .collect();
-    let theirs = run_oracle(&py, &files);
+    let n = programs.len();
     let mut failures = Vec::new();
     let mut answered = 0;
-    for ((s, src), t) in programs.iter().enumerate().zip(&theirs) {
+    for (s, (src, t)) in programs.iter().enumerate() {
         let o = ours(src);
         if matches!((&o, t), (Answer::Ok(..), Answer::Ok(..))) {
             answered += 1;
@@ -50,18 +34,8 @@ fn meta_builtin_programs_match_problog() {
         failures.len()
     );
     assert!(
-        answered * 10 >= n as usize * 8,
+        answered * 10 >= n * 8,
         "only {answered} of {n} programs are answered by both: the generator mostly makes errors"
     );
-    assert!(
-        failures.is_empty(),
-        "{} of {n} programs differ from ProbLog:\n{}",
-        failures.len(),
-        failures
-            .iter()
-            .take(10)
-            .cloned()
-            .collect::<Vec<_>>()
-            .join("\n")
-    );
+    common::assert_no_mismatches(n, &failures);
 }

@@ -5,8 +5,7 @@
 
 mod common;
 
-use common::{compare, ours, run_oracle, scratch_dir, Answer};
-use std::path::PathBuf;
+use common::{compare, ours, Answer};
 
 /// Programs checked by `cargo test`; `OBJSEARCH_FUZZ_PROGRAMS` runs more.
 const PROGRAMS: u64 = 1_200;
@@ -15,29 +14,14 @@ const TOL: f64 = 1e-9;
 #[test]
 fn nonground_programs_match_problog() {
     let test = "fuzz_nonground";
-    let Some(py) = common::oracle_python(test) else {
+    let Some(programs) = common::fuzz_programs(test, PROGRAMS, common::nonground::program) else {
         return;
     };
-    let n: u64 = std::env::var("OBJSEARCH_FUZZ_PROGRAMS")
-        .ok()
-        .map(|v| v.parse().expect("OBJSEARCH_FUZZ_PROGRAMS is a number"))
-        .unwrap_or(PROGRAMS);
-    let dir = scratch_dir(test);
-    let programs: Vec<String> = (0..n).map(common::nonground::program).collect();
-    let files: Vec<PathBuf> = programs
-        .iter()
-        .enumerate()
-        .map(|(s, src)| {
-            let f = dir.join(format!("nonground{s}.pl"));
-            std::fs::write(&f, src).expect("write program");
-            f
-        })
-        .collect();
-    let theirs = run_oracle(&py, &files);
+    let n = programs.len();
     let mut failures = Vec::new();
     let mut answered = 0;
     let mut refused = 0;
-    for ((s, src), t) in programs.iter().enumerate().zip(&theirs) {
+    for (s, (src, t)) in programs.iter().enumerate() {
         if matches!(t, Answer::Ok(..)) {
             answered += 1;
         }
@@ -67,22 +51,12 @@ fn nonground_programs_match_problog() {
         println!("  {}", f.lines().next().unwrap_or(""));
     }
     assert!(
-        refused * 20 <= n as usize,
+        refused * 20 <= n,
         "{refused} of {n} programs refused (more than 5%)"
     );
     assert!(
-        answered * 2 >= n as usize,
+        answered * 2 >= n,
         "only {answered} of {n} programs are answered by ProbLog: the generator mostly makes errors"
     );
-    assert!(
-        failures.is_empty(),
-        "{} of {n} programs differ from ProbLog:\n{}",
-        failures.len(),
-        failures
-            .iter()
-            .take(10)
-            .cloned()
-            .collect::<Vec<_>>()
-            .join("\n")
-    );
+    common::assert_no_mismatches(n, &failures);
 }

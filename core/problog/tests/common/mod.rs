@@ -254,3 +254,46 @@ pub fn scratch_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("scratch dir");
     dir
 }
+
+/// The programs of a seeded fuzzer with ProbLog's answers, or `None` (a counted SKIP) without the
+/// oracle: `default` programs (`OBJSEARCH_FUZZ_PROGRAMS` runs more), program `s` made by
+/// `generate(s)`, all written under a scratch directory named `test` and run in one oracle process.
+pub fn fuzz_programs(
+    test: &str,
+    default: u64,
+    generate: impl Fn(u64) -> String,
+) -> Option<Vec<(String, Answer)>> {
+    let py = oracle_python(test)?;
+    let n: u64 = std::env::var("OBJSEARCH_FUZZ_PROGRAMS")
+        .ok()
+        .map(|v| v.parse().expect("OBJSEARCH_FUZZ_PROGRAMS is a number"))
+        .unwrap_or(default);
+    let dir = scratch_dir(test);
+    let programs: Vec<String> = (0..n).map(generate).collect();
+    let files: Vec<PathBuf> = programs
+        .iter()
+        .enumerate()
+        .map(|(s, src)| {
+            let f = dir.join(format!("{test}{s}.pl"));
+            std::fs::write(&f, src).expect("write program");
+            f
+        })
+        .collect();
+    let theirs = run_oracle(&py, &files);
+    Some(programs.into_iter().zip(theirs).collect())
+}
+
+/// Fails naming the first ten of `failures` (out of `n` programs) unless there are none.
+pub fn assert_no_mismatches(n: usize, failures: &[String]) {
+    assert!(
+        failures.is_empty(),
+        "{} of {n} programs differ from ProbLog:\n{}",
+        failures.len(),
+        failures
+            .iter()
+            .take(10)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
