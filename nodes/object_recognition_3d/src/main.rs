@@ -202,24 +202,7 @@ fn run_loop(models_path: &str) -> Result<(), String> {
     };
     let _tf = tf_topic("/tf", false)?;
     let _tf_static = tf_topic("/tf_static", true)?;
-    let publisher = rosrust::publish::<objsearch_msgs::DetectionArray>("detections", 5)
-        .map_err(|e| format!("cannot advertise detections: {e}"))?;
-    let _points =
-        rosrust::subscribe(
-            "points",
-            1,
-            move |msg: sensor_msgs::PointCloud2| match detector.detect(&msg) {
-                Ok(answer) => {
-                    if let Err(e) = publisher.send(answer) {
-                        rosrust::ros_warn!("object_recognition_3d: cannot publish detections: {e}");
-                    }
-                }
-                Err(why) => {
-                    rosrust::ros_warn!("object_recognition_3d: reading ignored: {why}");
-                }
-            },
-        )
-        .map_err(|e| format!("cannot subscribe to points: {e}"))?;
+    let _points = answer_points(move |msg| detector.detect(msg))?;
     rosrust::ros_info!(
         "object_recognition_3d: loop mode, models of {models_path}, readings on `points`"
     );
@@ -261,24 +244,33 @@ fn run_single(model_path: &str) -> Result<(), String> {
         itself.model_keypoints
     );
 
-    let publisher = rosrust::publish::<objsearch_msgs::DetectionArray>("detections", 5)
-        .map_err(|e| format!("cannot advertise detections: {e}"))?;
-    let _points =
-        rosrust::subscribe(
-            "points",
-            1,
-            move |msg: sensor_msgs::PointCloud2| match detector.detect(&msg) {
-                Ok(answer) => {
-                    if let Err(e) = publisher.send(answer) {
-                        rosrust::ros_warn!("object_recognition_3d: cannot publish detections: {e}");
-                    }
-                }
-                Err(why) => {
-                    rosrust::ros_warn!("object_recognition_3d: reading ignored: {why}");
-                }
-            },
-        )
-        .map_err(|e| format!("cannot subscribe to points: {e}"))?;
+    let _points = answer_points(move |msg| detector.detect(msg))?;
     rosrust::spin();
     Ok(())
+}
+
+/// Answers every cloud on `points` with `detect`'s DetectionArray on `detections`; a cloud it cannot use
+/// is skipped with the reason in the log.
+fn answer_points(
+    detect: impl Fn(&sensor_msgs::PointCloud2) -> Result<objsearch_msgs::DetectionArray, String>
+        + Send
+        + 'static,
+) -> Result<rosrust::Subscriber, String> {
+    let publisher = rosrust::publish::<objsearch_msgs::DetectionArray>("detections", 5)
+        .map_err(|e| format!("cannot advertise detections: {e}"))?;
+    rosrust::subscribe(
+        "points",
+        1,
+        move |msg: sensor_msgs::PointCloud2| match detect(&msg) {
+            Ok(answer) => {
+                if let Err(e) = publisher.send(answer) {
+                    rosrust::ros_warn!("object_recognition_3d: cannot publish detections: {e}");
+                }
+            }
+            Err(why) => {
+                rosrust::ros_warn!("object_recognition_3d: reading ignored: {why}");
+            }
+        },
+    )
+    .map_err(|e| format!("cannot subscribe to points: {e}"))
 }
