@@ -3,7 +3,10 @@
 //! (`ObservationModel::sample_located`), each detection reported as a camera reports it, by range and bearing
 //! from the sensor.
 
-use super::reading::{nearest_free_cell, range_bearing_of_cell, Place, Reading, Sighting};
+use super::reading::{
+    nearest_free_cell, range_bearing_of_cell, replacement_cells, unit_cells, Place, Reading,
+    Sighting,
+};
 use crate::error::{check, Error};
 use gridmap::{OccupancyGrid, Pose2};
 use rand::SeedableRng;
@@ -35,11 +38,7 @@ impl GridCamera {
     ) -> Result<Self, Error> {
         model.validate()?;
         let geometry = SearchGrid::from_occupancy(map, &params)?;
-        let unit = SearchGrid::from_blocked(
-            geometry.width(),
-            geometry.height(),
-            geometry.blocked().to_vec(),
-        )?;
+        let unit = unit_cells(&geometry)?;
         let mut placed = Vec::with_capacity(targets.len());
         for (name, x, y) in targets {
             let cell = geometry.cell_at_world(*x, *y);
@@ -63,26 +62,8 @@ impl GridCamera {
     /// Takes a new map (a door closed or opened): line of sight follows it. Fails, leaving the camera as it
     /// was, for a map whose search grid has another size.
     pub fn set_map(&mut self, map: &OccupancyGrid) -> Result<(), Error> {
-        let geometry = SearchGrid::from_occupancy(map, &self.params)?;
-        check(
-            geometry.width() == self.geometry.width()
-                && geometry.height() == self.geometry.height(),
-            "map",
-            || {
-                format!(
-                    "{}x{} search cells replace {}x{}",
-                    geometry.width(),
-                    geometry.height(),
-                    self.geometry.width(),
-                    self.geometry.height()
-                )
-            },
-        )?;
-        self.unit = SearchGrid::from_blocked(
-            geometry.width(),
-            geometry.height(),
-            geometry.blocked().to_vec(),
-        )?;
+        let geometry = replacement_cells(map, &self.params, &self.geometry)?;
+        self.unit = unit_cells(&geometry)?;
         self.geometry = geometry;
         Ok(())
     }

@@ -1,8 +1,9 @@
 //! One analysis as a detector reports it (`objsearch_msgs/DetectionArray` in the plane), and the conversions
 //! between where a detection is reported (sensor pose + range + bearing, paper B Eq. 16) and search cells.
 
-use gridmap::Pose2;
-use vsearch::SearchGrid;
+use crate::error::{check, Error};
+use gridmap::{OccupancyGrid, Pose2};
+use vsearch::{SearchGrid, SearchGridParams};
 
 /// Where a detector says it saw an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,6 +123,39 @@ pub fn cell_of_place(
         }
         r = (r - step).max(0.0);
     }
+}
+
+/// The cells of `geometry` as unit cells (one move = one cell, as the team simulator counts).
+pub fn unit_cells(geometry: &SearchGrid) -> Result<SearchGrid, Error> {
+    Ok(SearchGrid::from_blocked(
+        geometry.width(),
+        geometry.height(),
+        geometry.blocked().to_vec(),
+    )?)
+}
+
+/// The search cells of a new `map` (a door closed or opened) that replaces `current`'s; fails for a map
+/// whose search grid has another size.
+pub fn replacement_cells(
+    map: &OccupancyGrid,
+    params: &SearchGridParams,
+    current: &SearchGrid,
+) -> Result<SearchGrid, Error> {
+    let geometry = SearchGrid::from_occupancy(map, params)?;
+    check(
+        geometry.width() == current.width() && geometry.height() == current.height(),
+        "map",
+        || {
+            format!(
+                "{}x{} search cells replace the {}x{} the search runs on",
+                geometry.width(),
+                geometry.height(),
+                current.width(),
+                current.height()
+            )
+        },
+    )?;
+    Ok(geometry)
 }
 
 #[cfg(test)]

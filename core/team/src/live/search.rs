@@ -1,7 +1,9 @@
 //! One robot's search on live inputs: the state behind paper B's `vs_planner` node.
 
-use super::reading::{cell_of_place, nearest_free_cell, Place, Reading};
-use crate::error::{check, Error, PacketError};
+use super::reading::{
+    cell_of_place, nearest_free_cell, replacement_cells, unit_cells, Place, Reading,
+};
+use crate::error::{Error, PacketError};
 use crate::packet::{GridInfo, TeamPacket};
 use crate::scenario::World;
 use crate::sim::{Rules, TeamConfig};
@@ -165,21 +167,7 @@ impl LiveSearch {
     /// goals found unreachable may be chosen again. Fails, changing nothing, for a map whose search grid
     /// has another size.
     pub fn set_map(&mut self, map: &OccupancyGrid) -> Result<(), Error> {
-        let geometry = SearchGrid::from_occupancy(map, &self.params)?;
-        check(
-            geometry.width() == self.geometry.width()
-                && geometry.height() == self.geometry.height(),
-            "map",
-            || {
-                format!(
-                    "{}x{} search cells replace the {}x{} the search runs on",
-                    geometry.width(),
-                    geometry.height(),
-                    self.geometry.width(),
-                    self.geometry.height()
-                )
-            },
-        )?;
+        let geometry = replacement_cells(map, &self.params, &self.geometry)?;
         let geometry = geometry.with_cells_blocked(&self.outside)?;
         let grid = unit_cells(&geometry)?;
         let mut policy = self.world.policy.clone();
@@ -367,13 +355,4 @@ impl LiveSearch {
     pub fn analyses(&self) -> usize {
         self.analyses
     }
-}
-
-/// The cells of `geometry` as unit cells (one move = one cell, as the team simulator counts).
-fn unit_cells(geometry: &SearchGrid) -> Result<SearchGrid, Error> {
-    Ok(SearchGrid::from_blocked(
-        geometry.width(),
-        geometry.height(),
-        geometry.blocked().to_vec(),
-    )?)
 }
