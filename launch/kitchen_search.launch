@@ -10,7 +10,8 @@
      perception:=oracle (default): camera_sim draws each view's detector outcome from the ground truth.
      perception:=vision: the loop from pixels: rgbd_sim renders the kitchen's 3D world (the objects placed as
      `truth` says) from the robot's camera, object_recognition_3d finds the models of objsearch train3d in its
-     point clouds (sensor pose from tf), and its answers are the views' observations.
+     point clouds (sensor pose from tf), object_detection_2d (paper B's BRIEF + colour detector) finds them in its
+     colour frames, and both detectors' answers are the views' observations.
      roslaunch objsearch kitchen_search.launch [truth:="cereal:table_1 coke:table_2"] [seed:=1] [kb:=FILE]
        [fresh:=true] [rviz:=true] [perception:=oracle|vision] -->
 <launch>
@@ -44,7 +45,10 @@
       <param name="models" value="$(find objsearch)/models3d/kitchen.json"/>
       <remap from="points" to="camera/depth_registered/points"/>
     </node>
-    <!-- The 2D detector (nodes/object_detection_2d, issue #16) joins here, on camera/rgb/image_raw. -->
+    <!-- Paper B's vs_vision beside it: object_detection_2d finds the same objects in rgbd_sim's colour frames
+         (camera/rgb/image_raw, located with camera/depth/image_raw); its answers reach semantic_map on
+         `detections` too. -->
+    <include file="$(find objsearch)/launch/object_detection_2d.launch"/>
   </group>
   <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)" output="screen">
     <param name="room" value="kitchen"/>

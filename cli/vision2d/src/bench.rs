@@ -6,10 +6,13 @@
 //!    confidence threshold), the cereal face's corner error, the 3D position error from the registered depth,
 //!    and frames per second with two models, from wall time and from the thread's CPU time (one core; the
 //!    machine may be shared).
+//! 3. On the same scenes, paper B's scene processing ([`crate::scene_processing`]): every operator fused by the
+//!    belief update, and the POMDP's choice of operators; time per view beside accuracy.
 //!
 //! A detection is correct when its quadrilateral's centre lies within a quarter of the true quadrilateral's
 //! diagonal of the true centre; an object counts as present when at least half of it is visible.
 
+use crate::scene_processing::{self, Method};
 use crate::scenes::{self, RenderedScene, OBJECTS};
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
@@ -18,7 +21,7 @@ use vision2d::{
     corner_error, fraction_within, locate, median_depth, read_opencv_homography, Pinhole,
 };
 use vision2d_cv::convert::read_bgr;
-use vision2d_cv::detect::{DetectParams, Detector, FrameResult, ModelResult};
+use vision2d_cv::detect::{centre, DetectParams, Detector, FrameResult, Located, ModelResult};
 use vision2d_cv::orb::OrbDetector;
 use vision2d_cv::train::load_or_train;
 
@@ -37,12 +40,26 @@ pub struct Args {
     /// First scene's seed (the reported scenes start at 1000; seeds below 1000 are for development).
     #[arg(long, default_value_t = 1000)]
     first_seed: u64,
+    /// First development scene on which the scene-processing POMDP's operator costs and outcome rates are
+    /// measured (disjoint from the reported scenes).
+    #[arg(long, default_value_t = 0)]
+    tune_first_seed: u64,
+    /// Development scenes for the POMDP's measurements.
+    #[arg(long, default_value_t = 120)]
+    tune_scenes: u64,
     /// ORB features per image.
     #[arg(long, default_value_t = 1000)]
     orb_features: i32,
     /// Write every rendered scene as DIR/scene_SEED.png (to look at them).
     #[arg(long)]
     dump: Option<PathBuf>,
+    /// The detector's parameters (a YAML file of DetectParams fields, as the node's `~config`; default: the
+    /// built-in ones).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Skip OpenCV's ORB on the rendered scenes (for tuning on the development seeds).
+    #[arg(long)]
+    ours_only: bool,
     /// Write per-scene results as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -59,13 +76,6 @@ fn thread_cpu_seconds() -> f64 {
     t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
-fn centre(c: &[[f64; 2]; 4]) -> [f64; 2] {
-    [
-        c.iter().map(|p| p[0]).sum::<f64>() / 4.0,
-        c.iter().map(|p| p[1]).sum::<f64>() / 4.0,
-    ]
-}
-
 /// One method's tally over the rendered scenes.
 #[derive(Default)]
 struct Tally {
@@ -78,6 +88,8 @@ struct Tally {
     cpu_s: f64,
     frames: usize,
     per_object: [(usize, usize); 2],
+    /// Operator runs (the scene-processing rows).
+    operator_runs: usize,
 }
 
 impl Tally {
@@ -132,12 +144,7 @@ fn score(
             tally.per_object[m].1 += 1;
         }
         let Ok(located) = &r.found else { continue };
-        let correct = truth.is_some_and(|t| {
-            let (a, b) = (centre(&located.corners), centre(&t.corners));
-            let diagonal =
-                (t.corners[0][0] - t.corners[2][0]).hypot(t.corners[0][1] - t.corners[2][1]);
-            (a[0] - b[0]).hypot(a[1] - b[1]) < 0.25 * diagonal
-        });
+        let correct = truth.is_some_and(|t| at_truth(t, located));
         tally.detections.push((located.confidence, correct));
         if let (true, Some(t)) = (correct, truth) {
             tally.per_object[m].0 += 1;
@@ -157,6 +164,14 @@ fn score(
             }
         }
     }
+}
+
+/// Whether a detection is at the true object: its centre within a quarter of the true quadrilateral's diagonal
+/// of the true centre.
+fn at_truth(t: &scenes::Truth, located: &Located) -> bool {
+    let (a, b) = (centre(&located.corners), centre(&t.corners));
+    let diagonal = (t.corners[0][0] - t.corners[2][0]).hypot(t.corners[0][1] - t.corners[2][1]);
+    (a[0] - b[0]).hypot(a[1] - b[1]) < 0.25 * diagonal
 }
 
 /// The median depth over the central half of the located quadrilateral's bounding box.
@@ -233,7 +248,14 @@ pub fn run(args: Args) -> Result<(), String> {
         }
     }
     let truth = read_opencv_homography(file("H1to3p.xml")).map_err(|e| e.to_string())?;
-    let params = DetectParams::default();
+    let params: DetectParams = match &args.config {
+        None => DetectParams::default(),
+        Some(path) => {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
+        }
+    };
 
     println!("== opencv-doc photos ==");
     println!(
@@ -315,23 +337,55 @@ pub fn run(args: Args) -> Result<(), String> {
         cx: k.cx,
         cy: k.cy,
     };
+    let tuned = args.tune_first_seed..args.tune_first_seed + args.tune_scenes;
+    if tuned.contains(&args.first_seed) || tuned.contains(&(args.first_seed + args.scenes - 1)) {
+        return Err(format!(
+            "the POMDP's development scenes {tuned:?} overlap the reported scenes from {}",
+            args.first_seed
+        ));
+    }
+    let pomdps = scene_processing::calibrate(&ours, args.tune_first_seed, args.tune_scenes)?;
+    println!(
+        "scene-processing POMDP, measured on scenes {tuned:?}:\n{}",
+        scene_processing::describe(&pomdps)
+    );
     let (mut mine, mut peer) = (Tally::default(), Tally::default());
+    let (mut every, mut planned) = (Tally::default(), Tally::default());
     let mut csv =
-        String::from("seed,objects,blur,occluded,method,object,found,correct,confidence,inliers\n");
+        String::from(
+        "seed,objects,blur,occluded,method,object,found,present,correct,confidence,inliers,evidence,colour_distance,centre_x,centre_y\n",
+    );
     for seed in args.first_seed..args.first_seed + args.scenes {
         let scene = scenes::render(seed).map_err(e)?;
         if let Some(dir) = &args.dump {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             crate::write_png(&dir.join(format!("scene_{seed}.png")), &scene.image)?;
         }
-        for (tally, name) in [(&mut mine, "ours"), (&mut peer, "orb")] {
-            let (wall, cpu) = (Instant::now(), thread_cpu_seconds());
-            let result = if name == "ours" {
-                ours.detect(&scene.image)
-            } else {
-                orb.detect(&scene.image)
+        for (tally, name) in [
+            (&mut mine, "ours"),
+            (&mut peer, "orb"),
+            (&mut every, "every_operator"),
+            (&mut planned, "pomdp"),
+        ] {
+            if args.ours_only && name == "orb" {
+                continue;
             }
-            .map_err(e)?;
+            let (wall, cpu) = (Instant::now(), thread_cpu_seconds());
+            let result = match name {
+                "ours" => ours.detect(&scene.image).map_err(e)?,
+                "orb" => orb.detect(&scene.image).map_err(e)?,
+                _ => {
+                    let method = if name == "pomdp" {
+                        Method::Pomdp
+                    } else {
+                        Method::EveryOperator
+                    };
+                    let (result, runs) =
+                        scene_processing::process(&ours, &pomdps, &scene.image, method)?;
+                    tally.operator_runs += runs;
+                    result
+                }
+            };
             tally.cpu_s += thread_cpu_seconds() - cpu;
             tally.wall_s += wall.elapsed().as_secs_f64();
             tally.frames += 1;
@@ -341,16 +395,31 @@ pub fn run(args: Args) -> Result<(), String> {
                     .truth
                     .iter()
                     .any(|t| t.object == m && t.visible >= 0.5);
-                let (found, conf, inl) = match &r.found {
-                    Ok(l) => (true, l.confidence, l.inliers),
-                    Err(_) => (false, 0.0, 0),
+                let correct = r.found.as_ref().is_ok_and(|l| {
+                    scene
+                        .truth
+                        .iter()
+                        .any(|t| t.object == m && t.visible >= 0.5 && at_truth(t, l))
+                });
+                let (found, conf, inl, evidence, distance, at) = match &r.found {
+                    Ok(l) => (
+                        true,
+                        l.confidence,
+                        l.inliers,
+                        format!("{:?}", l.evidence),
+                        l.colour_distance,
+                        centre(&l.corners),
+                    ),
+                    Err(_) => (false, 0.0, 0, "-".into(), 0.0, [0.0; 2]),
                 };
                 csv.push_str(&format!(
-                    "{seed},{},{:.2},{},{name},{},{found},{present},{conf:.3},{inl}\n",
+                    "{seed},{},{:.2},{},{name},{},{found},{present},{correct},{conf:.3},{inl},{evidence},{distance:.3},{:.0},{:.0}\n",
                     scene.truth.len(),
                     scene.blur,
                     scene.occluded,
-                    OBJECTS[m]
+                    OBJECTS[m],
+                    at[0],
+                    at[1]
                 ));
             }
         }
@@ -377,9 +446,14 @@ pub fn run(args: Args) -> Result<(), String> {
         "fps cpu"
     );
     for (name, t) in [
-        ("ours: BRIEF multi-view + OpenCV", &mine),
+        ("ours: BRIEF + colour, noisy-or", &mine),
         (&*format!("OpenCV ORB {}", args.orb_features), &peer),
+        ("ours: every operator, Bayes", &every),
+        ("ours: scene-processing POMDP", &planned),
     ] {
+        if t.frames == 0 {
+            continue;
+        }
         let (p, r) = t.precision_recall(0.0);
         let (r95, _) = t.recall_at_precision(0.95);
         println!(
@@ -398,6 +472,13 @@ pub fn run(args: Args) -> Result<(), String> {
          threshold; cereal/coke: correct / present; corner px: median largest corner error of correct cereal \
          detections; pos. cm: median 3D position error from the depth; fps: two models per 640×480 frame"
     );
+    for (name, t) in [("every operator", &every), ("POMDP", &planned)] {
+        println!(
+            "{name}: {:.2} ms per view (wall), {:.2} operator runs per model and view",
+            1e3 * t.wall_s / t.frames.max(1) as f64,
+            t.operator_runs as f64 / (t.frames.max(1) * OBJECTS.len()) as f64
+        );
+    }
     if let Some(path) = &args.csv {
         std::fs::write(path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());

@@ -8,6 +8,7 @@
 //! - `bench`: the benchmark beside OpenCV's ORB (see [`bench`]).
 
 mod bench;
+mod scene_processing;
 mod scenes;
 
 use clap::{Parser, Subcommand};

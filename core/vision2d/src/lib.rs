@@ -2,7 +2,8 @@
 //! `xfeatures2d`) computed on 8-bit gray buffers such as OpenCV's `Mat`, brute-force Hamming matching with
 //! Lowe's ratio test and a cross-check, the object-model format (an object's folder description, its trained
 //! features and colour histogram, saved with serde), the detector's confidence, homography scoring against a
-//! known truth, and where a located object is in 3D. Image processing (conversion, smoothing, FAST, histograms,
+//! known truth, where a located object is in 3D, and paper B's scene-processing POMDP ([`scene_pomdp`]: which
+//! operator to run next in a view, on `core/pomdp`). Image processing (conversion, smoothing, FAST, histograms,
 //! homography estimation, warps) is OpenCV's, in `ffi/vision2d-cv`.
 //!
 //! Pure Rust: every random choice comes from an explicitly seeded ChaCha8 generator.
@@ -15,6 +16,7 @@ mod geometry;
 mod locate;
 mod matching;
 mod model;
+pub mod scene_pomdp;
 
 pub use brief::{describe, BriefPattern, Descriptor, GrayView, BRIEF_PAIRS, PATCH_SIZE};
 pub use error::Error;

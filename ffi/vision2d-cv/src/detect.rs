@@ -1,9 +1,13 @@
-//! One camera frame against several object models: OpenCV's FAST corners on the gray frame, BRIEF on the
-//! σ-smoothed frame (described once for all models), Hamming matching against each model, `findHomography`
-//! (RANSAC or USAC-MAGSAC, refined on the inliers), plausibility (enough inliers, a convex quadrilateral of a
-//! useful size) and the colour check: the Bhattacharyya distance between the model's histogram and the located
-//! region's (`calcHist` under a `fillConvexPoly` mask, `compareHist`).
+//! One camera frame against several object models with paper B's two operators. The feature operator: OpenCV's
+//! FAST corners on the gray frame, BRIEF on the σ-smoothed frame (described once for all models), Hamming
+//! matching against each model, `findHomography` (RANSAC or USAC-MAGSAC, refined on the inliers), plausibility
+//! (enough inliers, a convex quadrilateral of a useful size) and the colour check: the Bhattacharyya distance
+//! between the model's histogram and the located region's (`calcHist` under a `fillConvexPoly` mask,
+//! `compareHist`). The colour operator ([`crate::colour`]): the model's colour blob. [`Detector::fuse`] makes one
+//! answer of the two; [`Detector::detect`] runs both on every model, a [`Frame`] lets a caller (the
+//! scene-processing POMDP) run them one at a time, each operator's frame-wide work done once.
 
+use crate::colour::{back_projection_histogram, find_blob, Blob, ColourParams};
 use crate::convert::{gray, gray_view};
 use crate::train::{fast_corners, histogram_mat, hs_histogram_of_hsv, smooth};
 use crate::Error;
@@ -51,6 +55,10 @@ pub struct DetectParams {
     pub min_area: f64,
     /// Largest Bhattacharyya distance between the model's and the located region's colours.
     pub max_colour_distance: f64,
+    /// The colour operator.
+    pub colour: ColourParams,
+    /// A colour blob's confidence is its score times this (a blob is weaker evidence than a homography).
+    pub colour_confidence: f64,
 }
 
 impl Default for DetectParams {
@@ -66,8 +74,21 @@ impl Default for DetectParams {
             min_inliers: 10,
             min_area: 300.0,
             max_colour_distance: 0.7,
+            colour: ColourParams::default(),
+            colour_confidence: 0.6,
         }
     }
+}
+
+/// Which operators located an object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evidence {
+    /// The feature operator alone (a homography).
+    Features,
+    /// The colour operator alone (a blob).
+    Colour,
+    /// Both, at the same place (the homography's corners).
+    Both,
 }
 
 /// An object found in a frame.
@@ -81,8 +102,10 @@ pub struct Located {
     pub inliers: usize,
     /// Bhattacharyya distance of the colours (0 for the peer, which has no colour check).
     pub colour_distance: f64,
-    /// [`vision2d::confidence`].
+    /// The features' [`vision2d::confidence`], the blob's weighted score, or both combined (noisy-or).
     pub confidence: f64,
+    /// Which operators found it.
+    pub evidence: Evidence,
 }
 
 /// What one model gave on one frame.
@@ -105,12 +128,40 @@ pub struct StageTimes {
     pub match_ms: f64,
     /// Homographies and the colour checks.
     pub verify_ms: f64,
+    /// The colour operator (HSV conversion, back-projection, blobs).
+    pub colour_ms: f64,
 }
 
 impl StageTimes {
     /// All stages.
     pub fn total_ms(&self) -> f64 {
-        self.features_ms + self.match_ms + self.verify_ms
+        self.features_ms + self.match_ms + self.verify_ms + self.colour_ms
+    }
+}
+
+/// A frame being searched: the BGR image and what the operators computed on the whole of it (the BRIEF features,
+/// the HSV image), each at most once, and the time spent.
+pub struct Frame<'a> {
+    bgr: &'a Mat,
+    features: Option<Vec<Feature>>,
+    hsv: Option<Mat>,
+    /// Time spent so far.
+    pub times: StageTimes,
+}
+
+impl Frame<'_> {
+    fn hsv(&mut self) -> Result<&Mat, Error> {
+        if self.hsv.is_none() {
+            let mut out = Mat::default();
+            imgproc::cvt_color(self.bgr, &mut out, imgproc::COLOR_BGR2HSV, 0)?;
+            self.hsv = Some(out);
+        }
+        Ok(self.hsv.as_ref().expect("converted above"))
+    }
+
+    /// Described frame keypoints (0 before the feature operator ran).
+    pub fn keypoints(&self) -> usize {
+        self.features.as_ref().map_or(0, Vec::len)
     }
 }
 
@@ -129,6 +180,7 @@ pub struct FrameResult {
 pub struct Detector {
     models: Vec<ObjectModel>,
     histograms: Vec<Mat>,
+    back_projections: Vec<Mat>,
     pattern: BriefPattern,
     fast_threshold: i32,
     smoothing_sigma: f64,
@@ -283,12 +335,17 @@ impl Detector {
             ))
             .into());
         }
-        let histograms = models
+        let histograms: Vec<Mat> = models
             .iter()
             .map(|m| histogram_mat(&m.histogram))
             .collect::<Result<_, _>>()?;
+        let back_projections = histograms
+            .iter()
+            .map(back_projection_histogram)
+            .collect::<Result<_, _>>()?;
         Ok(Self {
             histograms,
+            back_projections,
             pattern: BriefPattern::new(first.pattern_seed),
             fast_threshold: first.fast_threshold,
             smoothing_sigma: first.smoothing_sigma,
@@ -323,9 +380,8 @@ impl Detector {
             .collect())
     }
 
-    /// Looks for every model in a BGR frame. Fails only when the frame is smaller than the BRIEF patch or an
-    /// OpenCV call fails; a model that is not found says why in its [`ModelResult::found`].
-    pub fn detect(&self, bgr: &Mat) -> Result<FrameResult, Error> {
+    /// A BGR frame to search; fails when it is smaller than the BRIEF patch.
+    pub fn frame<'a>(&self, bgr: &'a Mat) -> Result<Frame<'a>, Error> {
         if bgr.cols() <= PATCH_SIZE as i32 || bgr.rows() <= PATCH_SIZE as i32 {
             return Err(Error::BadImage(format!(
                 "frame of {}x{} pixels is smaller than the {}x{} BRIEF patch needs",
@@ -335,70 +391,130 @@ impl Detector {
                 PATCH_SIZE + 1
             )));
         }
+        Ok(Frame {
+            bgr,
+            features: None,
+            hsv: None,
+            times: StageTimes::default(),
+        })
+    }
+
+    /// The feature operator for model `model`: BRIEF matches, the homography, its plausibility and colour check.
+    pub fn features_operator(&self, frame: &mut Frame, model: usize) -> Result<ModelResult, Error> {
+        if frame.features.is_none() {
+            let start = Instant::now();
+            frame.features = Some(self.describe_frame(&gray(frame.bgr)?)?);
+            frame.times.features_ms += ms(start);
+        }
         let start = Instant::now();
-        let frame = self.describe_frame(&gray(bgr)?)?;
-        let features_ms = ms(start);
+        let features = frame.features.as_ref().expect("described above");
+        let object = &self.models[model];
+        let matches: Vec<([f64; 2], [f64; 2])> =
+            match_descriptors(features, &object.features, &self.params.matching)
+                .iter()
+                .map(|m| {
+                    let o = object.features[m.train].position;
+                    let s = features[m.query].position;
+                    ([o[0] as f64, o[1] as f64], [s[0] as f64, s[1] as f64])
+                })
+                .collect();
+        frame.times.match_ms += ms(start);
         let start = Instant::now();
-        let matched: Vec<Vec<([f64; 2], [f64; 2])>> = self
-            .models
-            .iter()
-            .map(|model| {
-                match_descriptors(&frame, &model.features, &self.params.matching)
-                    .iter()
-                    .map(|m| {
-                        let o = model.features[m.train].position;
-                        let s = frame[m.query].position;
-                        ([o[0] as f64, o[1] as f64], [s[0] as f64, s[1] as f64])
-                    })
-                    .collect()
-            })
-            .collect();
-        let match_ms = ms(start);
+        let (inliers, found) = match estimate_homography(&matches, &self.params)? {
+            None => (
+                vec![false; matches.len()],
+                Err(format!("no homography from {} matches", matches.len())),
+            ),
+            Some((homography, flags)) => {
+                let count = flags.iter().filter(|&&f| f).count();
+                let found = match plausible(&homography, object.image_size, count, &self.params) {
+                    Err(why) => Err(why),
+                    Ok(corners) => {
+                        self.colour_check(model, frame.hsv()?, homography, corners, count)?
+                    }
+                };
+                (flags, found)
+            }
+        };
+        frame.times.verify_ms += ms(start);
+        Ok(ModelResult {
+            matches,
+            inliers,
+            found,
+        })
+    }
+
+    /// The colour operator for model `model`: its best colour blob, if any.
+    pub fn colour_operator(&self, frame: &mut Frame, model: usize) -> Result<Option<Blob>, Error> {
         let start = Instant::now();
-        let mut hsv: Option<Mat> = None;
-        let mut models = Vec::with_capacity(self.models.len());
-        for (i, matches) in matched.into_iter().enumerate() {
-            let (inliers, found) = match estimate_homography(&matches, &self.params)? {
-                None => (
-                    vec![false; matches.len()],
-                    Err(format!("no homography from {} matches", matches.len())),
-                ),
-                Some((homography, flags)) => {
-                    let count = flags.iter().filter(|&&f| f).count();
-                    let found = match plausible(
-                        &homography,
-                        self.models[i].image_size,
-                        count,
-                        &self.params,
-                    ) {
-                        Err(why) => Err(why),
-                        Ok(corners) => {
-                            if hsv.is_none() {
-                                let mut out = Mat::default();
-                                imgproc::cvt_color(bgr, &mut out, imgproc::COLOR_BGR2HSV, 0)?;
-                                hsv = Some(out);
-                            }
-                            let hsv = hsv.as_ref().expect("converted above");
-                            self.colour_check(i, hsv, homography, corners, count)?
-                        }
-                    };
-                    (flags, found)
+        let size = self.models[model].description.size_m;
+        let blob = find_blob(
+            frame.hsv()?,
+            &self.histograms[model],
+            &self.back_projections[model],
+            size[0] / size[1],
+            &self.params.colour,
+        )?;
+        frame.times.colour_ms += ms(start);
+        Ok(blob)
+    }
+
+    /// One answer for model `model` from what its operators gave (`None`: not run, or nothing found): a
+    /// homography and a blob at the same place (the homography's centre inside the blob's rectangle) are one
+    /// detection of both, with the noisy-or of their confidences; otherwise the homography, else the blob.
+    pub fn fuse(
+        &self,
+        model: usize,
+        features: Option<ModelResult>,
+        blob: Option<Blob>,
+    ) -> Result<ModelResult, Error> {
+        let colour_confidence = |b: &Blob| self.params.colour_confidence * b.score;
+        let mut result = features.unwrap_or_else(|| ModelResult {
+            matches: Vec::new(),
+            inliers: Vec::new(),
+            found: Err("the feature operator did not run".into()),
+        });
+        match (&mut result.found, blob) {
+            (Ok(located), Some(b)) if contains(&b.corners, centre(&located.corners)) => {
+                located.confidence =
+                    1.0 - (1.0 - located.confidence) * (1.0 - colour_confidence(&b));
+                located.evidence = Evidence::Both;
+            }
+            (Err(why), Some(b)) => {
+                let object = self.models[model].corners();
+                match homography_of_corners(&object, &b.corners)? {
+                    Some(homography) => {
+                        result.found = Ok(Located {
+                            homography,
+                            corners: b.corners,
+                            inliers: 0,
+                            colour_distance: b.colour_distance,
+                            confidence: colour_confidence(&b),
+                            evidence: Evidence::Colour,
+                        })
+                    }
+                    None => *why = format!("{why}; the colour blob's rectangle is degenerate"),
                 }
-            };
-            models.push(ModelResult {
-                matches,
-                inliers,
-                found,
-            });
+            }
+            _ => {}
+        }
+        Ok(result)
+    }
+
+    /// Looks for every model in a BGR frame with both operators. Fails only when the frame is smaller than the
+    /// BRIEF patch or an OpenCV call fails; a model that is not found says why in its [`ModelResult::found`].
+    pub fn detect(&self, bgr: &Mat) -> Result<FrameResult, Error> {
+        let mut frame = self.frame(bgr)?;
+        let mut models = Vec::with_capacity(self.models.len());
+        for i in 0..self.models.len() {
+            let features = self.features_operator(&mut frame, i)?;
+            let blob = self.colour_operator(&mut frame, i)?;
+            models.push(self.fuse(i, Some(features), blob)?);
         }
         Ok(FrameResult {
-            keypoints: frame.len(),
+            keypoints: frame.keypoints(),
             models,
-            times: StageTimes {
-                features_ms,
-                match_ms,
-                verify_ms: ms(start),
-            },
+            times: frame.times,
         })
     }
 
@@ -435,6 +551,49 @@ impl Detector {
             inliers,
             colour_distance: distance,
             confidence: confidence(inliers, self.params.min_inliers, distance),
+            evidence: Evidence::Features,
         }))
     }
+}
+
+/// The centre of a quadrilateral (its corners' mean).
+pub fn centre(corners: &[[f64; 2]; 4]) -> [f64; 2] {
+    [
+        corners.iter().map(|p| p[0]).sum::<f64>() / 4.0,
+        corners.iter().map(|p| p[1]).sum::<f64>() / 4.0,
+    ]
+}
+
+/// Whether `p` lies inside the convex quadrilateral `q` (either orientation).
+fn contains(q: &[[f64; 2]; 4], p: [f64; 2]) -> bool {
+    let side =
+        |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+    let s: Vec<f64> = (0..4).map(|i| side(q[i], q[(i + 1) % 4])).collect();
+    s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0)
+}
+
+/// The homography taking the four `from` corners to the four `to` corners (`getPerspectiveTransform`);
+/// `None` when they are degenerate.
+fn homography_of_corners(
+    from: &[[f64; 2]; 4],
+    to: &[[f64; 2]; 4],
+) -> Result<Option<Homography>, Error> {
+    let points = |c: &[[f64; 2]; 4]| -> Vector<Point2f> {
+        c.iter()
+            .map(|p| Point2f::new(p[0] as f32, p[1] as f32))
+            .collect()
+    };
+    let h =
+        imgproc::get_perspective_transform(&points(from), &points(to), opencv::core::DECOMP_LU)?;
+    if h.empty() {
+        return Ok(None);
+    }
+    let mut flat = [0.0; 9];
+    for (i, v) in flat.iter_mut().enumerate() {
+        *v = *h.at_2d::<f64>((i / 3) as i32, (i % 3) as i32)?;
+    }
+    Ok(flat
+        .iter()
+        .all(|v| v.is_finite())
+        .then(|| Homography::from_row_major(flat)))
 }

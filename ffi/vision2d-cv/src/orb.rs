@@ -5,7 +5,8 @@
 
 use crate::convert::gray;
 use crate::detect::{
-    estimate_homography, plausible, DetectParams, FrameResult, Located, ModelResult, StageTimes,
+    estimate_homography, plausible, DetectParams, Evidence, FrameResult, Located, ModelResult,
+    StageTimes,
 };
 use crate::Error;
 use opencv::core::{no_array, DMatch, KeyPoint, Mat, Ptr, Vector, NORM_HAMMING};
@@ -90,6 +91,7 @@ impl OrbDetector {
                             inliers: count,
                             colour_distance: 0.0,
                             confidence: vision2d::confidence(count, self.params.min_inliers, 0.0),
+                            evidence: Evidence::Features,
                         });
                     ModelResult {
                         matches,
@@ -108,6 +110,7 @@ impl OrbDetector {
                 features_ms,
                 match_ms,
                 verify_ms,
+                colour_ms: 0.0,
             },
         })
     }
