@@ -56,8 +56,8 @@ class CheckSemanticMap(unittest.TestCase):
         got = sorted((o, w, seen) for o, w, _now, _t, seen in self.evidence)
         self.assertEqual(got, [("cereal", "table_1_south", "false"), ("coke", "table_1_south", "true")])
         now = int(re.search(r"^now\((-?\d+)\)\.$", self.program, re.M).group(1))
-        # The bag was recorded at 1797137435 s; the knowledge base counts minutes.
-        self.assertEqual(now, 1797137435 // 60)
+        # The bag was recorded at 1797882491 s; the knowledge base counts minutes.
+        self.assertEqual(now, 1797882491 // 60)
 
     def problog_marginals(self):
         with tempfile.NamedTemporaryFile("w", suffix=".pl", delete=False) as f:

@@ -9,6 +9,7 @@ and reads their terminals:
 3. `kitchen_search.launch kb:=FILE fresh:=true` starts a new knowledge base and keeps the old file as FILE.old.
 4. Two semantic maps in namespaces /robot1 and /robot2 with the default file keep their evidence apart.
 """
+import math
 import os
 import re
 import shutil
@@ -54,9 +55,9 @@ def subscribers(topic):
     return next((nodes for t, nodes in subs if t == name), [])
 
 
-def reading(topic, x, y, searched, seen, node):
-    """Sends one reading from (x, y) that detects the instances `seen`, once `node` subscribes to `topic` and
-    this publisher is connected to every subscriber."""
+def reading(topic, x, y, yaw, searched, seen, node):
+    """Sends one reading from (x, y), facing `yaw` (rad), that detects the instances `seen`, once `node`
+    subscribes to `topic` and this publisher is connected to every subscriber."""
     pub = rospy.Publisher(topic, DetectionArray, queue_size=1)
     up = watch.wait_until(lambda: node in subscribers(topic) and pub.get_num_connections() >= len(subscribers(topic)),
                           60)
@@ -66,7 +67,8 @@ def reading(topic, x, y, searched, seen, node):
     msg.header.stamp = rospy.Time.now()
     msg.header.frame_id = "base_link"
     msg.sensor_pose_map.position.x, msg.sensor_pose_map.position.y = x, y
-    msg.sensor_pose_map.orientation.w = 1.0
+    msg.sensor_pose_map.orientation.z = math.sin(yaw / 2)
+    msg.sensor_pose_map.orientation.w = math.cos(yaw / 2)
     for name in seen:
         d = Detection(instance_id=name, confidence=0.9, detector="kb_file")
         d.pose_sensor.orientation.w = d.pose_map.orientation.w = 1.0
@@ -76,7 +78,7 @@ def reading(topic, x, y, searched, seen, node):
 
 
 def good_reading(node, topic="/detections"):
-    return reading(topic, 2.0, 1.6, ["coke", "cereal"], ["coke"], node)
+    return reading(topic, 2.0, 1.6, math.pi / 2, ["coke", "cereal"], ["coke"], node)  # table_1_south
 
 
 def observations(line):
@@ -163,7 +165,8 @@ class KnowledgeBaseFile(unittest.TestCase):
         for ns in ("robot1", "robot2"):
             self.start("semantic_map.launch", ns=ns)
         self.pubs.append(good_reading("/robot1/semantic_map", "/robot1/detections"))
-        self.pubs.append(reading("/robot2/detections", 3.5, 1.8, ["coke", "cereal"], ["cereal"], "/robot2/semantic_map"))
+        self.pubs.append(reading("/robot2/detections", 3.5, 1.8, 0.0, ["coke", "cereal"], ["cereal"],
+                                  "/robot2/semantic_map"))  # table_2_west
         theirs = {"robot1": GOOD, "robot2": {("coke", "table_2_west", "false"), ("cereal", "table_2_west", "true")}}
 
         def files():

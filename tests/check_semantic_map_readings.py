@@ -9,9 +9,13 @@ good items give, from that viewpoint:
 - a class in `searched` stands for its instance;
 - a detection with an unknown instance_id is refused by name, the rest recorded;
 and two of item 7's: a reading stamped 0 is recorded at the present and its log line says at which time (it used
-to say "at 0"), and the beliefs on object_beliefs name each object's class (object_class used to be empty).
+to say "at 0"), and the beliefs on object_beliefs name each object's class (object_class used to be empty);
+and issue #15's: a reading counts only for the place in the camera's view (a reading taken at a viewpoint while
+the camera looks away is ignored with the reason; an optical frame looks along its z axis), and a detection
+located on another place than the one in view is refused by name, the rest of the reading recorded.
 
 Private parameter: kb (the knowledge-base file the node writes)."""
+import math
 import os
 import re
 import sys
@@ -29,9 +33,25 @@ EVIDENCE = re.compile(r"^evidence\(seen\((\w+),(\w+),-?\d+,-?\d+\),(true|false)\
 TIMED = re.compile(r"^evidence\(seen\((\w+),(\w+),-?\d+,(-?\d+)\),(true|false)\)\.$", re.M)
 SECONDS_PER_UNIT = 60  # semantic_map.launch's default
 CLASSES = {"coke": "sodacan", "cereal": "cereal_box"}  # maps/objects.pl
-# The kitchen's viewpoints (maps/kitchen.layout.yaml): one per reading, so that the readings' evidence is apart.
-VIEWPOINTS = {"table_1_south": (2.0, 1.6), "table_1_north": (2.0, 3.4), "table_2_west": (3.5, 1.8),
-              "table_2_east": (5.5, 1.8)}
+# The kitchen's viewpoints (maps/kitchen.layout.yaml: x, y, yaw facing the table): one per reading, so that the
+# readings' evidence is apart.
+VIEWPOINTS = {"table_1_south": (2.0, 1.6, math.pi / 2), "table_1_north": (2.0, 3.4, -math.pi / 2),
+              "table_2_west": (3.5, 1.8, 0.0), "table_2_east": (5.5, 1.8, math.pi)}
+
+
+def quaternion_product(a, b):
+    """a * b of quaternions (x, y, z, w)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+def sensor_orientation(yaw, optical):
+    """The orientation (x, y, z, w) of a sensor heading `yaw`: a body frame (x ahead), or an optical frame (z ahead,
+    x right, y down; REP 103)."""
+    turn = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+    return quaternion_product(turn, (-0.5, 0.5, -0.5, 0.5)) if optical else turn
 
 
 def detection(object_class, instance_id):
@@ -58,15 +78,18 @@ class Readings(unittest.TestCase):
         with open(self.kb) as f:
             return EVIDENCE.findall(f.read())
 
-    def send(self, viewpoint, searched, detections, stamp=None):
-        """Sends one reading from `viewpoint` (stamped now unless `stamp` is given); the evidence from there, once
-        the file changed (or after 5 s)."""
+    def send(self, viewpoint, searched, detections, stamp=None, turn=0.0, optical=False):
+        """Sends one reading from `viewpoint` facing its table (turned by `turn` rad; stamped now unless `stamp` is
+        given; in base_link, or in an optical frame); the evidence from there, once the file changed (or after
+        5 s)."""
         before = self.evidence()
         msg = DetectionArray(searched=searched, detections=detections, has_sensor_pose_map=True)
         msg.header.stamp = rospy.Time.now() if stamp is None else stamp
-        msg.header.frame_id = "base_link"
-        msg.sensor_pose_map.position.x, msg.sensor_pose_map.position.y = VIEWPOINTS[viewpoint]
-        msg.sensor_pose_map.orientation.w = 1.0
+        msg.header.frame_id = "camera_rgb_optical_frame" if optical else "base_link"
+        x, y, yaw = VIEWPOINTS[viewpoint]
+        msg.sensor_pose_map.position.x, msg.sensor_pose_map.position.y = x, y
+        o = msg.sensor_pose_map.orientation
+        o.x, o.y, o.z, o.w = sensor_orientation(yaw + turn, optical)
         t0 = time.time()
         self.pub.publish(msg)
         watch.wait_until(lambda: self.evidence() != before, 5.0)
@@ -118,6 +141,34 @@ class Readings(unittest.TestCase):
         beliefs = rospy.wait_for_message("object_beliefs", BeliefArray, timeout=10).beliefs
         self.assertEqual(sorted((b.object, b.object_class) for b in beliefs),
                          sorted(CLASSES.items()), "object_class of every belief on object_beliefs")
+
+    def test_7_a_reading_looking_away_from_the_table_is_ignored(self):
+        before = self.evidence()
+        _, t0 = self.send("table_2_west", ["coke", "cereal"], [], turn=math.pi, optical=True)
+        self.assertEqual(self.evidence(), before, "turned away from table_2, the camera searched nothing there")
+        line = self.rosout.lines.wait_for(self.rosout.of("/semantic_map") + r".*table_2 is not in the camera's view"
+                                          r".*outside the field of view", 5.0, t0)
+        self.assertIsNotNone(line, "the reading is ignored with the reason; it said:\n" + self.rosout.lines.text(t0))
+        # The same reading facing the table, in the optical frame (z ahead), is recorded.
+        got, t0 = self.send("table_2_west", ["coke", "cereal"], [detection("sodacan", "coke")], optical=True)
+        line = self.rosout.lines.wait_for(self.rosout.of("/semantic_map") + r".*from table_2_west .*coke seen",
+                                          5.0, t0)
+        self.assertIsNotNone(line, "facing table_2 in the optical frame: recorded; it said:\n"
+                             + self.rosout.lines.text(t0))
+        self.assertIn(("coke", "true"), got)
+
+    def test_8_a_detection_on_another_place_is_refused_and_the_rest_recorded(self):
+        on_table_1 = detection("sodacan", "coke")
+        on_table_1.pose_map.position.x, on_table_1.pose_map.position.y = 2.0, 2.5
+        on_table_1.has_pose_map = True
+        _, t0 = self.send("table_2_east", ["coke", "cereal"], [on_table_1])
+        refused = self.rosout.lines.wait_for(self.rosout.of("/semantic_map") + r".*refused detection of coke.*"
+                                             r"on table_1, not on table_2", 5.0, t0)
+        self.assertIsNotNone(refused, "the detection on table_1 is refused by name; it said:\n"
+                             + self.rosout.lines.text(t0))
+        line = self.rosout.lines.wait_for(self.rosout.of("/semantic_map") + r".*from table_2_east .*: cereal not seen$",
+                                          5.0, t0)
+        self.assertIsNotNone(line, "cereal is recorded, coke left out; it said:\n" + self.rosout.lines.text(t0))
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 //! A [`OccupancyGrid`] holds cells in the layout of `nav_msgs/OccupancyGrid`: row-major, row 0 at the
 //! bottom (lowest y), values 0–100 for occupancy probability in percent and −1 for unknown.
 //! [`load_map`] reads a map_server YAML file and its image; [`save_map`] writes one back
-//! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts.
+//! (the format of `map_saver`). [`layout`] draws maps from declarative floor layouts; [`view`] says what a
+//! camera on the robot sees of one.
 
 mod bounds;
 mod error;
@@ -12,6 +13,7 @@ pub mod layout_file;
 mod mapfile;
 mod pgm;
 mod plan;
+pub mod view;
 
 pub use bounds::{check_grid_geometry, MAX_CELLS, MAX_RESOLUTION, MIN_RESOLUTION};
 pub use error::Error;

@@ -4,7 +4,7 @@
 //! frame_id: camera_rgb_optical_frame      # sensor frame of every array
 //! arrays:
 //!   - searched: [coke, cereal]             # what the detector looked for
-//!     sensor_pose_map: [1.05, 0.5, 1.5708] # optional: sensor x, y, yaw in `map`
+//!     sensor_pose_map: [1.05, 0.5, 1.5708] # optional: sensor x, y in `map`, the heading it looks along
 //!     detections:
 //!       - {object_class: sodacan, instance_id: coke, confidence: 0.9, detector: sim,
 //!          position_sensor: [0.1, -0.05, 1.6], position_map: [2.0, 2.4, 0.78],   # position_map optional
@@ -88,10 +88,8 @@ fn to_message(entry: ArrayEntry, frame_id: &str) -> Result<objsearch_msgs::Detec
                 object_class: d.object_class,
                 instance_id: d.instance_id,
                 confidence: d.confidence,
-                pose_sensor: pose(d.position_sensor, 0.0),
-                pose_map: d
-                    .position_map
-                    .map_or_else(Default::default, |p| pose(p, 0.0)),
+                pose_sensor: point_pose(d.position_sensor),
+                pose_map: d.position_map.map_or_else(Default::default, point_pose),
                 has_pose_map: d.position_map.is_some(),
                 range: d.range,
                 bearing: d.bearing,
@@ -115,15 +113,17 @@ fn to_message(entry: ArrayEntry, frame_id: &str) -> Result<objsearch_msgs::Detec
         },
         sensor_pose_map: entry
             .sensor_pose_map
-            .map_or_else(Default::default, |[x, y, yaw]| pose([x, y, 0.0], yaw)),
+            .map_or_else(Default::default, |[x, y, yaw]| {
+                node_support::sensor_pose_msg(frame_id, gridmap::Pose2 { x, y, yaw })
+            }),
         has_sensor_pose_map: entry.sensor_pose_map.is_some(),
         searched: entry.searched,
         detections,
     })
 }
 
-/// A pose at `p` turned by `yaw` about z.
-fn pose(p: [f64; 3], yaw: f64) -> geometry_msgs::Pose {
+/// A pose at `p`, not turned.
+fn point_pose(p: [f64; 3]) -> geometry_msgs::Pose {
     geometry_msgs::Pose {
         position: geometry_msgs::Point {
             x: p[0],
@@ -133,8 +133,8 @@ fn pose(p: [f64; 3], yaw: f64) -> geometry_msgs::Pose {
         orientation: geometry_msgs::Quaternion {
             x: 0.0,
             y: 0.0,
-            z: (yaw / 2.0).sin(),
-            w: (yaw / 2.0).cos(),
+            z: 0.0,
+            w: 1.0,
         },
     }
 }

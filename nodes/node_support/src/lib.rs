@@ -232,6 +232,69 @@ pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
     })
 }
 
+/// A sensor's pose in the plane as it looks: its position and the heading of the axis it looks along, which is
+/// +z in an optical frame (REP 103: a frame id ending in `_optical_frame`) and +x in any other frame. The
+/// orientation must be a unit quaternion, and the axis must not point straight up or down.
+pub fn viewing_pose(frame_id: &str, p: &geometry_msgs::Pose) -> Result<Pose2, String> {
+    let q = &p.orientation;
+    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
+    if !(norm.is_finite() && (norm - 1.0).abs() < 1e-2) {
+        return Err(format!(
+            "orientation ({}, {}, {}, {}) is not a unit quaternion",
+            q.x, q.y, q.z, q.w
+        ));
+    }
+    if !(p.position.x.is_finite() && p.position.y.is_finite()) {
+        return Err("position is not finite".to_string());
+    }
+    let rotation =
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
+    let axis = if frame_id.ends_with("_optical_frame") {
+        nalgebra::Vector3::z()
+    } else {
+        nalgebra::Vector3::x()
+    };
+    let ahead = rotation * axis;
+    if ahead.x.hypot(ahead.y) < 1e-3 {
+        return Err(format!(
+            "the sensor frame {frame_id:?} looks straight up or down: no heading in the plane"
+        ));
+    }
+    Ok(Pose2 {
+        x: p.position.x,
+        y: p.position.y,
+        yaw: ahead.y.atan2(ahead.x),
+    })
+}
+
+/// The pose of a level sensor in frame `frame_id` at `p`, looking along heading `p.yaw` (the inverse of
+/// [`viewing_pose`]): turned by the yaw about z, and for an optical frame also turned from the body
+/// convention (x ahead, z up) to the optical one (z ahead, x right, y down).
+pub fn sensor_pose_msg(frame_id: &str, p: Pose2) -> geometry_msgs::Pose {
+    let mut rotation =
+        nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), p.yaw);
+    if frame_id.ends_with("_optical_frame") {
+        rotation *= nalgebra::UnitQuaternion::from_euler_angles(
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+        );
+    }
+    geometry_msgs::Pose {
+        position: geometry_msgs::Point {
+            x: p.x,
+            y: p.y,
+            z: 0.0,
+        },
+        orientation: geometry_msgs::Quaternion {
+            x: rotation.i,
+            y: rotation.j,
+            z: rotation.k,
+            w: rotation.w,
+        },
+    }
+}
+
 /// One object's belief over a room's places as a message, the places' centres taken from `layout` (NaN for a
 /// place the layout lacks).
 #[allow(clippy::too_many_arguments)]
@@ -281,5 +344,61 @@ mod tests {
             kb_file_for("/team/robot2/room_planner"),
             "team_robot2_semantic_map_kb.pl"
         );
+    }
+
+    fn pose_of(q: nalgebra::UnitQuaternion<f64>) -> geometry_msgs::Pose {
+        geometry_msgs::Pose {
+            position: geometry_msgs::Point {
+                x: 1.0,
+                y: 2.0,
+                z: 1.2,
+            },
+            orientation: geometry_msgs::Quaternion {
+                x: q.i,
+                y: q.j,
+                z: q.k,
+                w: q.w,
+            },
+        }
+    }
+
+    #[test]
+    fn an_optical_frame_looks_along_z_any_other_along_x() {
+        use nalgebra::{UnitQuaternion, Vector3};
+        // camera_link -> optical frame (REP 103), pitched 0.45 rad down, on a base turned to +y.
+        let optical = UnitQuaternion::from_euler_angles(
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+        );
+        let base = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2);
+        let pitch = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.45);
+        let camera = pose_of(base * pitch * optical);
+        let v = viewing_pose("camera_rgb_optical_frame", &camera).unwrap();
+        assert!((v.yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{v:?}");
+        assert_eq!((v.x, v.y), (1.0, 2.0));
+        // A body frame looks along its x axis.
+        let body = viewing_pose("base_link", &pose_of(base)).unwrap();
+        assert!(
+            (body.yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+            "{body:?}"
+        );
+        let down = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
+        let err = viewing_pose("base_link", &pose_of(down)).unwrap_err();
+        assert!(err.contains("straight up or down"), "{err}");
+        for frame in ["camera_rgb_optical_frame", "base_link"] {
+            let p = Pose2 {
+                x: 3.0,
+                y: -1.0,
+                yaw: -2.5,
+            };
+            let back = viewing_pose(frame, &sensor_pose_msg(frame, p)).unwrap();
+            assert!((back.yaw - p.yaw).abs() < 1e-9, "{frame}: {back:?}");
+        }
+        let mut bad = camera.clone();
+        bad.orientation.w = 3.0;
+        assert!(viewing_pose("camera_rgb_optical_frame", &bad)
+            .unwrap_err()
+            .contains("unit quaternion"));
     }
 }

@@ -2,20 +2,26 @@
 //! ProbLog reasoning and its file).
 //!
 //! Usage: `semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
-//! [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]`. Continues the knowledge base saved in `~kb` (unset or
+//! [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5] [_camera_fov:=58] [_camera_min_range:=0.3]
+//! [_camera_max_range:=4] [_place_margin:=0.15]`. Continues the knowledge base saved in `~kb` (unset or
 //! empty: `semantic_map_kb.pl` in the node's working directory, `$ROS_HOME` under roslaunch, prefixed by the
 //! node's namespace: `robot1_semantic_map_kb.pl` in `/robot1`) or starts it from `MAP.pl`; `~fresh` starts it
 //! from `MAP.pl` even when the file exists (the old file is kept as `FILE.old`). A corrupt file is reported and
 //! left alone (exit status 1). At start it says which file it continues and how many observations it holds.
 //!
 //! Subscribes `detections` (objsearch_msgs/DetectionArray): a reading taken from one of the map's viewpoints
-//! (the waypoint of `~layout` nearest to `sensor_pose_map`, within `~viewpoint_tolerance` metres) becomes
-//! evidence `seen(Object, Viewpoint, Now, Time)` for every object in `searched` (an instance, or a class
-//! standing for the room's instances of it; true when a detection names it, by `instance_id` or, when that is
-//! empty, by a class the room has one instance of), at the reading's stamp in units of `~seconds_per_unit`
-//! seconds (the knowledge base's clock; older evidence weighs less). The reading is checked item by item: an
-//! unknown name, an ambiguous class-only detection or a detection with a confidence outside [0, 1] is refused
-//! by name and its object left out, the rest recorded. A zero stamp means "now" (this node's clock). The clock
+//! (the waypoint of `~layout` nearest to `sensor_pose_map`, within `~viewpoint_tolerance` metres) with the
+//! place that viewpoint views in the camera's view (`gridmap::view`: the place's centre inside the horizontal
+//! field of view `~camera_fov` degrees about the sensor's viewing axis, +z of an optical frame, +x of any other
+//! (`node_support::viewing_pose`), between `~camera_min_range` and `~camera_max_range` metres, the line of
+//! sight free of walls and other furniture; a reading taken on the way, looking elsewhere, is ignored with the
+//! reason) becomes evidence `seen(Object, Viewpoint, Now, Time)` for every object in `searched` (an instance,
+//! or a class standing for the room's instances of it; true when a detection names it, by `instance_id` or,
+//! when that is empty, by a class the room has one instance of), at the reading's stamp in units of
+//! `~seconds_per_unit` seconds (the knowledge base's clock; older evidence weighs less). The reading is checked
+//! item by item: an unknown name, an ambiguous class-only detection, a detection with a confidence outside
+//! [0, 1] or one whose `pose_map` (when it has one) is not on the viewed place (its footprint grown by
+//! `~place_margin` metres) is refused by name and its object left out, the rest recorded. A zero stamp means "now" (this node's clock). The clock
 //! is monotonic and bounded: a reading stamped more than `~clock_tolerance` seconds after this node's present,
 //! or that much before the newest evidence, is refused; one less before the newest evidence is recorded at
 //! the newest evidence's time (said in the log). The knowledge base is saved after every reading. Publishes,
@@ -27,6 +33,7 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use gridmap::layout::Layout;
+use gridmap::view::{Camera, Visibility};
 use rosrust_msg::objsearch_msgs;
 use semanticmap::{LiveMap, Marginal, Sighting};
 
@@ -34,10 +41,14 @@ fn main() -> ExitCode {
     node_support::run("semantic_map", run)
 }
 
-/// The map, its layout (for viewpoint and place positions) and the clock conversion.
+/// The map, its layout (for viewpoint and place positions), what the camera sees of it and the clock
+/// conversion.
 struct Node {
     map: LiveMap,
     layout: Layout,
+    visibility: Visibility,
+    /// How far outside a place's footprint a detection still counts as on it (m).
+    place_margin: f64,
     seconds_per_unit: f64,
     /// `~clock_tolerance` in the knowledge base's units (rounded up).
     tolerance_units: i64,
@@ -49,7 +60,8 @@ struct Node {
 fn run() -> Result<(), String> {
     let map_path = node_support::one_file_argument(
         "semantic_map MAP.pl [_kb:=FILE] [_fresh:=false] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60] \
-         [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5]",
+         [_clock_tolerance:=60] [_viewpoint_tolerance:=0.5] [_camera_fov:=58] [_camera_min_range:=0.3] \
+         [_camera_max_range:=4] [_place_margin:=0.15]",
     )?;
     node_support::init("semantic_map")?;
     let kb_path = node_support::kb_file();
@@ -62,6 +74,17 @@ fn run() -> Result<(), String> {
         &default_layout.to_string_lossy(),
     ));
     let layout = gridmap::layout::load_layout(&layout_path).map_err(|e| e.to_string())?;
+    let camera = Camera {
+        fov: node_support::positive("~camera_fov", 58.0)?.to_radians(),
+        min_range: node_support::number("~camera_min_range", 0.3)?,
+        max_range: node_support::positive("~camera_max_range", 4.0)?,
+    };
+    let visibility =
+        Visibility::new(&layout, camera).map_err(|e| format!("the camera parameters: {e}"))?;
+    let place_margin = node_support::number("~place_margin", 0.15)?;
+    if !(place_margin.is_finite() && place_margin >= 0.0) {
+        return Err(format!("~place_margin must be ≥ 0 m, got {place_margin}"));
+    }
     let existed = kb_path.exists();
     if fresh && existed {
         let old = PathBuf::from(format!("{}.old", kb_path.display()));
@@ -97,6 +120,8 @@ fn run() -> Result<(), String> {
     let node = Arc::new(Mutex::new(Node {
         map,
         layout,
+        visibility,
+        place_margin,
         seconds_per_unit,
         tolerance_units: (clock_tolerance / seconds_per_unit).ceil() as i64,
         viewpoint_tolerance: node_support::positive("~viewpoint_tolerance", 0.5)?,
@@ -209,7 +234,31 @@ impl Node {
             .map
             .room_of_viewpoint(&viewpoint)
             .ok_or_else(|| format!("{viewpoint} is not a viewpoint of a room"))?;
-        let sightings: Vec<Sighting> = msg.detections.iter().map(node_support::sighting).collect();
+        let place = room
+            .waypoints
+            .iter()
+            .find(|w| w.name == viewpoint)
+            .and_then(|w| w.views)
+            .map(|p| room.places[p].as_str())
+            .ok_or_else(|| format!("{viewpoint} views no place"))?;
+        let sensor = node_support::viewing_pose(&msg.header.frame_id, &msg.sensor_pose_map)
+            .map_err(|e| format!("sensor_pose_map: {e}"))?;
+        self.visibility
+            .place_in_view(sensor, place)
+            .map_err(|why| {
+                format!(
+                    "from {viewpoint}: {place} is not in the camera's view (sensor at ({:.2}, {:.2}) heading \
+                     {:.0}°): {why}",
+                    sensor.x,
+                    sensor.y,
+                    sensor.yaw.to_degrees()
+                )
+            })?;
+        let sightings: Vec<Sighting> = msg
+            .detections
+            .iter()
+            .map(|d| self.sighting_on(d, place))
+            .collect();
         let resolved = semanticmap::resolve(room, self.map.classes(), &msg.searched, &sightings);
         for why in &resolved.refused {
             rosrust::ros_warn!("semantic_map: from {viewpoint}: refused {why}");
@@ -241,6 +290,22 @@ impl Node {
                 .join(", ")
         );
         Ok(())
+    }
+
+    /// A detection as a sighting, defective when it is located in the map away from `place` (the viewed one).
+    fn sighting_on(&self, d: &objsearch_msgs::Detection, place: &str) -> Sighting {
+        let mut s = node_support::sighting(d);
+        if s.defect.is_none() && d.has_pose_map {
+            let (x, y) = (d.pose_map.position.x, d.pose_map.position.y);
+            let on = self.visibility.place_at(x, y, self.place_margin);
+            if on != Some(place) {
+                s.defect = Some(format!(
+                    "it is at ({x:.2}, {y:.2}) in the map, on {}, not on {place}, the place in view",
+                    on.unwrap_or("no place")
+                ));
+            }
+        }
+        s
     }
 
     /// Answers get_room_prior; an error message names what is wrong with the request.
