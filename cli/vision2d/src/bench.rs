@@ -47,6 +47,13 @@ pub struct Args {
     /// Development scenes for the POMDP's measurements.
     #[arg(long, default_value_t = 120)]
     tune_scenes: u64,
+    /// The scene-processing POMDP's reward per millisecond of an operator (tuned on development scenes
+    /// 120..220).
+    #[arg(long, default_value_t = -0.005, allow_hyphen_values = true)]
+    cost_per_ms: f64,
+    /// The scene-processing POMDP's reward of a wrong "absent" (tuned on development scenes 120..220).
+    #[arg(long, default_value_t = -2.0, allow_hyphen_values = true)]
+    penalty_false_absent: f64,
     /// ORB features per image.
     #[arg(long, default_value_t = 1000)]
     orb_features: i32,
@@ -344,7 +351,15 @@ pub fn run(args: Args) -> Result<(), String> {
             args.first_seed
         ));
     }
-    let pomdps = scene_processing::calibrate(&ours, args.tune_first_seed, args.tune_scenes)?;
+    let pomdps = scene_processing::calibrate(
+        &ours,
+        args.tune_first_seed,
+        args.tune_scenes,
+        scene_processing::Costs {
+            per_ms: args.cost_per_ms,
+            false_absent: args.penalty_false_absent,
+        },
+    )?;
     println!(
         "scene-processing POMDP, measured on scenes {tuned:?}:\n{}",
         scene_processing::describe(&pomdps)

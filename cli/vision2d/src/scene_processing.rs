@@ -2,8 +2,9 @@
 //! outcome rates are measured on development scenes (seeds disjoint from the reported ones), the POMDP of each
 //! model is solved from them, and on every reported scene two methods run on a fresh frame: "every operator"
 //! (both operators on every model, their outcomes fused by the same belief update) and the POMDP's policy
-//! (operators chosen one at a time until it answers). A model answered "present" is reported where the
-//! operators that ran located it ([`Detector::fuse`]), with P(present) as its confidence.
+//! (operators chosen one at a time until it answers). A model answered "present" (P(present) ≥ 0.5 when it
+//! answers) is reported where the operators that ran located it, with their confidence ([`Detector::fuse`], as
+//! the detector's), so that the precision–recall curves are comparable.
 
 use crate::scenes::{self, OBJECTS};
 use std::time::{Duration, Instant};
@@ -17,14 +18,21 @@ use vision2d_cv::detect::{Detector, Frame, FrameResult, ModelResult};
 pub const COLOUR_STRONG_ABOVE: f64 = 0.15;
 /// A feature outcome is strong above this confidence.
 pub const FEATURES_STRONG_ABOVE: f64 = 0.4;
-/// The POMDP's terms besides the measured ones: reward per millisecond, a right answer, a wrong "present"
-/// (dearer: the benchmark asks for precision ≥ 0.95), a wrong "absent", the discount. Fixed before the reported
-/// scenes were run.
-pub const COST_PER_MS: f64 = -0.02;
+/// The POMDP's terms besides the measured ones and [`Costs`]: a right answer, a wrong "present" (dear: the
+/// benchmark asks for precision ≥ 0.95), the discount. Fixed before the reported scenes were run.
 const REWARD_CORRECT: f64 = 1.0;
 const PENALTY_FALSE_PRESENT: f64 = -4.0;
-const PENALTY_FALSE_ABSENT: f64 = -1.0;
 const DISCOUNT: f64 = 0.95;
+
+/// The POMDP's tuned terms (`bench vision2d --cost-per-ms --penalty-false-absent`, tuned on development
+/// scenes).
+#[derive(Clone, Copy, Debug)]
+pub struct Costs {
+    /// Reward per millisecond of an operator (negative).
+    pub per_ms: f64,
+    /// Reward of answering "absent" when the target is there (negative).
+    pub false_absent: f64,
+}
 
 /// How a scene is processed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,11 +70,13 @@ fn run_operator(
     })
 }
 
-/// Measures both operators on `scenes` development scenes from `first_seed` and solves each model's POMDP.
+/// Measures both operators on `scenes` development scenes from `first_seed` and solves each model's POMDP with
+/// `costs`.
 pub fn calibrate(
     detector: &Detector,
     first_seed: u64,
     scenes: u64,
+    costs: Costs,
 ) -> Result<Vec<ScenePomdp>, String> {
     let e = |e: vision2d_cv::Error| e.to_string();
     let n = detector.models().len();
@@ -104,10 +114,10 @@ pub fn calibrate(
                     OperatorModel::from_counts(&c[1], FEATURES_STRONG_ABOVE),
                 ]
                 .map(|m| m.expect("every operator ran on every scene")),
-                cost_per_ms: COST_PER_MS,
+                cost_per_ms: costs.per_ms,
                 reward_correct: REWARD_CORRECT,
                 penalty_false_present: PENALTY_FALSE_PRESENT,
-                penalty_false_absent: PENALTY_FALSE_ABSENT,
+                penalty_false_absent: costs.false_absent,
                 discount: DISCOUNT,
             };
             ScenePomdp::solve(terms, Duration::from_secs(5)).map_err(|e| e.to_string())
@@ -180,10 +190,7 @@ pub fn process(
         };
         let mut result = detector.fuse(m, features, blob).map_err(e)?;
         result.found = match result.found {
-            Ok(mut located) if p_present >= 0.5 => {
-                located.confidence = p_present;
-                Ok(located)
-            }
+            Ok(located) if p_present >= 0.5 => Ok(located),
             Ok(_) => Err(format!("P(present) {p_present:.2}: answered absent")),
             Err(why) => Err(why),
         };
