@@ -103,7 +103,7 @@ impl OperatorModel {
     pub fn from_counts(counts: &OutcomeCounts, strong_above: f64) -> Result<OperatorModel, Error> {
         if counts.runs == 0 {
             return Err(Error::NotEnough {
-                what: "operator runs to measure".into(),
+                what: "operator runs to measure",
                 found: 0,
                 needed: 1,
             });
@@ -166,10 +166,12 @@ impl ScenePomdp {
     /// Builds the POMDP and solves it (at most `budget` of CPU time); fails naming a term out of range.
     pub fn solve(terms: SceneTerms, budget: Duration) -> Result<ScenePomdp, Error> {
         let probability = |p: f64| (0.0..=1.0).contains(&p);
-        if !(terms.prior_present > 0.0 && terms.prior_present < 1.0)
-            || !(terms.discount > 0.0 && terms.discount < 1.0)
+        let open_unit = |x: f64| x > 0.0 && x < 1.0;
+        if !open_unit(terms.prior_present)
+            || !open_unit(terms.discount)
             || terms.operators.iter().any(|o| {
-                !(o.cost_ms >= 0.0)
+                o.cost_ms.is_nan()
+                    || o.cost_ms < 0.0
                     || !o
                         .given_absent
                         .iter()
