@@ -17,7 +17,7 @@ max_colour_distance: 0.7    # Bhattacharyya distance between the model's and the
 colour:                     # paper B's colour operator (ffi/vision2d-cv/src/colour.rs), tuned on render seeds 0..200
   back_projection_threshold: 0.15  # share of the model's largest hue x saturation bin
   closing: 9                # px, square closing kernel
-  min_area: 150.0           # px², a blob
+  min_area: 450.0           # px², a blob (the can at 1.6 m is about 880)
   max_colour_distance: 0.6  # Bhattacharyya, the blob's colours against the model's
   min_aspect_agreement: 0.5 # the blob rectangle's aspect against the face's
   min_fill: 0.5             # share of its rectangle the blob fills

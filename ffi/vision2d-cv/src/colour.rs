@@ -15,7 +15,8 @@ use serde::{Deserialize, Serialize};
 
 /// The colour operator's thresholds. The defaults were tuned with `bench vision2d --first-seed 0 --scenes 200
 /// --ours-only --config` on the development scenes 0..200, disjoint from the reported ones (1000..1240): recall at
-/// precision ≥ 0.95 0.456 without the operator, 0.802 with it (coke 77/97 instead of 47/97).
+/// precision ≥ 0.95 0.456 without the operator, 0.798 with it (coke 77/97 instead of 47/97), 0.803 with blobs of
+/// at least 450 px² instead of 150 (fragments of the cereal box's red band are no longer taken for the can).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ColourParams {
@@ -41,7 +42,7 @@ impl Default for ColourParams {
         Self {
             back_projection_threshold: 0.15,
             closing: 9,
-            min_area: 150.0,
+            min_area: 450.0,
             max_colour_distance: 0.6,
             min_aspect_agreement: 0.5,
             min_fill: 0.5,
