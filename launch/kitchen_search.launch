@@ -49,6 +49,9 @@
   <node pkg="objsearch" type="room_planner" name="room_planner" args="$(arg map)" output="screen">
     <param name="room" value="kitchen"/>
     <param name="kb" value="$(arg kb)"/>
+    <!-- 3D recognition of a 640x480 cloud takes 1-2 s on an idle core and over 10 s on a loaded one; a view may
+         wait for the frame after the one in progress at arrival. -->
+    <param if="$(eval perception == 'vision')" name="view_timeout" value="60"/>
   </node>
   <node pkg="objsearch" type="belief_markers" name="planner_belief_markers">
     <remap from="beliefs" to="planner_beliefs"/>

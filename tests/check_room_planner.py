@@ -3,7 +3,9 @@
 them from real views, the semantic map, fed the same reports, agrees, the rviz markers show the answers, and the
 planner's result line (its log, /rosout) names every object it committed with the place (issue #20 item 7).
 
-Private parameter: truth (object -> place).
+Private parameters: truth (object -> place); commit_all (default false): every object of truth must be committed
+(to its place), not only those committed be right; timeout (s, default 200): how long to wait for the planner's
+answers.
 """
 import os
 import re
@@ -23,10 +25,12 @@ class CheckRoomPlanner(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.truth = rospy.get_param("~truth")
+        cls.commit_all = rospy.get_param("~commit_all", False)
         cls.rosout = watch.Rosout()
         cls.reports = []
         rospy.Subscriber("detections", DetectionArray, cls.reports.append)
-        cls.planner = rospy.wait_for_message("planner_beliefs", BeliefArray, timeout=200.0)
+        cls.planner = rospy.wait_for_message("planner_beliefs", BeliefArray,
+                                             timeout=rospy.get_param("~timeout", 200.0))
         rospy.sleep(1.0)
         cls.map = rospy.wait_for_message("object_beliefs", BeliefArray, timeout=10.0)
 
@@ -36,6 +40,8 @@ class CheckRoomPlanner(unittest.TestCase):
         self.assertTrue(committed, "the planner committed to no object: %s" % self.planner)
         for obj, place in committed.items():
             self.assertEqual(place, self.truth[obj], obj)
+        if self.commit_all:
+            self.assertEqual(committed, self.truth, "every object committed at its true place")
         for b in self.planner.beliefs:
             total = sum(b.probabilities) + b.p_none
             self.assertAlmostEqual(total, 1.0, places=9)

@@ -5,16 +5,17 @@
 //! `doNothing`. The semantic map records the same reports, so the next run starts from the posterior.
 //!
 //! Usage: `room_planner MAP.pl [_room:=kitchen] [_kb:=FILE] [_layout:=LAYOUT.yaml] [_seconds_per_unit:=60]
-//! [_server_timeout:=30] [_status_timeout:=5] [_goal_timeout:=300] [_ack_timeout:=5] [_result_grace:=2]`
-//! (`~kb` defaults to the semantic map's default file in this namespace; the timeouts, in seconds, are
-//! `node_support::move_base_client`'s). Goals go through `node_support::move_base_client`, the actionlib
+//! [_server_timeout:=30] [_status_timeout:=5] [_goal_timeout:=300] [_ack_timeout:=5] [_result_grace:=2]
+//! [_view_timeout:=15]` (`~kb` defaults to the semantic map's default file in this namespace; the timeouts, in
+//! seconds, are `node_support::move_base_client`'s, except `~view_timeout`: how long a view waits for the
+//! detector's report). Goals go through `node_support::move_base_client`, the actionlib
 //! client every planner uses: it sends no goal before move_base is there (a status message on
 //! `move_base/status` and a subscriber on `move_base/goal`; an error after `~server_timeout` s), and a goal
 //! in progress fails as soon as move_base stops (no status for `~status_timeout` s, or nothing subscribes to
 //! the goals any more), is rejected or aborted, or takes longer than `~goal_timeout` s. Publishes its final
 //! beliefs and committed answers on `planner_beliefs` (objsearch_msgs/BeliefArray, latched), says them in one
 //! line (object at place), then stays up so that they remain available; a failed move or a view without a
-//! report within 15 s ends the run with an error (exit status 1). SIGINT/SIGTERM end every wait within 1 s.
+//! report within `~view_timeout` s ends the run with an error (exit status 1). SIGINT/SIGTERM end every wait within 1 s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -48,6 +49,8 @@ struct RosRobot {
     move_base: MoveBaseClient,
     reports: Receiver<Report>,
     arrived_at: f64,
+    /// How long a view waits for its report.
+    view_timeout: Duration,
 }
 
 impl Robot for RosRobot {
@@ -96,11 +99,14 @@ impl Robot for RosRobot {
                 "the layout has no waypoint {name}"
             )));
         }
-        let deadline = Instant::now() + Duration::from_secs(15);
+        let deadline = Instant::now() + self.view_timeout;
         loop {
             let r = node_support::recv_until(&self.reports, deadline).map_err(|end| {
                 roomsearch::Error::Room(match end {
-                    WaitEnd::Timeout => format!("no detector report from {name} within 15 s"),
+                    WaitEnd::Timeout => format!(
+                        "no detector report from {name} within {} s (~view_timeout)",
+                        self.view_timeout.as_secs_f64()
+                    ),
                     end => format!("waiting for a report from {name}: interrupted ({end:?})"),
                 })
             })?;
@@ -134,6 +140,9 @@ fn run() -> Result<(), String> {
     let layout = gridmap::layout::load_layout(std::path::Path::new(&layout_path))
         .map_err(|e| e.to_string())?;
     let seconds_per_unit = node_support::positive("~seconds_per_unit", 60.0)?;
+    let view_timeout = node_support::positive("~view_timeout", 15.0)?;
+    let view_timeout = Duration::try_from_secs_f64(view_timeout)
+        .map_err(|e| format!("parameter ~view_timeout {view_timeout}: {e}"))?;
     let mut kb = if kb_path.exists() {
         KnowledgeBase::load(&kb_path)
     } else {
@@ -180,6 +189,7 @@ fn run() -> Result<(), String> {
         move_base,
         reports,
         arrived_at: 0.0,
+        view_timeout,
     };
     // No goal before move_base is there: it sends status and takes goals.
     if let Err(why) = robot
