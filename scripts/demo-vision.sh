@@ -30,11 +30,16 @@ for run in 1 2; do
   sleep 1
   kill -INT "$launch_pid" 2>/dev/null || true
   wait "$launch_pid" 2>/dev/null || true
-  echo "demo: run $run: the viewpoints and what the 3D detector saw on the way (object_recognition_3d):"
-  # One line per goal, then the 3D detector's answers while going there and looking (repeats counted).
-  grep -ho "room_planner: goal .*\|object_recognition_3d: [0-9]* clusters.*" "$log" \
+  echo "demo: run $run: the viewpoints, what the 3D detector saw on the way (object_recognition_3d) and what the"
+  echo "  semantic map recorded of it (a reading counts only for the place in the camera's view):"
+  # One line per goal, then the 3D detector's answers while going there and looking, and the semantic map's
+  # evidence or refusal for each (repeats counted).
+  grep -ho "room_planner: goal .*\|object_recognition_3d: [0-9]* clusters.*\|semantic_map: from [a-z0-9_]* at [0-9]*: .*\|semantic_map: reading ignored: from [a-z0-9_]*: [a-z0-9_]* is not in the camera's view" "$log" \
     | sed -e 's/object_recognition_3d: .*; found \(.*\) ([0-9.]* s)$/3D detector: found \1/' -e 's/ at ([^)]*) in map//g' \
-    | uniq -c | sed -e 's/^ *\([0-9]*\) \(room_planner.*\)/  \2/' -e 's/^ *\([0-9]*\) \(3D detector.*\)/    \2 (x\1 readings)/' || true
+      -e 's/semantic_map: from \([a-z0-9_]*\) at [0-9]*: \(.*\)/semantic map: from \1: \2/' \
+      -e 's/semantic_map: reading ignored: from \([a-z0-9_]*\): \([a-z0-9_]*\) is not.*/semantic map: ignored at \1 (\2 not in view)/' \
+    | uniq -c | sed -e 's/^ *\([0-9]*\) \(room_planner.*\)/  \2/' -e 's/^ *\([0-9]*\) \(3D detector.*\)/    \2 (x\1 readings)/' \
+      -e 's/^ *\([0-9]*\) \(semantic map.*\)/      \2 (x\1)/' || true
   grep -ho "room_planner: committed after.*" "$log" || { echo "demo: run $run did not commit (see $log)"; exit 1; }
 done
 steps() { grep -ho "committed after [0-9]* steps" "$ROS_HOME/demo-vision-run$1.log" | grep -o "[0-9]*" | head -1; }
