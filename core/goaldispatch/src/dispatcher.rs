@@ -36,6 +36,8 @@ struct Tracked {
     cancel_at: Option<f64>,
     /// Whether the server has shown it (status, feedback or result).
     acknowledged: bool,
+    /// Whether it was published a second time because the server did not show the first.
+    resent: bool,
     /// Since when the status list shows it ended, and the server's text (the result is due).
     ended_in_status: Option<(f64, GoalState, String)>,
     /// Since when the status lists lack it after showing it.
@@ -118,6 +120,7 @@ impl Dispatcher {
             sent_at: None,
             cancel_at: None,
             acknowledged: false,
+            resent: false,
             ended_in_status: None,
             missing_since: None,
         };
@@ -305,6 +308,29 @@ impl Dispatcher {
                 Outcome::ServerVanished,
                 format!("the server vanished while the goal was in progress: {why}"),
             )),
+            (Some(sent_at), None)
+                if !g.acknowledged
+                    && !g.resent
+                    && g.cancel_at.is_none()
+                    && now - sent_at > cfg.ack_timeout =>
+            {
+                // rosrust drops a subscriber's connection only when a write to it fails, so the first
+                // message after a server died and came back can go out on the dead connection alone.
+                g.resent = true;
+                g.sent_at = Some(now);
+                out.push(Command::Log(
+                    Level::Warn,
+                    format!(
+                        "goal {}: the server did not show it within {} s; sent again once",
+                        g.view.id, cfg.ack_timeout
+                    ),
+                ));
+                out.push(Command::SendGoal {
+                    id: g.view.id.clone(),
+                    pose: g.view.pose,
+                });
+                None
+            }
             (Some(sent_at), None) => self.timer_end(now, sent_at, &g, out),
         };
         match end {

@@ -22,8 +22,12 @@
 //! - a server that stops publishing status for [`Config::status_timeout`], or that nothing subscribes to the
 //!   goal topic of any more, has vanished: the goal in progress is reported [`Outcome::ServerVanished`];
 //! - a lost result (the status list shows the goal ended, no result follows within [`Config::result_grace`])
-//!   is reported from the status; a goal the server forgets (a restarted server's status list lacks it) or
-//!   never shows within [`Config::ack_timeout`] is reported [`Outcome::NotArrived`].
+//!   is reported from the status; a goal the server forgets (a restarted server's status list lacks it) is
+//!   reported [`Outcome::NotArrived`];
+//! - a goal the server does not show within [`Config::ack_timeout`] is sent once more under the same id
+//!   (actionlib servers ignore a repeated id; a publisher may keep the connection of a server that died and
+//!   came back until a write to it fails), and reported [`Outcome::NotArrived`] when it is not shown within
+//!   another [`Config::ack_timeout`].
 
 #![warn(missing_docs)]
 

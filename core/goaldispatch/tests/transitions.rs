@@ -419,17 +419,49 @@ fn a_goal_that_comes_back_into_the_status_list_is_not_lost() {
 }
 
 #[test]
-fn a_goal_the_server_never_shows_is_cancelled_and_not_arrived() {
+fn a_goal_the_server_never_shows_is_sent_again_once_then_cancelled_and_not_arrived() {
     let mut d = up();
     let (id, _) = d.send(0.0, POSE);
     let mut t = 0.0;
     while t < 4.7 {
         t += 0.2;
-        assert!(reports(&d.handle(t, Event::Status(vec![]))).is_empty());
+        let cmds = d.handle(t, Event::Status(vec![]));
+        assert!(
+            reports(&cmds).is_empty() && sent_goals(&cmds).is_empty(),
+            "t {t}"
+        );
     }
+    // Not shown within the ack timeout (5 s): the same goal goes out once more, with a warning.
     let cmds = d.handle(5.1, Event::Status(vec![]));
+    assert!(reports(&cmds).is_empty());
+    assert_eq!(sent_goals(&cmds), vec![id.clone()]);
+    assert!(warnings(&cmds)[0].contains("sent again"), "{cmds:?}");
+    while t < 9.9 {
+        t += 0.2;
+        let cmds = d.handle(t, Event::Status(vec![]));
+        assert!(
+            reports(&cmds).is_empty() && sent_goals(&cmds).is_empty(),
+            "t {t}"
+        );
+    }
+    let cmds = d.handle(10.2, Event::Status(vec![]));
     assert_eq!(the_report(&cmds).outcome, Outcome::NotArrived);
     assert_eq!(cancels(&cmds), vec![id]);
+    assert!(sent_goals(&cmds).is_empty());
+}
+
+#[test]
+fn a_goal_shown_after_it_was_sent_again_arrives() {
+    let mut d = up();
+    let (id, _) = d.send(0.0, POSE);
+    d.handle(2.5, Event::Status(vec![]));
+    assert_eq!(
+        sent_goals(&d.handle(5.1, Event::Status(vec![]))),
+        vec![id.clone()]
+    );
+    d.handle(5.5, Event::Status(vec![st(&id, 1, "")]));
+    let cmds = d.handle(6.0, Event::Result(st(&id, 3, "")));
+    assert_eq!(the_report(&cmds).outcome, Outcome::Arrived);
 }
 
 #[test]
