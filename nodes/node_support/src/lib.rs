@@ -14,14 +14,41 @@ pub mod move_base_client;
 pub mod tf;
 
 /// Runs a node's body: on failure prints `<name>: <message>` on stderr and exits with status 1 (roslaunch
-/// shows it; `required="true"` nodes then bring the launch down).
+/// shows it; `required="true"` nodes then bring the launch down). Before the process ends it waits until the
+/// master no longer lists the node (see [`wait_until_unregistered`]).
 pub fn run(name: &str, body: impl FnOnce() -> Result<(), String>) -> ExitCode {
-    match body() {
+    let code = match body() {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("{name}: {message}");
             ExitCode::FAILURE
         }
+    };
+    wait_until_unregistered(Duration::from_millis(500));
+    code
+}
+
+/// Waits (at most `limit`) until the master lists none of this node's publications, subscriptions or
+/// services. rosrust unregisters a topic when its last handle is dropped, and a subscription callback that
+/// holds publishers is dropped by the subscription's own thread after `main` has returned: without this
+/// wait the process could end first and leave the node registered at the master. Returns at once when the
+/// node never connected or the master cannot be reached.
+fn wait_until_unregistered(limit: Duration) {
+    if !rosrust::is_initialized() {
+        return;
+    }
+    let me = rosrust::name();
+    let deadline = Instant::now() + limit;
+    while Instant::now() < deadline {
+        let Ok(state) = rosrust::state() else { return };
+        let listed = [&state.publishers, &state.subscribers, &state.services]
+            .into_iter()
+            .flatten()
+            .any(|topic| topic.connections.contains(&me));
+        if !listed {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
     }
 }
 
