@@ -5,7 +5,7 @@ Debian's actionlib.SimpleActionServer): every outcome of objsearch_msgs/GoalRepo
 in progress, a new goal replacing the one in progress, a goal timeout), from a goal refused before sending (a
 pose in another frame), and from the server dying mid-goal and coming back (roslaunch respawns it).
 
-Run with goal_dispatch's ~goal_timeout 3 s and ~status_timeout 1.5 s (tests/goal_dispatch_actionlib.test).
+Run with goal_dispatch's ~goal_timeout 5 s and ~status_timeout 1.5 s (tests/goal_dispatch_actionlib.test).
 """
 import time
 import unittest
@@ -58,8 +58,8 @@ class CheckGoalDispatchActionlib(unittest.TestCase):
         self.d.expect(self, self.d.send(SELF_PREEMPT), GoalReport.NOT_ARRIVED, 10, "preempted by the test server")
 
     def test_8_a_goal_that_takes_too_long_times_out(self):
-        r = self.d.expect(self, self.d.send(HOLD), GoalReport.TIMED_OUT, 10, "not over within 3 s")
-        self.assertGreater(r.elapsed, 2.9)
+        r = self.d.expect(self, self.d.send(HOLD), GoalReport.TIMED_OUT, 12, "not over within 5 s")
+        self.assertGreater(r.elapsed, 4.9)
 
     def test_9_a_goal_in_another_frame_is_refused_before_it_is_sent(self):
         self.d.publish(SUCCEED, frame="base_link")
