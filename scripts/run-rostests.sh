@@ -5,7 +5,8 @@
 # can report success when a checker died without writing results).
 # Also runs the fault-injection suite tests/faults/*.test and prints its table (node x input x cases x outcome)
 # and the measured Ctrl-C times (tests/ctrl_c.test).
-# Ends with a plain line `rostest: N passed, N failed`; exits 1 when anything failed.
+# Ends with each failure's reason and a plain line `rostest: N passed, N failed (NAMES)`; exits 1 when anything
+# failed.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -70,5 +71,10 @@ fi
 if [ -f "$ROS_HOME/ctrl_c.txt" ]; then
   sed 's/^/rostest: /' "$ROS_HOME/ctrl_c.txt"
 fi
-echo "rostest: $passed passed, $failed failed"
+# CI shows the end of the output: name each failure again there, with the lines that say why.
+for name in "${failures[@]}"; do
+  echo "rostest: $name FAILED:"
+  grep -E -A3 '\]\[(FAILURE|ERROR)\]' "$ROS_HOME/$name.log" | head -n 12 | sed 's/^/  | /'
+done
+echo "rostest: $passed passed, $failed failed${failures[*]:+ (${failures[*]})}"
 [ "$failed" -eq 0 ]

@@ -333,7 +333,9 @@ class Faults(unittest.TestCase):
                     problems.append("died after case %s" % label)
                     break
             if answers:
-                answers.wait_quiet(1.0, 30.0)  # the node has worked off every case before the good message
+                # The node has worked off every case before the good message: no answer for `quiet` s (longer
+                # than the node takes for one message: a slow node answers its queued cases further apart).
+                answers.wait_quiet(float(spec_in.get("quiet", 1.0)), 60.0)
             if "meaning" in spec_in and node.alive():
                 meaning_problems = self.run_meaning(node, spec_in, pub, answers, good, send_good)
             if node.alive():

@@ -25,6 +25,8 @@
 #           true; service inputs {expect}: over the response `r`
 #     state: the exact set of tuples the node's state must hold after the input (the good evidence)
 #     case_wait: seconds to wait for an answer after each malformed case (default 0.15)
+#     quiet: after the cases, the suite waits until no answer came for this many seconds (default 1), so that the
+#           node has worked off its queue before the good message: longer than the node takes for one message
 #     meaning: module:function (a Python file of tests/faults/) returning (label, message, reason) cases that are
 #           well-formed but wrong in meaning (e.g. clouds:malformed): after each the node must log a line matching
 #           the regex `reason` (its reason for refusing it) and must not answer it; the table's row "TOPIC (meaning)"
@@ -214,6 +216,7 @@ nodes:
         good_from: check_object_recognition_3d:milk_cloud
         meaning: clouds:malformed
         case_wait: 0.5
+        quiet: 5
         answer:
           topic: detections
           type: objsearch_msgs/DetectionArray
