@@ -26,6 +26,7 @@ failures=()
 for test in tests/*.test tests/faults/*.test; do
   name=$(basename "$test" .test)
   echo "rostest: running $test"
+  started=$SECONDS
   rostest --results-base-dir "$results/$name" "$test" > "$ROS_HOME/$name.log" 2>&1
   rc=$?
   verdict=$(python3 - "$results/$name" <<'PY'
@@ -56,11 +57,11 @@ PY
 )
   if [ "$rc" -eq 0 ] && [[ "$verdict" == ok* ]]; then
     passed=$((passed + 1))
-    echo "rostest: $name passed (${verdict#ok } test cases)"
+    echo "rostest: $name passed (${verdict#ok } test cases, $((SECONDS - started)) s)"
   else
     failed=$((failed + 1))
     failures+=("$name")
-    echo "rostest: $name FAILED (exit $rc; $verdict); log $ROS_HOME/$name.log:"
+    echo "rostest: $name FAILED (exit $rc; $verdict; $((SECONDS - started)) s); log $ROS_HOME/$name.log:"
     tail -n 40 "$ROS_HOME/$name.log" | sed 's/^/  | /'
   fi
 done
@@ -76,5 +77,5 @@ for name in "${failures[@]}"; do
   echo "rostest: $name FAILED:"
   grep -E -A3 '\]\[(FAILURE|ERROR)\]' "$ROS_HOME/$name.log" | head -n 12 | sed 's/^/  | /'
 done
-echo "rostest: $passed passed, $failed failed${failures[*]:+ (${failures[*]})}"
+echo "rostest: $passed passed, $failed failed${failures[*]:+ (${failures[*]})} in $SECONDS s"
 [ "$failed" -eq 0 ]
