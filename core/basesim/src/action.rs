@@ -6,28 +6,11 @@
 //! Cancel requests follow actionlib's rules: an empty id and a zero stamp cancel every goal, an id cancels that
 //! goal, a non-zero stamp cancels every goal stamped at or before it. (A cancel that arrives before its goal is
 //! not remembered: such a goal is accepted when it arrives.)
+//!
+//! A goal's status is a [`GoalState`]; this server uses Active and the terminal Preempted, Succeeded, Aborted
+//! and Rejected.
 
-/// actionlib_msgs/GoalStatus codes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    /// Accepted, being processed.
-    Active = 1,
-    /// Ended by a cancel request or a newer goal.
-    Preempted = 2,
-    /// Ended at its goal.
-    Succeeded = 3,
-    /// Ended because it cannot be reached.
-    Aborted = 4,
-    /// Refused without being processed (e.g. a goal in the wrong frame).
-    Rejected = 5,
-}
-
-impl Status {
-    /// Whether the goal is over.
-    pub fn is_terminal(self) -> bool {
-        self != Status::Active
-    }
-}
+pub use goalstatus::GoalState;
 
 /// A goal the server knows about.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,7 +20,7 @@ pub struct Goal {
     /// The client's stamp of the goal id (seconds).
     pub stamp: f64,
     /// Where it stands.
-    pub status: Status,
+    pub status: GoalState,
     /// Why it ended (empty while active).
     pub text: String,
     /// When it ended (seconds), `None` while active.
@@ -67,7 +50,7 @@ impl GoalTracker {
 
     /// The goal in progress.
     pub fn active(&self) -> Option<&Goal> {
-        self.goals.iter().find(|g| g.status == Status::Active)
+        self.goals.iter().find(|g| g.status == GoalState::Active)
     }
 
     /// Accepts a new goal at time `now`: it becomes the active goal, and the previous active goal (returned)
@@ -78,8 +61,8 @@ impl GoalTracker {
             return (None, Vec::new());
         }
         let ended = self.end_where(
-            |g| g.status == Status::Active,
-            Status::Preempted,
+            |g| g.status == GoalState::Active,
+            GoalState::Preempted,
             "preempted by a new goal",
             now,
         );
@@ -87,7 +70,7 @@ impl GoalTracker {
         self.goals.push(Goal {
             id: id.clone(),
             stamp,
-            status: Status::Active,
+            status: GoalState::Active,
             text: String::new(),
             ended_at: None,
         });
@@ -99,7 +82,7 @@ impl GoalTracker {
         let goal = Goal {
             id: self.id_for(id, now),
             stamp,
-            status: Status::Rejected,
+            status: GoalState::Rejected,
             text: why.to_string(),
             ended_at: Some(now),
         };
@@ -113,19 +96,19 @@ impl GoalTracker {
         let id = id.to_string();
         self.end_where(
             |g| {
-                g.status == Status::Active
+                g.status == GoalState::Active
                     && (all || g.id == id || (stamp != 0.0 && g.stamp <= stamp))
             },
-            Status::Preempted,
+            GoalState::Preempted,
             "cancelled",
             now,
         )
     }
 
     /// Ends the goal in progress with a terminal `status` and its reason; returns it (`None` when idle).
-    pub fn finish(&mut self, status: Status, why: &str, now: f64) -> Option<Goal> {
+    pub fn finish(&mut self, status: GoalState, why: &str, now: f64) -> Option<Goal> {
         debug_assert!(status.is_terminal());
-        self.end_where(|g| g.status == Status::Active, status, why, now)
+        self.end_where(|g| g.status == GoalState::Active, status, why, now)
             .pop()
     }
 
@@ -140,7 +123,7 @@ impl GoalTracker {
     fn end_where(
         &mut self,
         pick: impl Fn(&Goal) -> bool,
-        status: Status,
+        status: GoalState,
         why: &str,
         now: f64,
     ) -> Vec<Goal> {
@@ -178,13 +161,13 @@ mod tests {
         assert_eq!(ended.len(), 1);
         assert_eq!(
             (ended[0].id.as_str(), ended[0].status),
-            ("a", Status::Preempted)
+            ("a", GoalState::Preempted)
         );
         assert_eq!(t.active().map(|g| g.id.as_str()), Some("b"));
-        let done = t.finish(Status::Succeeded, "", 3.0).unwrap();
-        assert_eq!((done.id.as_str(), done.status), ("b", Status::Succeeded));
+        let done = t.finish(GoalState::Succeeded, "", 3.0).unwrap();
+        assert_eq!((done.id.as_str(), done.status), ("b", GoalState::Succeeded));
         assert!(
-            t.finish(Status::Aborted, "again", 3.5).is_none(),
+            t.finish(GoalState::Aborted, "again", 3.5).is_none(),
             "a goal ends once"
         );
         assert!(t.cancel("", 0.0, 4.0).is_empty(), "nothing left to cancel");
@@ -202,7 +185,7 @@ mod tests {
         let ended = t.cancel("", 10.0, 11.0);
         assert_eq!(
             (ended[0].id.as_str(), ended[0].status),
-            ("a", Status::Preempted)
+            ("a", GoalState::Preempted)
         );
         t.accept("b", 12.0, 12.0);
         assert_eq!(t.cancel("b", 0.0, 13.0).len(), 1);
@@ -224,13 +207,13 @@ mod tests {
         let (made_up, _) = t.accept("", 0.0, 2.0);
         assert!(made_up.unwrap().starts_with("base_sim-1-"));
         let rejected = t.reject("r", 2.5, 2.5, "wrong frame");
-        assert_eq!(rejected.status, Status::Rejected);
+        assert_eq!(rejected.status, GoalState::Rejected);
         assert!(
             t.active().is_some(),
             "a rejection leaves the active goal alone"
         );
         assert_eq!(t.status_list(3.0).len(), 3);
-        t.finish(Status::Aborted, "no path", 4.0);
+        t.finish(GoalState::Aborted, "no path", 4.0);
         let ids: Vec<&str> = t.status_list(7.6).iter().map(|g| g.id.as_str()).collect();
         assert_eq!(
             ids.len(),

@@ -8,6 +8,6 @@ mod action;
 mod base;
 mod error;
 
-pub use action::{Goal, GoalTracker, Status};
+pub use action::{Goal, GoalState, GoalTracker};
 pub use base::{wrap, Base, BaseConfig, GoalEnd};
 pub use error::Error;

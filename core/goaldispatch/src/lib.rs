@@ -34,6 +34,7 @@
 mod dispatcher;
 
 pub use dispatcher::{ActiveGoal, Dispatcher};
+pub use goalstatus::GoalState;
 pub use gridmap::Pose2;
 
 /// The client's timeouts, in seconds; [`Config::default`] holds the documented defaults.
@@ -81,53 +82,6 @@ impl Config {
             }
         }
         Ok(())
-    }
-}
-
-/// actionlib_msgs/GoalStatus codes: where the server says a goal stands.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GoalState {
-    /// Received, not yet processed (0).
-    Pending = 0,
-    /// Being processed (1).
-    Active = 1,
-    /// Ended by a cancel request or a newer goal after it started (2).
-    Preempted = 2,
-    /// Ended at its goal (3).
-    Succeeded = 3,
-    /// Ended because the server could not reach it (4).
-    Aborted = 4,
-    /// Refused without being processed (5).
-    Rejected = 5,
-    /// Being cancelled after it started (6).
-    Preempting = 6,
-    /// Being cancelled before it started (7).
-    Recalling = 7,
-    /// Cancelled before it started (8).
-    Recalled = 8,
-    /// Unknown to the server (9; actionlib clients use it, servers do not send it).
-    Lost = 9,
-}
-
-impl GoalState {
-    /// The state of a GoalStatus code; `None` for a code actionlib does not define.
-    pub fn from_code(code: u8) -> Option<GoalState> {
-        use GoalState::*;
-        [
-            Pending, Active, Preempted, Succeeded, Aborted, Rejected, Preempting, Recalling,
-            Recalled, Lost,
-        ]
-        .get(code as usize)
-        .copied()
-    }
-
-    /// Whether the goal is over.
-    pub fn is_terminal(self) -> bool {
-        use GoalState::*;
-        matches!(
-            self,
-            Preempted | Succeeded | Aborted | Rejected | Recalled | Lost
-        )
     }
 }
 

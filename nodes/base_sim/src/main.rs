@@ -18,7 +18,7 @@
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
-use basesim::{Base, BaseConfig, GoalEnd, GoalTracker, Status};
+use basesim::{Base, BaseConfig, GoalEnd, GoalState, GoalTracker};
 use gridmap::Pose2;
 use rosrust_msg::{actionlib_msgs, geometry_msgs, move_base_msgs, nav_msgs, tf2_msgs};
 
@@ -124,7 +124,7 @@ fn run() -> Result<(), String> {
                 grid.resolution
             );
             if let Some(GoalEnd::Failed(why)) = ended {
-                finish(&mut s, &out, Status::Aborted, &why);
+                finish(&mut s, &out, GoalState::Aborted, &why);
             } else if s.base.goal().is_some() {
                 publish_plan(&s.base, &out, &params);
             }
@@ -204,9 +204,9 @@ fn run() -> Result<(), String> {
             let mut s = sim.lock().expect("simulation lock");
             match s.base.step(dt) {
                 Some(GoalEnd::Reached) => {
-                    finish(&mut s, &out, Status::Succeeded, "reached the goal")
+                    finish(&mut s, &out, GoalState::Succeeded, "reached the goal")
                 }
-                Some(GoalEnd::Failed(why)) => finish(&mut s, &out, Status::Aborted, &why),
+                Some(GoalEnd::Failed(why)) => finish(&mut s, &out, GoalState::Aborted, &why),
                 None => {}
             }
             publish_state(&s, &out, &params);
@@ -271,14 +271,14 @@ fn take_goal(
             );
             publish_plan(&s.base, out, params);
         }
-        Err(why) => finish(s, out, Status::Aborted, &why.to_string()),
+        Err(why) => finish(s, out, GoalState::Aborted, &why.to_string()),
     }
 }
 
 /// Ends the goal in progress and publishes its result.
-fn finish(s: &mut Sim, out: &Outputs, status: Status, why: &str) {
+fn finish(s: &mut Sim, out: &Outputs, status: GoalState, why: &str) {
     if let Some(goal) = s.goals.finish(status, why, rosrust::now().seconds()) {
-        if status == Status::Aborted {
+        if status == GoalState::Aborted {
             rosrust::ros_warn!("base_sim: goal {} aborted: {why}", goal.id);
         }
         send_result(out, &goal);
