@@ -72,13 +72,36 @@ pub enum Builtin {
     ClauseOf,
     /// `findall/3` with ProbLog's semantics over probabilistic facts (see `ground::findall`).
     Findall,
+    /// `all/3` (`false`) and `all_or_none/3` (`true`: the empty list too): one list per set of
+    /// the goal's answers (see `ground::findall`).
+    All {
+        /// Whether the empty list is an answer (`all_or_none/3`).
+        or_none: bool,
+    },
+    /// `try_call/N` for N = 1..9: `call/N`, except that a goal which cannot be called (unbound,
+    /// not callable, an unknown predicate) fails instead of being an error.
+    TryCall(usize),
+    /// `enum_groups/3` (of a list of `Group-Value` pairs, `false`) and `enum_groups/4` (of a
+    /// list of groups and a list of values, `true`): each group, first seen first, with its
+    /// values, as library(lists)'s Python externs do.
+    EnumGroups {
+        /// The groups and the values are two lists (`enum_groups/4`).
+        two_lists: bool,
+    },
 }
 
 impl Builtin {
-    /// Whether the built-in calls one of its arguments as a goal (call/N, forall/2, findall/3),
-    /// so that which predicates it reaches is only known while grounding.
+    /// Whether the built-in calls one of its arguments as a goal (call/N, try_call/N, forall/2,
+    /// findall/3, all/3), so that which predicates it reaches is only known while grounding.
     pub fn is_meta(self) -> bool {
-        matches!(self, Builtin::Call(_) | Builtin::Forall | Builtin::Findall)
+        matches!(
+            self,
+            Builtin::Call(_)
+                | Builtin::TryCall(_)
+                | Builtin::Forall
+                | Builtin::Findall
+                | Builtin::All { .. }
+        )
     }
 }
 
@@ -119,6 +142,11 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("once", 1) => Call(0),
         ("forall", 2) => Forall,
         ("findall", 3) => Findall,
+        ("all", 3) => All { or_none: false },
+        ("all_or_none", 3) => All { or_none: true },
+        ("try_call", n @ 1..=9) => TryCall(n - 1),
+        ("enum_groups", 3) => EnumGroups { two_lists: false },
+        ("enum_groups", 4) => EnumGroups { two_lists: true },
         ("clause", 2) => ClauseOf,
         _ => return None,
     })
@@ -128,16 +156,8 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
 pub fn is_unsupported(name: &str, arity: usize) -> bool {
     matches!(
         (name, arity),
-        ("findall", 4)
-            | ("aggregate_all", 3)
-            | ("aggregate_all", 4)
-            | ("msort", 2)
-            | ("sort", 4)
-            | ("all", 3)
-            | ("all_or_none", 3)
-            | ("call", _)
+        ("call", _)
             | ("call_nc", _)
-            | ("try_call", _)
             | ("=..", 2)
             | ("arg", 3)
             | ("functor", 3)

@@ -1,5 +1,5 @@
 //! The Prolog libraries a program can load with `:- use_module(library(NAME))`: the clauses of
-//! ProbLog 2.3.0's own `lists.pl` and `apply.pl`, with the same predicate names (helpers too, so
+//! ProbLog 2.3.0's own `lists.pl`, `apply.pl`, `aggregate.pl` and `scope.pl`, with the same predicate names (helpers too, so
 //! that a program defining one of them mixes its clauses with the library's exactly as in ProbLog)
 //! and the same clause order (which decides the order of answers). The few predicates those
 //! libraries implement in Python or over features this engine refuses are listed in
@@ -12,6 +12,10 @@ pub enum Library {
     Lists,
     /// `library(apply)`.
     Apply,
+    /// `library(aggregate)`: `aggregate/5` and its aggregation functions (it loads lists and apply).
+    Aggregate,
+    /// `library(scope)`: `Scope:Goal` (it loads lists).
+    Scope,
 }
 
 impl Library {
@@ -20,6 +24,8 @@ impl Library {
         match name {
             "lists" => Some(Library::Lists),
             "apply" => Some(Library::Apply),
+            "aggregate" => Some(Library::Aggregate),
+            "scope" => Some(Library::Scope),
             _ => None,
         }
     }
@@ -29,6 +35,18 @@ impl Library {
         match self {
             Library::Lists => LISTS,
             Library::Apply => APPLY,
+            Library::Aggregate => AGGREGATE,
+            Library::Scope => SCOPE,
+        }
+    }
+
+    /// The libraries it loads first (ProbLog's `aggregate.pl` imports `enum_groups/4` and `nth0/3`
+    /// from lists and `maplist/3` from apply; we load those libraries whole).
+    pub fn uses(self) -> &'static [Library] {
+        match self {
+            Library::Lists | Library::Apply => &[],
+            Library::Aggregate => &[Library::Lists, Library::Apply],
+            Library::Scope => &[Library::Lists],
         }
     }
 
@@ -40,8 +58,6 @@ impl Library {
                 ("max_member", 2, "uses term order (@<)"),
                 ("min_member", 2, "uses term order (@<)"),
                 ("list_to_set", 2, "uses all/3"),
-                ("enum_groups", 3, "is a Python extern"),
-                ("enum_groups", 4, "is a Python extern"),
                 ("select_uniform", 4, "uses non-ground probabilistic clauses"),
                 (
                     "select_weighted",
@@ -56,7 +72,7 @@ impl Library {
                 ("groupby", 2, "is not exported"),
                 ("sub_list", 5, "is not exported"),
             ],
-            Library::Apply => &[],
+            Library::Apply | Library::Aggregate | Library::Scope => &[],
         }
     }
 }
@@ -185,4 +201,35 @@ scanl(P, [L1|LR1], [L2|LR2], [L3|LR3], L0, [R|RR]) :-
 scanl(_, [], [], [], [], _, []).
 scanl(P, [L1|LR1], [L2|LR2], [L3|LR3], [L4|LR4], L0, [R|RR]) :-
     call(P, L1, L2, L3, L4, L0, R), scanl(P, LR1, LR2, LR3, LR4, R, RR).
+"#;
+
+/// ProbLog 2.3.0's `library(aggregate)` (`all/3` and `enum_groups/4` are built-ins here).
+const AGGREGATE: &str = r#"
+aggregate(AggFunc, Var, Group, Body, (Group, Result)) :-
+    all([Group, Body, Var], Body, L),
+    maplist(nth0(0), L, LG),
+    maplist(nth0(2), L, LV),
+    enum_groups(LG, LV, Group, Values),
+    call(AggFunc, Values, Result).
+avg(L, Avg) :- sum(L, Sum), length(L, Count), Avg is Sum / Count.
+sum(L, Sum) :- sum(L, 0, Sum).
+min([H|T], Min) :- min(T, H, Min).
+max([H|T], Max) :- max(T, H, Max).
+sum([], Acc, Acc).
+sum([X|T], Acc, Sum) :- Acc1 is Acc + X, sum(T, Acc1, Sum).
+min([], Acc, Acc).
+min([X|T], Acc, Min) :- X < Acc, min(T, X, Min).
+min([X|T], Acc, Min) :- X >= Acc, min(T, Acc, Min).
+max([], Acc, Acc).
+max([X|T], Acc, Max) :- X >= Acc, max(T, X, Max).
+max([X|T], Acc, Max) :- X < Acc, max(T, Acc, Max).
+"#;
+
+/// ProbLog 2.3.0's `library(scope)` (`try_call/1` is a built-in).
+const SCOPE: &str = r#"
+C:R :- nonvar(R), R = (A, B),  C:A, C:B.
+C:R :- nonvar(C), C = [C1|_], C1:R.
+C:R :- nonvar(C), \+ is_list(C), [C]:R.
+List:Predicate :- nonvar(List), select(X, List, R), [X|R]:Predicate.
+_:Pred :- nonvar(Pred), try_call(Pred).
 "#;

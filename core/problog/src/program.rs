@@ -175,6 +175,9 @@ pub struct Program {
     pub evidence: Vec<(Directive, bool)>,
     /// `:- unknown(fail).`: calls to predicates without clauses fail instead of being errors.
     pub unknown_fails: bool,
+    /// `:- use_module(library(cut))` was read: `cut/1,2` are the library's soft cut, also when
+    /// reached through a meta-call.
+    pub cut_loaded: bool,
 }
 
 /// The predicate that holds the rules `query(Q) :- Body` (a name no program can write).
@@ -183,6 +186,7 @@ pub const QUERY_RULE: &str = "'$query'";
 mod consult;
 mod csv_db;
 mod cut;
+pub(crate) use cut::cut_call;
 
 struct Builder {
     prog: Program,
@@ -194,8 +198,6 @@ struct Builder {
     file: Option<PathBuf>,
     /// Files read so far (canonical paths), so that each is read once.
     loaded_files: Vec<PathBuf>,
-    /// `:- use_module(library(cut))` was read.
-    cut_loaded: bool,
     /// The `cut/1,2` targets called so far ([`cut`]).
     cuts: Vec<cut::CutTarget>,
     /// The main program's directory (`csv_load/2` resolves against it, as ProbLog does).
@@ -372,7 +374,7 @@ impl Builder {
                         return self.load(lib);
                     }
                     if l.as_str() == "library" && arg.args()[0].is_atom("cut") {
-                        self.cut_loaded = true;
+                        self.prog.cut_loaded = true;
                         return Ok(());
                     }
                     if l.as_str() == "library" && arg.args()[0].is_atom("db") {
@@ -401,6 +403,9 @@ impl Builder {
             return Ok(());
         }
         self.loaded.push(lib);
+        for &used in lib.uses() {
+            self.load(used)?;
+        }
         for &(name, arity, why) in lib.refused() {
             self.refused.insert(
                 (Sym::new(name), arity),
@@ -620,7 +625,6 @@ impl Program {
                 .map(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.to_path_buf()))
                 .into_iter()
                 .collect(),
-            cut_loaded: false,
             cuts: Vec::new(),
             root_dir: file
                 .and_then(Path::parent)

@@ -480,7 +480,8 @@ fn write_paren_or(out: &mut String, t: &Term) {
 }
 
 fn write_maybe_paren(out: &mut String, t: &Term, bare: bool) {
-    if bare {
+    // A conjunction prints its own parentheses; ProbLog prints a disjunction operand bare.
+    if bare || is_conj(t, ",") || is_conj(t, ";") {
         write_term(out, t);
     } else {
         out.push('(');

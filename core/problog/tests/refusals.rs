@@ -21,46 +21,31 @@ fn unsupported_features_are_refused_with_position_and_name() {
             "3:1",
             "library(db) sqlite_load/1",
         ),
-        (
-            "a.\n:- use_module(library(scope)).\nquery(a).",
-            "2:1",
-            "module library(scope)",
-        ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
-            "b.\nc :- b.\na :- findall(X, c, L).\nquery(a).",
+            "b(1).\nr(X) :- b(X).\nr(X) :- r(X).\na :- findall(X, r(X), L).\nquery(a).",
+            "4:1",
+            "findall/3 over the recursive call r(",
+        ),
+        (
+            "0.3::x.\n0.5::w :- x.\na :- findall(1, w, L).\nquery(a).",
             "3:1",
-            "findall/3 over a goal that calls the rules of c/0",
+            "findall/3 over the probabilistic rule at 2:1",
         ),
         (
-            "b.\na :- findall(1, (b ; b), L).\nquery(a).",
-            "2:1",
-            "findall/3 over a disjunction",
-        ),
-        (
-            "b(1).\nb(1).\na :- findall(X, b(X), L).\nquery(a).",
+            "0.5::b(1).\n0.4::b(1).\na :- findall(X, b(X), L).\nquery(a).",
             "3:1",
-            "repeated fact b(1)",
+            "findall/3 over a predicate with two clauses for b(1)",
         ),
         (
-            "b.\na :- findall(X, b, L, T).\nquery(a).",
+            "b.\na :- findall(1, call(b), L).\nquery(a).",
             "2:1",
-            "built-in findall/4",
-        ),
-        (
-            ":- use_module(library(aggregate)).\nquery(a).",
-            "1:1",
-            "module library(aggregate)",
+            "findall/3 over a nested call/N",
         ),
         (
             ":- use_module(library(lists)).\na :- max_member(X, [1]).\nquery(a).",
             "2:1",
             "max_member/2",
-        ),
-        (
-            "b.\na :- msort([b], L).\nquery(a).",
-            "2:1",
-            "built-in msort/2",
         ),
         (
             "b.\na :- sort([X], L).\nquery(a).",

@@ -35,9 +35,11 @@ impl Grounder {
         use std::cmp::Ordering::*;
         use Builtin::*;
         match b {
-            Call(_) => self.meta_call(args, loc, conts, lits, sink),
+            Call(_) => self.meta_call(args, false, loc, conts, lits, sink),
+            TryCall(_) => self.meta_call(args, true, loc, conts, lits, sink),
             Forall => self.forall(args, loc, conts, lits, sink),
-            Findall => self.findall(args, loc, conts, lits, sink),
+            Findall | All { .. } => self.findall(b, args, loc, conts, lits, sink),
+            EnumGroups { two_lists } => self.enum_groups(two_lists, args, loc, conts, lits, sink),
             ClauseOf => self.clause_of(args, loc, conts, lits, sink),
             Unify | Is | Succ | Plus | Length => {
                 let m = self.mark();
@@ -262,5 +264,68 @@ impl Grounder {
         };
         self.undo(m);
         r
+    }
+
+    /// `enum_groups(+Groups, +Values, -Group, -GroupValues)` (`two_lists`) and
+    /// `enum_groups(+Pairs, -Group, -GroupValues)` (pairs such as `G-V`): one answer per distinct
+    /// group, in the order groups are first seen, with its values in list order (library(lists)'s
+    /// Python externs; `zip` stops at the shorter list).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn enum_groups(
+        &mut self,
+        two_lists: bool,
+        args: &[Term],
+        loc: crate::Loc,
+        conts: &mut Vec<(&Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let list = |g: &Grounder, t: &Term| -> Result<Vec<Term>, Error> {
+            match g.list_items(t) {
+                Some((items, tail)) if tail.is_atom("[]") => {
+                    items.iter().map(|i| g.full(i)).collect()
+                }
+                _ => Err(gerr(format!(
+                    "{loc}: enum_groups/{}: expected a list, got {}",
+                    args.len(),
+                    crate::term::Show(&g.full(t)?)
+                ))),
+            }
+        };
+        let pairs: Vec<(Term, Term)> = if two_lists {
+            let values = list(self, &args[1])?;
+            list(self, &args[0])?.into_iter().zip(values).collect()
+        } else {
+            list(self, &args[0])?
+                .into_iter()
+                .map(|p| match p.args() {
+                    [g, v] => Ok((g.clone(), v.clone())),
+                    _ => Err(gerr(format!(
+                        "{loc}: enum_groups/3: not a pair: {}",
+                        crate::term::Show(&p)
+                    ))),
+                })
+                .collect::<Result<_, _>>()?
+        };
+        let mut groups: Vec<(Term, Vec<Term>)> = Vec::new();
+        for (g, v) in pairs {
+            match groups.iter_mut().find(|(h, _)| *h == g) {
+                Some((_, vs)) => vs.push(v),
+                None => groups.push((g, vec![v])),
+            }
+        }
+        for (g, vs) in groups {
+            let m = self.mark();
+            let (group, values) = (&args[args.len() - 2], &args[args.len() - 1]);
+            if self.unify(group, &g) && self.unify(values, &Term::list(vs, Term::atom("[]"))) {
+                let r = self.solve(conts, lits, sink);
+                if r.is_err() {
+                    self.undo(m);
+                    return r;
+                }
+            }
+            self.undo(m);
+        }
+        Ok(())
     }
 }

@@ -1,11 +1,12 @@
-//! Meta-calls: `call/N` (N = 1..8) and `forall/2`, and `clause/2`. The goal is a term built while grounding; it is
-//! compiled like a clause body (with the grounder's own variables) and solved in place, and the
-//! rest of the clause body continues from each of its derivations. Calls through `call/N` are
-//! tabled like any other call, so cycles through `call` are positive cycles.
+//! Meta-calls: `call/N` (N = 1..8), `try_call/N`, `forall/2`, and `clause/2`. The goal is a term
+//! built while grounding; it is compiled like a clause body (with the grounder's own variables)
+//! and solved in place, and the rest of the clause body continues from each of its derivations.
+//! Calls through `call/N` are tabled like any other call, so cycles through `call` are positive
+//! cycles. `findall/3` and `all/3` (in `findall`) compile and solve their goals the same way.
 
 use super::{gerr, Grounder, Lit, Sink};
 use crate::builtins::Builtin;
-use crate::program::{compile_goal, Goal};
+use crate::program::{compile_goal, cut_call, Goal};
 use crate::term::{Show, Term};
 use crate::{Error, Loc};
 
@@ -31,39 +32,23 @@ impl Grounder {
         )
     }
 
-    /// Solves `goal` (whose terms use the grounder's variables), then the continuation `conts`
-    /// from each of its derivations.
-    pub(super) fn solve_then(
-        &mut self,
-        goal: &Goal,
-        conts: &mut Vec<(&Goal, u32)>,
-        lits: &mut Vec<Lit>,
-        sink: &mut Sink<'_>,
-    ) -> Result<(), Error> {
-        let mut inner: Vec<(&Goal, u32)> = vec![(goal, 0)];
-        let mut then = |g: &mut Grounder, l: &[Lit]| {
-            let mut l = l.to_vec();
-            g.solve(conts, &mut l, sink)
-        };
-        self.solve(&mut inner, lits, &mut then)
-    }
-
-    /// `call(G, A1, …, An)`: `G` with `A1 … An` appended to its arguments, called as a goal.
-    pub(super) fn meta_call(
-        &mut self,
-        args: &[Term],
+    /// The goal a meta-call runs: `t` (dereferenced) with `extra` appended to its arguments.
+    /// `body` allows control constructs (`,`, `;`, as in `findall/3`'s goal, which ProbLog
+    /// compiles as a clause body); `call/N` calls its goal as a predicate. `cut/1,2` of
+    /// `library(cut)` is the library's soft cut here too.
+    pub(super) fn called_goal(
+        &self,
+        t: &Term,
+        extra: &[Term],
+        body: bool,
+        what: &str,
         loc: Loc,
-        conts: &mut Vec<(&Goal, u32)>,
-        lits: &mut Vec<Lit>,
-        sink: &mut Sink<'_>,
-    ) -> Result<(), Error> {
-        let goal = self.full(&args[0])?;
-        let extra = &args[1..];
+    ) -> Result<Goal, Error> {
+        let goal = self.full(t)?;
         let goal = match &goal {
             Term::Var(_) => {
                 return Err(gerr(format!(
-                    "{loc}: call/{}: instantiation error: the goal is unbound",
-                    args.len()
+                    "{loc}: {what}: instantiation error: the goal is unbound"
                 )))
             }
             Term::Atom(name) if !extra.is_empty() => Term::app(*name, extra.to_vec()),
@@ -75,15 +60,73 @@ impl Grounder {
             Term::Atom(_) | Term::App(_) => goal.clone(),
             other => {
                 return Err(gerr(format!(
-                    "{loc}: call/{}: the goal is not callable: {}",
-                    args.len(),
+                    "{loc}: {what}: the goal is not callable: {}",
                     Show(other)
                 )))
             }
         };
-        check_called_goal(&goal, loc)?;
-        let g = self.runtime_goal(&goal, loc)?;
-        self.solve_then(&g, conts, lits, sink)
+        if !body {
+            check_called_goal(&goal, loc)?;
+        }
+        match goal.functor() {
+            Some((n, arity @ 1..=2)) if self.prog.cut_loaded && n.as_str() == "cut" => {
+                let a = goal.args();
+                let cut = cut_call(&self.prog, &a[0], a.get(1))
+                    .map_err(|why| gerr(format!("{loc}: {why}")))?;
+                debug_assert!(arity == a.len());
+                self.runtime_goal(&cut, loc)
+            }
+            _ => self.runtime_goal(&goal, loc),
+        }
+    }
+
+    /// Solves `goal` (whose terms use the grounder's variables) on top of `lits`, and calls
+    /// `each` with the literals of each of its derivations, with the bindings it made.
+    pub(super) fn solve_each(
+        &mut self,
+        goal: &Goal,
+        lits: &mut Vec<Lit>,
+        each: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let mut inner: Vec<(&Goal, u32)> = vec![(goal, 0)];
+        let m = self.mark();
+        let r = self.solve(&mut inner, lits, each);
+        self.undo(m);
+        r
+    }
+
+    /// Solves `goal`, then the continuation `conts` from each of its derivations.
+    pub(super) fn solve_then(
+        &mut self,
+        goal: &Goal,
+        conts: &mut Vec<(&Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        self.solve_each(goal, lits, &mut |g: &mut Grounder, l: &[Lit]| {
+            let mut l = l.to_vec();
+            g.solve(conts, &mut l, sink)
+        })
+    }
+
+    /// `call(G, A1, …, An)`: `G` with `A1 … An` appended to its arguments, called as a goal.
+    /// `try_call/N` (`fails`) fails where the goal cannot be called at all.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn meta_call(
+        &mut self,
+        args: &[Term],
+        fails: bool,
+        loc: Loc,
+        conts: &mut Vec<(&Goal, u32)>,
+        lits: &mut Vec<Lit>,
+        sink: &mut Sink<'_>,
+    ) -> Result<(), Error> {
+        let what = format!("{}/{}", if fails { "try_call" } else { "call" }, args.len());
+        match self.called_goal(&args[0], &args[1..], false, &what, loc) {
+            Ok(g) => self.solve_then(&g, conts, lits, sink),
+            Err(_) if fails => Ok(()),
+            Err(e) => Err(e),
+        }
     }
 
     /// `forall(A, B)`, which ProbLog defines as `\+ (call(A), \+ call(B))`.

@@ -18,6 +18,7 @@
 
 mod builtin_goals;
 mod findall;
+mod findall_order;
 mod ground_program;
 mod meta_call;
 mod solve;

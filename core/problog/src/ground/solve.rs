@@ -1,7 +1,7 @@
 //! Resolution of clause bodies: conjunction, disjunction, negation and calls to tabled predicates,
 //! collecting the literals of each derivation.
 
-use super::{gerr, Grounder, Lit, Sink};
+use super::{gerr, AtomId, Grounder, Lit, Sink};
 use crate::program::Goal;
 use crate::term::{Sym, Term};
 use crate::Error;
@@ -162,6 +162,15 @@ impl Grounder {
         }
         bodies.sort();
         bodies.dedup();
+        let aux = self.aux_or(g as *const Goal as usize, bodies);
+        Ok(Some(Some(Lit::Neg(aux))))
+    }
+}
+
+impl Grounder {
+    /// The auxiliary atom that holds exactly when one of `bodies` (sorted, no duplicates) does:
+    /// one per `tag` (what made it) and set of bodies, its rules written once.
+    pub(super) fn aux_or(&mut self, tag: usize, bodies: Vec<Vec<Lit>>) -> AtomId {
         let key = Term::app(
             Sym::new("$bodies"),
             bodies
@@ -169,22 +178,19 @@ impl Grounder {
                 .map(|b| Term::list(b.iter().map(lit_term).collect(), Term::atom("[]")))
                 .collect(),
         );
-        let gkey = (g as *const Goal as usize, key);
-        let aux = match self.aux_ids.get(&gkey) {
-            Some(&a) => a,
-            None => {
-                let n = self.aux_ids.len() as i64;
-                let a = self
-                    .gp
-                    .atom(Term::app(Sym::new("'$aux'"), vec![Term::Int(n)]));
-                for b in bodies {
-                    self.gp.add_rule(a, b.into_boxed_slice());
-                }
-                self.aux_ids.insert(gkey, a);
-                a
-            }
-        };
-        Ok(Some(Some(Lit::Neg(aux))))
+        let gkey = (tag, key);
+        if let Some(&a) = self.aux_ids.get(&gkey) {
+            return a;
+        }
+        let n = self.aux_ids.len() as i64;
+        let a = self
+            .gp
+            .atom(Term::app(Sym::new("'$aux'"), vec![Term::Int(n)]));
+        for b in bodies {
+            self.gp.add_rule(a, b.into_boxed_slice());
+        }
+        self.aux_ids.insert(gkey, a);
+        a
     }
 }
 

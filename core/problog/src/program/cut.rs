@@ -44,7 +44,7 @@ impl Builder {
         let Some((name, arity @ 1..=2)) = t.functor() else {
             return Ok(None);
         };
-        if !self.cut_loaded || name.as_str() != "cut" {
+        if !self.prog.cut_loaded || name.as_str() != "cut" {
             return Ok(None);
         }
         let call = &t.args()[0];
@@ -86,69 +86,20 @@ impl Builder {
     pub(super) fn finish_cuts(&mut self) -> Result<(), Error> {
         for target in std::mem::take(&mut self.cuts) {
             let (pred, arity) = target.indexed;
-            let mut indices: Vec<Term> = Vec::new();
-            if let Some(&pid) = self.prog.pred_ids.get(&(pred, arity)) {
-                for &(cid, hi) in &self.prog.preds[pid].heads {
-                    let index = &self.prog.clauses[cid as usize].heads[hi as usize]
-                        .atom
-                        .args()[0];
-                    if !index.is_ground() {
-                        return Err(err(
-                            target.loc,
-                            format!(
-                                "unsupported: library(cut) over {pred}/{arity}: a clause's index (first argument) is not ground: {}",
-                                Show(index)
-                            ),
-                        ));
-                    }
-                    indices.push(index.clone());
-                }
-            }
-            indices.sort_by(crate::builtins::standard_order);
-            indices.dedup_by(|a, b| crate::builtins::standard_order(a, b).is_eq());
-            let n = arity - 1;
+            let indices =
+                cut_indices(&self.prog, pred, arity).map_err(|why| err(target.loc, why))?;
             let first = u32::from(target.with_index);
-            let args: Vec<Term> = (first..first + n as u32).map(Term::Var).collect();
-            let indexed = |i: Term| -> Term {
-                let mut a = vec![i];
-                a.extend(args.iter().cloned());
-                Term::app(pred, a)
-            };
-            let head = {
-                let mut a = Vec::new();
-                if target.with_index {
-                    a.push(Term::Var(0));
-                }
-                a.extend(args.iter().cloned());
-                Term::app(target.helper, a)
-            };
-            let mut bodies = Vec::new();
-            if target.with_index {
-                bodies.push(vec![
-                    app("nonvar", vec![Term::Var(0)]),
-                    indexed(Term::Var(0)),
-                ]);
-            }
-            for (k, i) in indices.iter().enumerate() {
-                let mut body = Vec::new();
-                if target.with_index {
-                    body.push(app("var", vec![Term::Var(0)]));
-                }
-                for j in &indices[..k] {
-                    body.push(app("\\+", vec![indexed(j.clone())]));
-                }
-                if target.with_index {
-                    body.push(app("=", vec![Term::Var(0), i.clone()]));
-                }
-                body.push(indexed(i.clone()));
-                bodies.push(body);
-            }
+            let args: Vec<Term> = (first..first + arity as u32 - 1).map(Term::Var).collect();
+            let index = target.with_index.then_some(Term::Var(0));
+            let mut head = index.iter().cloned().collect::<Vec<_>>();
+            head.extend(args.iter().cloned());
+            let head = Term::app(target.helper, head);
             let hid = self.pred_id(target.helper, head.args().len());
             self.prog.preds[hid].defined = true;
-            for body in bodies {
+            for body in cut_bodies(&indices, pred, index.as_ref(), &args) {
                 self.add(ParsedClause {
                     term: app(":-", vec![head.clone(), conj(body)]),
-                    nvars: first + n as u32,
+                    nvars: first + arity as u32 - 1,
                     var_names: Vec::new(),
                     loc: target.loc,
                 })?;
@@ -156,4 +107,75 @@ impl Builder {
         }
         Ok(())
     }
+}
+
+/// The goal `cut(r(A…))` or `cut(r(A…), I)` (`call` is `r(A…)`, `index` is `I`) stands for, when
+/// it is called through a meta-call: the disjunction of the helper's clause bodies.
+pub(crate) fn cut_call(
+    prog: &super::Program,
+    call: &Term,
+    index: Option<&Term>,
+) -> Result<Term, String> {
+    let Some((pred, n)) = call.functor() else {
+        return Err(format!(
+            "unsupported: library(cut) cut/{} of a goal that is not a callable term: {}",
+            1 + usize::from(index.is_some()),
+            Show(call)
+        ));
+    };
+    let indices = cut_indices(prog, pred, n + 1)?;
+    let bodies = cut_bodies(&indices, pred, index, call.args());
+    let mut alts = bodies.into_iter().map(conj).rev();
+    let last = alts.next().unwrap_or_else(|| Term::atom("fail"));
+    Ok(alts.fold(last, |acc, g| app(";", vec![g, acc])))
+}
+
+/// The indices (first arguments) of the clauses of `pred/arity`, in ProbLog's standard order
+/// without duplicates.
+fn cut_indices(prog: &super::Program, pred: Sym, arity: usize) -> Result<Vec<Term>, String> {
+    let mut indices: Vec<Term> = Vec::new();
+    if let Some(&pid) = prog.pred_ids.get(&(pred, arity)) {
+        for &(cid, hi) in &prog.preds[pid].heads {
+            let index = &prog.clauses[cid as usize].heads[hi as usize].atom.args()[0];
+            if !index.is_ground() {
+                return Err(format!(
+                    "unsupported: library(cut) over {pred}/{arity}: a clause's index (first argument) is not ground: {}",
+                    Show(index)
+                ));
+            }
+            indices.push(index.clone());
+        }
+    }
+    indices.sort_by(crate::builtins::standard_order);
+    indices.dedup_by(|a, b| crate::builtins::standard_order(a, b).is_eq());
+    Ok(indices)
+}
+
+/// The bodies of the soft cut over the `indices` of `pred`: with `index` given (`cut/2`), a bound
+/// index calls its clause directly; otherwise index `i_k` is tried when no `i_j`, `j < k`, succeeds.
+fn cut_bodies(indices: &[Term], pred: Sym, index: Option<&Term>, args: &[Term]) -> Vec<Vec<Term>> {
+    let indexed = |i: Term| -> Term {
+        let mut a = vec![i];
+        a.extend(args.iter().cloned());
+        Term::app(pred, a)
+    };
+    let mut bodies = Vec::new();
+    if let Some(i) = index {
+        bodies.push(vec![app("nonvar", vec![i.clone()]), indexed(i.clone())]);
+    }
+    for (k, i) in indices.iter().enumerate() {
+        let mut body = Vec::new();
+        if let Some(v) = index {
+            body.push(app("var", vec![v.clone()]));
+        }
+        for j in &indices[..k] {
+            body.push(app("\\+", vec![indexed(j.clone())]));
+        }
+        if let Some(v) = index {
+            body.push(app("=", vec![v.clone(), i.clone()]));
+        }
+        body.push(indexed(i.clone()));
+        bodies.push(body);
+    }
+    bodies
 }
