@@ -1,7 +1,8 @@
 //! Seeded random programs over the meta built-ins (issue #19, deliverable 3): `findall/3` over
-//! probabilistic facts and annotated disjunctions (with built-ins in the goal), `forall/2`,
-//! `call/N`, and `library(lists)`/`library(apply)` predicates applied to the lists `findall`
-//! makes, with non-ground queries and evidence.
+//! probabilistic facts, annotated disjunctions and rules, disjunctions and negation (with
+//! built-ins in the goal), `all/3` and `all_or_none/3`, `library(aggregate)`'s `aggregate/5`,
+//! `library(scope)`, `forall/2`, `call/N`, and `library(lists)`/`library(apply)` predicates
+//! applied to the lists `findall` makes, with non-ground queries and evidence.
 
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -24,10 +25,40 @@ fn facts(rng: &mut ChaCha8Rng, name: &str, out: &mut String) {
     }
 }
 
-/// A `findall/3` goal over the facts `a/1`, `b/1` and the annotated disjunction `c/1`.
+/// The rules of `p/1` (over the facts, the AD and the deterministic facts `d/1`) and `g/2`
+/// (groups for `aggregate/5`).
+fn rules(rng: &mut ChaCha8Rng, out: &mut String) {
+    const P: [&str; 6] = [
+        "p(X) :- a(X), b(X).",
+        "p(X) :- c(X), \\+ a(X).",
+        "p(X) :- b(X).",
+        "p(X) :- d(X), X > 1.",
+        "p(X) :- a(X) ; c(X).",
+        "p(X) :- d(X), \\+ b(X).",
+    ];
+    let mut ps: Vec<&str> = P.to_vec();
+    ps.shuffle(rng);
+    for r in ps.into_iter().take(rng.gen_range(1..=3)) {
+        out.push_str(r);
+        out.push('\n');
+    }
+    out.push_str("d(2). d(4).\n");
+    out.push_str("g(odd, X) :- a(X), X mod 2 =:= 1.\ng(even, X) :- a(X), X mod 2 =:= 0.\n");
+    if rng.gen_bool(0.5) {
+        out.push_str("g(b, X) :- b(X).\n");
+    }
+}
+
+/// A `findall/3` goal over the facts `a/1`, `b/1`, `d/1`, the annotated disjunction `c/1` and
+/// the rules of `p/1`.
 fn findall_goal(rng: &mut ChaCha8Rng) -> (&'static str, String) {
     let t = rng.gen_range(0..5);
-    match rng.gen_range(0..7) {
+    match rng.gen_range(0..12) {
+        7 => ("X", "p(X)".into()),
+        8 => ("X", "(a(X) ; b(X))".into()),
+        9 => ("X", "(a(X), \\+ b(X))".into()),
+        10 => ("X-Y", "(p(X), (Y = 1 ; Y = 2))".into()),
+        11 => ("X", "(p(X) ; c(X))".into()),
         0 => ("X", "a(X)".into()),
         1 => ("X-Y", "(a(X), b(Y))".into()),
         2 => ("X", format!("(a(X), X > {t})")),
@@ -42,7 +73,20 @@ fn findall_goal(rng: &mut ChaCha8Rng) -> (&'static str, String) {
 fn rule(rng: &mut ChaCha8Rng, i: usize, out: &mut String, queries: &mut Vec<String>) {
     let (pattern, goal) = findall_goal(rng);
     let k = rng.gen_range(0..4);
-    match rng.gen_range(0..10) {
+    const AGG: [&str; 4] = ["sum", "max", "min", "avg"];
+    match rng.gen_range(0..15) {
+        10 => out.push_str(&format!("r{i}(L) :- all({pattern}, {goal}, L).\n")),
+        11 => out.push_str(&format!(
+            "r{i}(N) :- all_or_none({pattern}, {goal}, L), length(L, N).\n"
+        )),
+        12 => {
+            let f = AGG.choose(rng).expect("aggregate");
+            out.push_str(&format!(
+                "r{i}(G-R) :- aggregate({f}, X, G, g(G, X), (G, R)).\n"
+            ))
+        }
+        13 => out.push_str(&format!("r{i}(X) :- s1:a(X), s{k}:p(X).\n")),
+        14 => out.push_str(&format!("r{i}(X) :- [s1, s2]:c(X), X =< {k}.\n")),
         0 => out.push_str(&format!("r{i}(L) :- findall({pattern}, {goal}, L).\n")),
         1 => out.push_str(&format!(
             "r{i}(N) :- findall({pattern}, {goal}, L), length(L, N).\n"
@@ -74,9 +118,14 @@ fn rule(rng: &mut ChaCha8Rng, i: usize, out: &mut String, queries: &mut Vec<Stri
 /// The program for `seed`.
 pub fn program(seed: u64) -> String {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d65_7461);
-    let mut out = String::from(":- use_module(library(lists)).\n:- use_module(library(apply)).\n");
+    let mut out = String::from(
+        ":- use_module(library(lists)).\n:- use_module(library(apply)).\n\
+         :- use_module(library(aggregate)).\n:- use_module(library(scope)).\n",
+    );
     facts(&mut rng, "a", &mut out);
     facts(&mut rng, "b", &mut out);
+    rules(&mut rng, &mut out);
+    out.push_str("0.6::s1:a(1). s1:a(2). 0.3::s2:p(3). s2:c(2).\n");
     let heads = rng.gen_range(2..=3);
     let probs: Vec<&str> = match heads {
         2 => vec!["0.3", "0.6"],
