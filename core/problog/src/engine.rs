@@ -246,6 +246,24 @@ impl Engine {
         Ok(ids)
     }
 
+    /// Adds the queries a rule `pattern :- goal` would define, one per distinct ground instance of
+    /// `pattern` (`nvars` clause-local variables, shared by both), without changing the program:
+    /// e.g. the joint `located(coke,kitchen,L0), located(cereal,kitchen,L1)` with pattern
+    /// `s(L0,L1)`. Returns the instances' ids (their [`QueryAtom::term`] is the instance); adding
+    /// the same pattern and goal again returns the same ids.
+    pub fn add_goal_query(
+        &mut self,
+        pattern: &Term,
+        goal: &Term,
+        nvars: u32,
+    ) -> Result<Vec<QueryId>, Error> {
+        let answers = self.grounder.ground_goal(pattern, goal, nvars)?;
+        Ok(answers
+            .into_iter()
+            .map(|(term, id)| self.add_ground_answer(term, id))
+            .collect())
+    }
+
     /// Registers one ground query answer (already grounded as atom `id`).
     /// A non-ground answer is accepted when it is certainly true, as ProbLog accepts it: ProbLog
     /// keeps one answer per clause that derived it, each must be certain (given the evidence,

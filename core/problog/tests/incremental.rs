@@ -154,3 +154,55 @@ fn tiny_evidence_probabilities_keep_exact_posteriors() {
         );
     }
 }
+
+#[test]
+fn a_goal_query_answers_as_the_same_query_rule_does_also_after_new_evidence() {
+    // Occlusion-coupled: the two objects' locations are dependent given the evidence.
+    let m = SemanticMap {
+        objects: 3,
+        places: 3,
+        observations: 6,
+        coupled: true,
+        seed: 3,
+    };
+    let goal = "is_in(o1,L0), is_in(o2,L1), \\+ is_in(o3,L1)";
+    let pattern = problog::engine::parse_atom("s(L0,L1)").expect("pattern").0;
+    // The clause `s(L0,L1) :- goal` parsed as one term: its arguments are the pattern and the goal,
+    // numbered alike.
+    let clause = problog::engine::parse_atom(&format!("':-'(s(L0,L1), ({goal}))")).expect("goal");
+    let (goal_term, nvars) = (clause.0.args()[1].clone(), clause.1);
+    let with_rule = |observations: usize| {
+        let mut src = SemanticMap { observations, ..m }.program();
+        src.push_str(&format!("s(L0,L1) :- {goal}.\nquery(s(_,_)).\n"));
+        let mut e = Engine::from_source(&src).expect("load with the rule");
+        posteriors(&mut e)
+            .into_iter()
+            .filter(|(t, _)| t.starts_with("s("))
+            .collect::<Vec<_>>()
+    };
+    let mut e = Engine::from_source(&m.program()).expect("load");
+    let ids = e
+        .add_goal_query(&clause.0.args()[0], &goal_term, nvars)
+        .expect("goal query");
+    assert_eq!(pattern.functor(), e.queries()[ids[0]].term.functor());
+    let answers = |e: &mut Engine| {
+        let p = e.probabilities().expect("probabilities").to_vec();
+        let mut v: Vec<(String, f64)> = ids
+            .iter()
+            .map(|&q| (e.queries()[q].text.clone(), p[q]))
+            .collect();
+        v.sort_by(|a, b| a.0.cmp(&b.0));
+        v
+    };
+    assert_eq!(ids.len(), 9, "3 x 3 location pairs");
+    assert_close(&answers(&mut e), &with_rule(6));
+    for k in 6..12 {
+        let o = m.observation(k);
+        e.add_evidence_text(&o.atom(), o.seen).expect("add");
+    }
+    assert_close(&answers(&mut e), &with_rule(12));
+    let again = e
+        .add_goal_query(&clause.0.args()[0], &goal_term, nvars)
+        .expect("the same goal query");
+    assert_eq!(again, ids, "asking again gives the same queries");
+}

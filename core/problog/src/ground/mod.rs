@@ -14,10 +14,11 @@
 //! choice groups); `unify` the variable bindings, unification and term copying; `tables` and
 //! `tabling` the call tables and linear tabling; `solve` the resolution of body goals (conjunction,
 //! disjunction, negation, calls); `builtin_goals` the built-in predicates; `meta_call` call/N and forall/2; `findall`
-//! findall/3.
+//! findall/3; `goal_query` a conjunctive goal grounded as a query.
 
 mod builtin_goals;
 mod findall;
+mod goal_query;
 mod ground_program;
 mod meta_call;
 mod solve;
@@ -123,8 +124,14 @@ impl Grounder {
                 .collect()
         });
         self.undo(saved);
-        if result.is_err() {
-            // Forget tables left unfinished by the error; their recorded rules stay valid.
+        self.finish_top_level(result.is_err());
+        result
+    }
+
+    /// Ends a top-level grounding call: after an error, forgets the tables it left unfinished
+    /// (their recorded rules stay valid).
+    fn finish_top_level(&mut self, failed: bool) {
+        if failed {
             for t in &mut self.tables {
                 if t.state != TState::Complete {
                     self.table_ids.remove(&t.key);
@@ -134,6 +141,5 @@ impl Grounder {
         }
         self.stack.clear();
         self.members.clear();
-        result
     }
 }
