@@ -11,12 +11,18 @@
 //! and one `evidence(seen(..), true|false).` line per observation. [`KnowledgeBase::save`] writes a new file
 //! next to the old one and renames it over, so a crash never leaves a half-written knowledge base;
 //! [`KnowledgeBase::load`] refuses a missing or corrupted file with a message naming file and line.
+//!
+//! The posteriors come from one ProbLog engine per knowledge base ([`crate::inference`]), built on the first
+//! question and kept: later questions only bring its evidence up to date and re-evaluate what that changed.
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::{Mutex, MutexGuard};
 
+use problog::engine::QueryAtom;
 use problog::{Engine, Term};
 
+use crate::inference::{Inference, Seen};
 use crate::Error;
 
 /// The line separating the map program from the machine-written evidence in a saved knowledge base.
@@ -37,11 +43,28 @@ pub struct Observation {
 }
 
 /// A semantic map: its program and the evidence accumulated so far.
-#[derive(Clone, Debug)]
 pub struct KnowledgeBase {
     program: String,
     observations: Vec<Observation>,
     now: i64,
+    /// The engine answering questions, once one was asked (a clone starts without).
+    inference: Mutex<Option<Inference>>,
+}
+
+impl Clone for KnowledgeBase {
+    fn clone(&self) -> KnowledgeBase {
+        KnowledgeBase::new(self.program.clone(), self.observations.clone(), self.now)
+    }
+}
+
+impl std::fmt::Debug for KnowledgeBase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KnowledgeBase")
+            .field("program", &self.program)
+            .field("observations", &self.observations)
+            .field("now", &self.now)
+            .finish_non_exhaustive()
+    }
 }
 
 impl KnowledgeBase {
@@ -53,12 +76,26 @@ impl KnowledgeBase {
                     .into(),
             ));
         }
-        problog::program::Program::from_source(program)?;
-        Ok(KnowledgeBase {
-            program: program.to_string(),
-            observations: Vec::new(),
-            now: 0,
-        })
+        let parsed = problog::program::Program::from_source(program)?;
+        if parsed
+            .pred_ids
+            .get(&(problog::term::Sym::new("now"), 1))
+            .is_some_and(|&p| parsed.preds[p].defined)
+        {
+            return Err(Error::Room(
+                "the map program defines now/1, which is the knowledge base's clock in its saved file".into(),
+            ));
+        }
+        Ok(KnowledgeBase::new(program.to_string(), Vec::new(), 0))
+    }
+
+    fn new(program: String, observations: Vec<Observation>, now: i64) -> KnowledgeBase {
+        KnowledgeBase {
+            program,
+            observations,
+            now,
+            inference: Mutex::new(None),
+        }
     }
 
     /// Reads a map program file (e.g. `maps/kitchen.pl`, its `consult/1` directives expanded by
@@ -135,16 +172,13 @@ impl KnowledgeBase {
             }
         }
         let now = now.ok_or_else(|| corrupt(0, "the evidence section has no now/1 fact".into()))?;
-        let kb = KnowledgeBase {
-            program,
-            observations,
-            now,
-        };
-        // The whole file must be a program ProbLog accepts, with consistent evidence.
-        let mut engine = kb.engine(now, "").map_err(|e| corrupt(0, e.to_string()))?;
-        engine
-            .probabilities()
-            .map_err(|e| corrupt(0, e.to_string()))?;
+        let kb = KnowledgeBase::new(program, observations, now);
+        // The whole file must be a program ProbLog accepts, with consistent evidence (the engine that
+        // checks it answers the first question).
+        drop(
+            kb.inference_at(now)
+                .map_err(|e| corrupt(0, e.to_string()))?,
+        );
         Ok(kb)
     }
 
@@ -219,11 +253,65 @@ impl KnowledgeBase {
         self.observations.push(obs);
     }
 
-    /// A ProbLog engine for the program plus all evidence evaluated at `now`, plus `extra` clauses.
-    pub fn engine(&self, now: i64, extra: &str) -> Result<Engine, Error> {
-        let mut src = self.source(now);
-        src.push_str(extra);
-        Ok(Engine::from_source(&src)?)
+    /// The evidence atoms at time `now` (see [`KnowledgeBase::source`]), in observation order.
+    fn evidence_at(&self, now: i64) -> Vec<(Seen, bool)> {
+        self.observations
+            .iter()
+            .map(|o| {
+                let atom = (
+                    o.object.clone(),
+                    o.viewpoint.clone(),
+                    now.max(o.time),
+                    o.time,
+                );
+                (atom, o.seen)
+            })
+            .collect()
+    }
+
+    /// The knowledge base's engine with the evidence evaluated at `now` (built when there is none yet, or
+    /// when retracted evidence outweighs the current: every clock move retracts all aged observations).
+    /// After an error the engine is dropped, and the next question builds a new one.
+    fn inference_at(&self, now: i64) -> Result<MutexGuard<'_, Option<Inference>>, Error> {
+        let mut cache = self.inference.lock().unwrap_or_else(|poisoned| {
+            // A panic while answering may have left the engine half-updated: start over.
+            let mut cache = poisoned.into_inner();
+            *cache = None;
+            self.inference.clear_poison();
+            cache
+        });
+        let result = (|| {
+            if cache.as_ref().is_none_or(Inference::is_stale) {
+                *cache = Some(Inference::new(&self.program)?);
+            }
+            cache
+                .as_mut()
+                .expect("built")
+                .set_evidence(self.evidence_at(now))
+        })();
+        match result {
+            Ok(()) => Ok(cache),
+            Err(e) => {
+                *cache = None;
+                Err(e)
+            }
+        }
+    }
+
+    /// The answers of the rule `Pattern :- Goal` at `now` with their probabilities, given to `f` (see
+    /// [`Inference::with_goal`]).
+    pub(crate) fn with_goal<R: Send>(
+        &self,
+        now: i64,
+        rule: &str,
+        f: impl FnOnce(&[(&QueryAtom, f64)]) -> Result<R, Error> + Send,
+    ) -> Result<R, Error> {
+        let mut cache = self.inference_at(now)?;
+        let result = cache.as_mut().expect("built").with_goal(rule, f);
+        if result.is_err() {
+            *cache = None;
+        }
+        result
     }
 
     /// The ground answers of a deterministic query on the program alone (no evidence), e.g.
@@ -251,27 +339,23 @@ impl KnowledgeBase {
         now: i64,
     ) -> Result<Vec<f64>, Error> {
         let (vars, body) = located_goals(objects, room);
-        let extra = format!(
-            "\nroom_state_query({}) :- {}.\nquery(room_state_query({})).\n",
-            vars.join(","),
-            body.join(", "),
-            vec!["_"; objects.len()].join(",")
-        );
-        let mut engine = self.engine(now, &extra)?;
-        let probs = engine.probabilities()?.to_vec();
+        let rule = format!("s({}) :- {}", vars.join(","), body.join(", "));
         let combos = LocationCombos::new(values);
-        let mut joint = vec![0.0; values.len().pow(objects.len() as u32)];
-        for (q, p) in engine.queries().iter().zip(probs) {
-            let k = combos.index(q.term.args()).map_err(|bad| match bad {
-                BadLocation::NotAtom => {
-                    Error::Room(format!("located/3 gave a non-atom location in {}", q.text))
-                }
-                BadLocation::Unknown(name) => {
-                    Error::Room(format!("located/3 gave {name}, not a place of room {room}"))
-                }
-            })?;
-            joint[k] += p;
-        }
+        let joint = self.with_goal(now, &rule, |answers| {
+            let mut joint = vec![0.0; values.len().pow(objects.len() as u32)];
+            for (q, p) in answers {
+                let k = combos.index(q.term.args()).map_err(|bad| match bad {
+                    BadLocation::NotAtom => {
+                        Error::Room(format!("located/3 gave a non-atom location in {}", q.text))
+                    }
+                    BadLocation::Unknown(name) => {
+                        Error::Room(format!("located/3 gave {name}, not a place of room {room}"))
+                    }
+                })?;
+                joint[k] += p;
+            }
+            Ok(joint)
+        })?;
         let total: f64 = joint.iter().sum();
         if (total - 1.0).abs() > 1e-6 {
             return Err(Error::Room(format!(
@@ -380,14 +464,6 @@ impl<'v> LocationCombos<'v> {
             let v = self.index.get(name).ok_or(BadLocation::Unknown(name))?;
             Ok(k * self.n + v)
         })
-    }
-}
-
-/// An integer term's value.
-pub(crate) fn int_value(t: &Term) -> Option<i64> {
-    match t {
-        Term::Int(v) => Some(*v),
-        _ => None,
     }
 }
 

@@ -1,6 +1,7 @@
 //! Paper A's semantic map (§III-B), without the planner: what the house is and what perception has shown.
 //!
-//! The pipeline, each module importing only those before it: [`kb`] (the knowledge base: a ProbLog program
+//! The pipeline, each module importing only those before it: `inference` (the knowledge base's ProbLog engine,
+//! kept between questions and updated incrementally) → [`kb`] (the knowledge base: a ProbLog program
 //! plus accumulated, timestamped perception evidence, saved to disk after each change) → [`room`] (a room
 //! model read from the map: places, waypoints, objects, volumes, detector rates, occlusion probabilities) →
 //! [`occlusion`] (what the map has learnt about which view hides which object, [`HiddenBelief`]) and
@@ -12,6 +13,7 @@
 #![warn(missing_docs)]
 
 mod error;
+mod inference;
 pub mod kb;
 pub mod live;
 pub mod occlusion;

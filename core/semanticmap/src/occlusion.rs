@@ -3,7 +3,7 @@
 //! the object. The room's POMDP uses it as the per-view occlusion probability of its first view from each
 //! viewpoint, which keeps the controller's belief equal to the map's posterior.
 
-use crate::kb::{int_value, located_goals, KnowledgeBase, LocationCombos};
+use crate::kb::{located_goals, KnowledgeBase, LocationCombos};
 use crate::room::RoomModel;
 use crate::Error;
 
@@ -83,34 +83,33 @@ impl KnowledgeBase {
         let m = objects.len();
         let (vars, located) = located_goals(&objects, &room.name);
         let viewpoints = room.viewpoints();
-        let mut extra = String::from("\n");
-        for (k, &w) in viewpoints.iter().enumerate() {
-            let w = &room.waypoints[w].name;
-            for (i, o) in objects.iter().enumerate() {
-                extra.push_str(&format!(
-                    "room_hidden_query({k},{i},{}) :- views({w},Y), hidden({o},Y,{w}), {}.\n",
-                    vars.join(","),
-                    located.join(", ")
-                ));
-            }
-        }
-        extra.push_str(&format!(
-            "query(room_hidden_query(_,_,{})).\n",
-            vec!["_"; m].join(",")
-        ));
-        let mut engine = self.engine(now, &extra)?;
-        let probs = engine.probabilities()?.to_vec();
         let combos = LocationCombos::new(&values);
         let n_combos = joint.len();
         let mut table = vec![0.0; viewpoints.len() * m * n_combos];
-        for (q, p) in engine.queries().iter().zip(probs) {
-            let args = q.term.args();
-            let bad = || Error::Room(format!("unexpected answer {}", q.text));
-            let k = int_value(&args[0]).ok_or_else(bad)? as usize;
-            let i = int_value(&args[1]).ok_or_else(bad)? as usize;
-            let c = combos.index(&args[2..]).map_err(|_| bad())?;
-            if joint[c] > 0.0 {
-                table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
+        for (k, &w) in viewpoints.iter().enumerate() {
+            let w = &room.waypoints[w].name;
+            for (i, o) in objects.iter().enumerate() {
+                let rule = format!(
+                    "s({}) :- views({w},Y), hidden({o},Y,{w}), {}",
+                    vars.join(","),
+                    located.join(", ")
+                );
+                let hidden = self.with_goal(now, &rule, |answers| {
+                    answers
+                        .iter()
+                        .map(|(q, p)| {
+                            let c = combos.index(q.term.args()).map_err(|_| {
+                                Error::Room(format!("unexpected answer {}", q.text))
+                            })?;
+                            Ok((c, *p))
+                        })
+                        .collect::<Result<Vec<_>, Error>>()
+                })?;
+                for (c, p) in hidden {
+                    if joint[c] > 0.0 {
+                        table[(k * m + i) * n_combos + c] = (p / joint[c]).min(1.0);
+                    }
+                }
             }
         }
         Ok(HiddenBelief::from_table(m, n_combos, table))

@@ -222,3 +222,76 @@ fn maps_share_their_rules_through_consult() {
     let err = semanticmap::read_map(&top).unwrap_err().to_string();
     assert!(err.contains("top.pl:3") && err.contains("itself"), "{err}");
 }
+
+/// The joint posterior of cereal and coke in the kitchen at `now` from the knowledge base's saved program,
+/// loaded from scratch with the joint as a query rule.
+fn joint_from_scratch(kb: &KnowledgeBase, now: i64) -> Vec<f64> {
+    let (_, values) = names();
+    let src = format!(
+        "{}s(L0,L1) :- located(cereal,kitchen,L0), located(coke,kitchen,L1).\nquery(s(_,_)).\n",
+        kb.source(now)
+    );
+    let mut engine = problog::Engine::from_source(&src).unwrap();
+    let mut joint = vec![0.0; 9];
+    for (text, p) in engine.query_all().unwrap() {
+        let Some(args) = text.strip_prefix("s(").and_then(|t| t.strip_suffix(')')) else {
+            continue;
+        };
+        let (a, b) = args.split_once(',').unwrap();
+        let at = |v: &str| values.iter().position(|x| x == v).unwrap();
+        joint[at(a) * 3 + at(b)] += p;
+    }
+    joint
+}
+
+#[test]
+fn answers_after_any_history_equal_a_fresh_load_of_the_saved_program() {
+    // One knowledge base answers a question after every change (its engine is kept and updated); each
+    // answer must equal loading the saved program from scratch. The clock moves every third step (every
+    // aged observation is retracted and re-added; every second move builds a new engine), and every step
+    // also asks about an earlier time.
+    let mut kb = KnowledgeBase::from_program(&kitchen_map()).unwrap();
+    let room = RoomModel::from_kb(&kb, "kitchen").unwrap();
+    let (objects, values) = names();
+    let views = [
+        "table_1_north",
+        "table_2_west",
+        "table_1_south",
+        "table_2_east",
+    ];
+    let mut moved = false;
+    for step in 0..14 {
+        if step % 3 == 2 {
+            let later = kb.now() + 4;
+            kb.set_now(later).unwrap();
+        }
+        kb.add_observation(Observation {
+            object: objects[step % 2].clone(),
+            viewpoint: views[step % 4].into(),
+            time: kb.now(),
+            seen: step % 5 != 1,
+        });
+        for now in [kb.now(), kb.now() - 5] {
+            let kept = kb
+                .joint_location_posterior("kitchen", &objects, &values, now)
+                .unwrap();
+            let scratch = joint_from_scratch(&kb, now);
+            for (a, b) in kept.iter().zip(&scratch) {
+                assert!(
+                    (a - b).abs() < 1e-12,
+                    "step {step}, now {now}: {kept:?} vs {scratch:?}"
+                );
+            }
+            moved |= kept
+                != joint_from_scratch(&KnowledgeBase::from_program(&kitchen_map()).unwrap(), now);
+        }
+    }
+    assert!(moved, "the evidence never moved the belief");
+    // The occlusion posterior of the updated engine equals that of a clone's new one.
+    let kept = kb.hidden_posterior(&room, kb.now()).unwrap();
+    let fresh = kb.clone().hidden_posterior(&room, kb.now()).unwrap();
+    for (a, b) in kept.table().iter().zip(fresh.table()) {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    }
+    assert!(kept.table().iter().any(|&p| p > 0.0 && p < 1.0));
+}
