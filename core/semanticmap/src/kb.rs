@@ -12,7 +12,7 @@
 //! next to the old one and renames it over, so a crash never leaves a half-written knowledge base;
 //! [`KnowledgeBase::load`] refuses a missing or corrupted file with a message naming file and line.
 //!
-//! The posteriors come from one ProbLog engine per knowledge base ([`crate::inference`]), built on the first
+//! The posteriors come from one ProbLog engine per knowledge base (`inference.rs`), built on the first
 //! question and kept: later questions only bring its evidence up to date and re-evaluate what that changed.
 
 use std::collections::HashMap;

@@ -8,6 +8,7 @@ pub mod octomap;
 pub mod pomdp;
 pub mod problog;
 pub mod rgbd;
+pub mod semantic_map;
 pub mod spawn;
 pub mod team;
 pub mod vsearch;

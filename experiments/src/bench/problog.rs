@@ -38,10 +38,11 @@ pub struct Args {
 }
 
 /// Outcome of one timed run.
-struct Run {
-    seconds: f64,
+pub(super) struct Run {
+    /// Wall time, start to exit.
+    pub(super) seconds: f64,
     /// The printed output, or why there is none.
-    output: Result<String, String>,
+    pub(super) output: Result<String, String>,
 }
 
 /// Runs `cmd` once, or (when that took under a second) five times keeping the fastest, so that
@@ -61,7 +62,8 @@ fn run_best(mut make: impl FnMut() -> Command, timeout: Duration, log: &Path) ->
     best
 }
 
-fn run_timed(cmd: &mut Command, timeout: Duration, log: &Path) -> Run {
+/// Runs `cmd` once with its output to `log`, stopping it after `timeout`.
+pub(super) fn run_timed(cmd: &mut Command, timeout: Duration, log: &Path) -> Run {
     let start = Instant::now();
     let out_file = match std::fs::File::create(log) {
         Ok(f) => f,
@@ -122,7 +124,8 @@ fn run_timed(cmd: &mut Command, timeout: Duration, log: &Path) -> Run {
     }
 }
 
-fn parse_output(text: &str) -> BTreeMap<String, f64> {
+/// `problog FILE` output (`atom:\tp` lines) as a map.
+pub(super) fn parse_output(text: &str) -> BTreeMap<String, f64> {
     text.lines()
         .filter_map(|l| {
             let (k, v) = l.rsplit_once(":\t")?;
@@ -290,6 +293,8 @@ pub fn run(args: Args) -> Result<(), String> {
     }
 
     let incremental = incremental_update()?;
+    eprintln!("semantic map: readings, kept engine vs rebuilt vs ProbLog 2.3.0 …");
+    let semantic_map = super::semantic_map::run(&problog, &args.out, timeout)?;
 
     println!("ProbLog 2.3.0 vs objsearch problog, end to end (process start included); runs under 1 s: best of 5");
     println!(
@@ -347,6 +352,8 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     println!();
     println!("{incremental}");
+    println!();
+    println!("{semantic_map}");
     println!();
     let startup_csv = print_startup(&[
         ("objsearch --version", ours_startup),
@@ -456,7 +463,7 @@ fn plot(rows: &[Row], out: &Path) -> Result<Vec<String>, String> {
 
 /// CPU time this thread has used, in microseconds (`CLOCK_THREAD_CPUTIME_ID`): unlike wall time, it
 /// leaves out the time the scheduler gives other processes on a loaded machine.
-fn thread_cpu_us() -> f64 {
+pub(super) fn thread_cpu_us() -> f64 {
     let mut ts = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
@@ -466,10 +473,22 @@ fn thread_cpu_us() -> f64 {
     ts.tv_sec as f64 * 1e6 + ts.tv_nsec as f64 / 1e3
 }
 
-/// Wall and thread-CPU time of one update, in microseconds.
+/// Involuntary context switches of this thread so far (`getrusage(RUSAGE_THREAD)`): the times the
+/// scheduler took the CPU away from it.
+fn preemptions() -> i64 {
+    // SAFETY: an all-zero rusage is valid, and getrusage only fills it.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: `usage` is a valid rusage for getrusage to fill.
+    unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut usage) };
+    usage.ru_nivcsw
+}
+
+/// Wall and thread-CPU time of one update, in microseconds, and whether the thread was preempted
+/// during it.
 struct UpdateTime {
     wall: Vec<f64>,
     cpu: Vec<f64>,
+    preempted: Vec<bool>,
 }
 
 impl UpdateTime {
@@ -477,19 +496,22 @@ impl UpdateTime {
         UpdateTime {
             wall: Vec::new(),
             cpu: Vec::new(),
+            preempted: Vec::new(),
         }
     }
 
     /// Runs `f` and records its wall and CPU time.
     fn time<T>(&mut self, f: impl FnOnce() -> T) -> T {
-        let (t, c) = (Instant::now(), thread_cpu_us());
+        let (t, c, s) = (Instant::now(), thread_cpu_us(), preemptions());
         let out = f();
         self.cpu.push(thread_cpu_us() - c);
         self.wall.push(t.elapsed().as_secs_f64() * 1e6);
+        self.preempted.push(preemptions() > s);
         out
     }
 
-    /// `median, p99, max` of wall time, then of CPU time.
+    /// `median, p99, max` of wall time, then of CPU time; then how many updates took over 1 ms of
+    /// wall time, and how many of those were preempted.
     fn summary(&self) -> String {
         let stats = |v: &[f64]| {
             let mut v = v.to_vec();
@@ -498,10 +520,18 @@ impl UpdateTime {
         };
         let (w50, w99, wmax) = stats(&self.wall);
         let (c50, c99, cmax) = stats(&self.cpu);
+        let slow: Vec<usize> = (0..self.wall.len())
+            .filter(|&i| self.wall[i] > 1000.0)
+            .collect();
+        let slow_preempted = slow.iter().filter(|&&i| self.preempted[i]).count();
+        let slow_cpu = slow.iter().map(|&i| self.cpu[i]).fold(0.0, f64::max);
         format!(
             "wall median {w50:.1} us, p99 {w99:.1} us, max {wmax:.1} us; \
-             thread CPU median {c50:.1} us, p99 {c99:.1} us, max {cmax:.1} us ({} updates)",
-            self.wall.len()
+             thread CPU median {c50:.1} us, p99 {c99:.1} us, max {cmax:.1} us ({} updates);\n    \
+             wall over 1 ms: {} updates, {slow_preempted} of them preempted (an involuntary context switch), \
+             their CPU at most {slow_cpu:.1} us",
+            self.wall.len(),
+            slow.len()
         )
     }
 }
@@ -523,7 +553,7 @@ fn incremental_update() -> Result<String, String> {
     let load = t0.elapsed().as_secs_f64();
     let mut add = UpdateTime::new();
     let mut retract = UpdateTime::new();
-    for k in 400..600 {
+    for k in 400..2400 {
         let o = m.observation(k);
         let (atom, _) = problog::engine::parse_atom(&o.atom()).map_err(|e| e.to_string())?;
         add.time(|| -> Result<(), problog::Error> {
