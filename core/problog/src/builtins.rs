@@ -63,7 +63,7 @@ pub enum Builtin {
     Plus,
     /// `sort/2` (of a list of ground terms).
     Sort,
-    /// `call/N` for N = 1..8 (and `once/1`, which is `call/1` in ProbLog 2.3.0): the goal with
+    /// `call/N` for N = 1..9 (and `once/1`, which is `call/1` in ProbLog 2.3.0): the goal with
     /// this many extra arguments appended.
     Call(usize),
     /// `forall/2`, as ProbLog defines it: `\+ (call(A), \+ call(B))`.
@@ -137,7 +137,7 @@ pub fn lookup(name: &str, arity: usize) -> Option<Builtin> {
         ("succ", 2) => Succ,
         ("plus", 3) => Plus,
         ("sort", 2) => Sort,
-        ("call", n @ 1..=8) => Call(n - 1),
+        ("call", n @ 1..=9) => Call(n - 1),
         // ProbLog 2.3.0's once/1 is its call/1: every answer, not just the first.
         ("once", 1) => Call(0),
         ("forall", 2) => Forall,

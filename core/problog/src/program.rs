@@ -186,7 +186,7 @@ pub const QUERY_RULE: &str = "'$query'";
 mod consult;
 mod csv_db;
 mod cut;
-pub(crate) use cut::cut_call;
+pub(crate) use cut::cut_helper_call;
 
 struct Builder {
     prog: Program,
@@ -462,6 +462,7 @@ impl Builder {
     }
 
     fn goal(&mut self, t: &Term, loc: Loc) -> Result<Goal, Error> {
+        self.register_cut_terms(t, loc);
         compile_goal(t, loc, &mut |t, name, arity| {
             if let Some(g) = self.cut_goal(t, loc)? {
                 return Ok(g);

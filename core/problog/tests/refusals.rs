@@ -23,6 +23,21 @@ fn unsupported_features_are_refused_with_position_and_name() {
         ),
         ("b.\na :- b, !.\nquery(a).", "2:1", "cut (!)"),
         (
+            ":- use_module(library(cut)).\nr(1, a).\np :- call(\\+ cut(r(a))).\nquery(p).",
+            "3:1",
+            "library(cut) cut/N under a negated call/N",
+        ),
+        (
+            ":- use_module(library(cut)).\nr(1, a).\np :- call(cut, r(a)).\nquery(p).",
+            "3:1",
+            "library(cut) cut(r(a)) built while grounding",
+        ),
+        (
+            ":- use_module(library(cut)).\nr(1, a).\np :- forall(r(1, X), cut(r(X))).\nquery(p).",
+            "3:1",
+            "library(cut) cut/N inside forall/2",
+        ),
+        (
             "b(1).\nr(X) :- b(X).\nr(X) :- r(X).\na :- findall(X, r(X), L).\nquery(a).",
             "4:1",
             "findall/3 over the recursive call r(",

@@ -1,4 +1,4 @@
-//! Meta-calls: `call/N` (N = 1..8), `try_call/N`, `forall/2`, and `clause/2`. The goal is a term
+//! Meta-calls: `call/N` (N = 1..9), `try_call/N`, `forall/2`, and `clause/2`. The goal is a term
 //! built while grounding; it is compiled like a clause body (with the grounder's own variables)
 //! and solved in place, and the rest of the clause body continues from each of its derivations.
 //! Calls through `call/N` are tabled like any other call, so cycles through `call` are positive
@@ -6,7 +6,7 @@
 
 use super::{gerr, Grounder, Lit, Sink};
 use crate::builtins::Builtin;
-use crate::program::{compile_goal, cut_call, Goal};
+use crate::program::{compile_goal, cut_helper_call, Goal};
 use crate::term::{Show, Term};
 use crate::{Error, Loc};
 
@@ -67,16 +67,57 @@ impl Grounder {
         };
         if !body {
             check_called_goal(&goal, loc)?;
-        }
-        match goal.functor() {
-            Some((n, arity @ 1..=2)) if self.prog.cut_loaded && n.as_str() == "cut" => {
-                let a = goal.args();
-                let cut = cut_call(&self.prog, &a[0], a.get(1))
-                    .map_err(|why| gerr(format!("{loc}: {why}")))?;
-                debug_assert!(arity == a.len());
-                self.runtime_goal(&cut, loc)
+            if let Some((n, 1)) = goal.functor() {
+                if matches!(n.as_str(), "\\+" | "not") {
+                    self.refuse_cut(&goal.args()[0], "under a negated call/N", loc)?;
+                }
             }
-            _ => self.runtime_goal(&goal, loc),
+        }
+        let goal = self.expand_cuts(&goal, loc)?;
+        self.runtime_goal(&goal, loc)
+    }
+
+    /// Refuses `cut/1,2` of `library(cut)` as the goal `t` where ProbLog 2.3.0 answers it
+    /// differently from a direct call (`call(\+ cut(G))`, `forall(…, cut(G))`).
+    fn refuse_cut(&self, t: &Term, where_: &str, loc: Loc) -> Result<(), Error> {
+        match self.deref(t).functor() {
+            Some((n, 1..=2)) if self.prog.cut_loaded && n.as_str() == "cut" => Err(gerr(format!(
+                "{loc}: unsupported: library(cut) cut/N {where_} (ProbLog 2.3.0 answers it unlike a direct call)"
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// `t` with each `cut/1,2` of `library(cut)` in it (under `,`, `;`, `\+`, `not/1`) replaced
+    /// by the call of its helper predicate (`program::cut`; the program has one for every cut
+    /// term written in it).
+    fn expand_cuts(&self, t: &Term, loc: Loc) -> Result<Term, Error> {
+        if !self.prog.cut_loaded {
+            return Ok(t.clone());
+        }
+        match t.functor() {
+            Some((n, 2)) if matches!(n.as_str(), "," | ";") => {
+                let a = t.args();
+                Ok(Term::op(
+                    n,
+                    vec![self.expand_cuts(&a[0], loc)?, self.expand_cuts(&a[1], loc)?],
+                ))
+            }
+            Some((n, 1)) if matches!(n.as_str(), "\\+" | "not") => {
+                Ok(Term::op(n, vec![self.expand_cuts(&t.args()[0], loc)?]))
+            }
+            Some((n, 1..=2)) if n.as_str() == "cut" => match cut_helper_call(t) {
+                Some((call, helper, _))
+                    if self.prog.pred_ids.contains_key(&(helper, call.args().len())) =>
+                {
+                    Ok(call)
+                }
+                _ => Err(gerr(format!(
+                    "{loc}: unsupported: library(cut) {} built while grounding (only a cut(G) or cut(G, I) term written in the program can be called)",
+                    Show(t)
+                ))),
+            },
+            _ => Ok(t.clone()),
         }
     }
 
@@ -138,6 +179,10 @@ impl Grounder {
         lits: &mut Vec<Lit>,
         sink: &mut Sink<'_>,
     ) -> Result<(), Error> {
+        for a in &args[..2] {
+            let a = self.full(a)?;
+            self.refuse_cut(&a, "inside forall/2", loc)?;
+        }
         let call = |t: &Term| Goal::Builtin {
             builtin: Builtin::Call(0),
             args: vec![t.clone()],

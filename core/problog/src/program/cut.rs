@@ -47,38 +47,52 @@ impl Builder {
         if !self.prog.cut_loaded || name.as_str() != "cut" {
             return Ok(None);
         }
-        let call = &t.args()[0];
-        let Some((pred, n)) = call.functor() else {
+        let Some(term) = self.register_cut(t, loc) else {
             return Err(err(
                 loc,
                 format!(
                     "unsupported: library(cut) cut/{arity} of a goal that is not a callable term: {}",
-                    Show(call)
+                    Show(&t.args()[0])
                 ),
             ));
         };
-        let with_index = arity == 2;
-        let helper = Sym::new(&format!(
-            "$cut{}({pred}/{})",
-            if with_index { "2" } else { "" },
-            n + 1
-        ));
+        let pred = self.pred_id(term.functor().expect("helper call").0, term.args().len());
+        Ok(Some(Goal::Call { term, pred, loc }))
+    }
+
+    /// Registers the cut helpers for every `cut/1,2` term written in `t` (also as an argument,
+    /// as in `call(cut(G))`), so that a meta-call reaching it calls the same helper.
+    pub(super) fn register_cut_terms(&mut self, t: &Term, loc: Loc) {
+        if !self.prog.cut_loaded {
+            return;
+        }
+        let mut stack = vec![t];
+        while let Some(t) = stack.pop() {
+            if let Some((name, 1..=2)) = t.functor() {
+                if name.as_str() == "cut" {
+                    if let Some(term) = self.register_cut(t, loc) {
+                        let (helper, n) = term.functor().expect("helper call");
+                        self.pred_id(helper, n);
+                    }
+                }
+            }
+            stack.extend(t.args());
+        }
+    }
+
+    /// Registers the helper of the cut term `t` (`cut(G)` or `cut(G, I)`, `G` callable) and
+    /// returns the call of it that `t` stands for.
+    fn register_cut(&mut self, t: &Term, loc: Loc) -> Option<Term> {
+        let (term, helper, indexed) = cut_helper_call(t)?;
         if !self.cuts.iter().any(|c| c.helper == helper) {
             self.cuts.push(CutTarget {
-                indexed: (pred, n + 1),
-                with_index,
+                indexed,
+                with_index: t.args().len() == 2,
                 helper,
                 loc,
             });
         }
-        let mut args = Vec::with_capacity(n + 1);
-        if with_index {
-            args.push(t.args()[1].clone());
-        }
-        args.extend(call.args().iter().cloned());
-        let term = Term::app(helper, args);
-        let pred = self.pred_id(helper, term.args().len());
-        Ok(Some(Goal::Call { term, pred, loc }))
+        Some(term)
     }
 
     /// Writes out the clauses of every cut helper, now that all clauses of the indexed
@@ -109,25 +123,23 @@ impl Builder {
     }
 }
 
-/// The goal `cut(r(A…))` or `cut(r(A…), I)` (`call` is `r(A…)`, `index` is `I`) stands for, when
-/// it is called through a meta-call: the disjunction of the helper's clause bodies.
-pub(crate) fn cut_call(
-    prog: &super::Program,
-    call: &Term,
-    index: Option<&Term>,
-) -> Result<Term, String> {
-    let Some((pred, n)) = call.functor() else {
-        return Err(format!(
-            "unsupported: library(cut) cut/{} of a goal that is not a callable term: {}",
-            1 + usize::from(index.is_some()),
-            Show(call)
-        ));
-    };
-    let indices = cut_indices(prog, pred, n + 1)?;
-    let bodies = cut_bodies(&indices, pred, index, call.args());
-    let mut alts = bodies.into_iter().map(conj).rev();
-    let last = alts.next().unwrap_or_else(|| Term::atom("fail"));
-    Ok(alts.fold(last, |acc, g| app(";", vec![g, acc])))
+/// For a cut term `cut(r(A…))` or `cut(r(A…), I)`: the call of its helper predicate, the
+/// helper's name and the indexed predicate `r/N+1`; `None` if `r(A…)` is not callable.
+pub(crate) fn cut_helper_call(t: &Term) -> Option<(Term, Sym, (Sym, usize))> {
+    let call = &t.args()[0];
+    let (pred, n) = call.functor()?;
+    let with_index = t.args().len() == 2;
+    let helper = Sym::new(&format!(
+        "$cut{}({pred}/{})",
+        if with_index { "2" } else { "" },
+        n + 1
+    ));
+    let mut args = Vec::with_capacity(n + 1);
+    if with_index {
+        args.push(t.args()[1].clone());
+    }
+    args.extend(call.args().iter().cloned());
+    Some((Term::app(helper, args), helper, (pred, n + 1)))
 }
 
 /// The indices (first arguments) of the clauses of `pred/arity`, in ProbLog's standard order
