@@ -13,8 +13,9 @@
 //! The module follows those seams: `ground_program` holds the output (atoms, rules, random
 //! choice groups); `unify` the variable bindings, unification and term copying; `tables` and
 //! `tabling` the call tables and linear tabling; `solve` the resolution of body goals (conjunction,
-//! disjunction, negation, calls); `builtin_goals` the built-in predicates; `meta_call` call/N and forall/2; `findall`
-//! findall/3; `goal_query` a conjunctive goal grounded as a query.
+//! disjunction, negation, calls); `builtin_goals` the built-in predicates; `meta_call` call/N, try_call/N, forall/2
+//! and clause/2; `findall` findall/3 and all/3, with `findall_order` replaying ProbLog's order of
+//! findall's proofs; `goal_query` a conjunctive goal grounded as a query.
 
 mod builtin_goals;
 mod findall;
