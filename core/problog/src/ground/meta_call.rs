@@ -165,7 +165,8 @@ impl Grounder {
         let what = format!("{}/{}", if fails { "try_call" } else { "call" }, args.len());
         match self.called_goal(&args[0], &args[1..], false, &what, loc) {
             Ok(g) => self.solve_then(&g, conts, lits, sink),
-            Err(_) if fails => Ok(()),
+            // ProbLog's try_call catches the errors of setting the call up; a refusal stays one.
+            Err(e) if fails && !e.to_string().contains("unsupported") => Ok(()),
             Err(e) => Err(e),
         }
     }
