@@ -76,14 +76,17 @@ impl KnowledgeBase {
                     .into(),
             ));
         }
+        // The saved file's `now(T).` records the clock; the reasoning sees the time only as seen/4's
+        // third argument, so a map must not define or call now/1.
         let parsed = problog::program::Program::from_source(program)?;
         if parsed
             .pred_ids
-            .get(&(problog::term::Sym::new("now"), 1))
-            .is_some_and(|&p| parsed.preds[p].defined)
+            .contains_key(&(problog::term::Sym::new("now"), 1))
         {
             return Err(Error::Room(
-                "the map program defines now/1, which is the knowledge base's clock in its saved file".into(),
+                "the map program uses now/1, which is the knowledge base's clock in its saved file (the time \
+                 reaches the map's rules as seen/4's third argument)"
+                    .into(),
             ));
         }
         Ok(KnowledgeBase::new(program.to_string(), Vec::new(), 0))

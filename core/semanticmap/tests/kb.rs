@@ -295,3 +295,12 @@ fn answers_after_any_history_equal_a_fresh_load_of_the_saved_program() {
     }
     assert!(kept.table().iter().any(|&p| p > 0.0 && p < 1.0));
 }
+
+#[test]
+fn a_map_using_the_clock_predicate_is_refused() {
+    for extra in ["now(7).", "fresh(X) :- now(T), T < 10, object(X)."] {
+        let map = format!("{}\n{extra}\n", kitchen_map());
+        let err = KnowledgeBase::from_program(&map).unwrap_err().to_string();
+        assert!(err.contains("now/1"), "{extra}: {err}");
+    }
+}
