@@ -44,41 +44,55 @@ impl Builder {
         let Some((name, arity @ 1..=2)) = t.functor() else {
             return Ok(None);
         };
-        if !self.cut_loaded || name.as_str() != "cut" {
+        if !self.prog.cut_loaded || name.as_str() != "cut" {
             return Ok(None);
         }
-        let call = &t.args()[0];
-        let Some((pred, n)) = call.functor() else {
+        let Some(term) = self.register_cut(t, loc) else {
             return Err(err(
                 loc,
                 format!(
                     "unsupported: library(cut) cut/{arity} of a goal that is not a callable term: {}",
-                    Show(call)
+                    Show(&t.args()[0])
                 ),
             ));
         };
-        let with_index = arity == 2;
-        let helper = Sym::new(&format!(
-            "$cut{}({pred}/{})",
-            if with_index { "2" } else { "" },
-            n + 1
-        ));
+        let pred = self.pred_id(term.functor().expect("helper call").0, term.args().len());
+        Ok(Some(Goal::Call { term, pred, loc }))
+    }
+
+    /// Registers the cut helpers for every `cut/1,2` term written in `t` (also as an argument,
+    /// as in `call(cut(G))`), so that a meta-call reaching it calls the same helper.
+    pub(super) fn register_cut_terms(&mut self, t: &Term, loc: Loc) {
+        if !self.prog.cut_loaded {
+            return;
+        }
+        let mut stack = vec![t];
+        while let Some(t) = stack.pop() {
+            if let Some((name, 1..=2)) = t.functor() {
+                if name.as_str() == "cut" {
+                    if let Some(term) = self.register_cut(t, loc) {
+                        let (helper, n) = term.functor().expect("helper call");
+                        self.pred_id(helper, n);
+                    }
+                }
+            }
+            stack.extend(t.args());
+        }
+    }
+
+    /// Registers the helper of the cut term `t` (`cut(G)` or `cut(G, I)`, `G` callable) and
+    /// returns the call of it that `t` stands for.
+    fn register_cut(&mut self, t: &Term, loc: Loc) -> Option<Term> {
+        let (term, helper, indexed) = cut_helper_call(t)?;
         if !self.cuts.iter().any(|c| c.helper == helper) {
             self.cuts.push(CutTarget {
-                indexed: (pred, n + 1),
-                with_index,
+                indexed,
+                with_index: t.args().len() == 2,
                 helper,
                 loc,
             });
         }
-        let mut args = Vec::with_capacity(n + 1);
-        if with_index {
-            args.push(t.args()[1].clone());
-        }
-        args.extend(call.args().iter().cloned());
-        let term = Term::app(helper, args);
-        let pred = self.pred_id(helper, term.args().len());
-        Ok(Some(Goal::Call { term, pred, loc }))
+        Some(term)
     }
 
     /// Writes out the clauses of every cut helper, now that all clauses of the indexed
@@ -86,69 +100,20 @@ impl Builder {
     pub(super) fn finish_cuts(&mut self) -> Result<(), Error> {
         for target in std::mem::take(&mut self.cuts) {
             let (pred, arity) = target.indexed;
-            let mut indices: Vec<Term> = Vec::new();
-            if let Some(&pid) = self.prog.pred_ids.get(&(pred, arity)) {
-                for &(cid, hi) in &self.prog.preds[pid].heads {
-                    let index = &self.prog.clauses[cid as usize].heads[hi as usize]
-                        .atom
-                        .args()[0];
-                    if !index.is_ground() {
-                        return Err(err(
-                            target.loc,
-                            format!(
-                                "unsupported: library(cut) over {pred}/{arity}: a clause's index (first argument) is not ground: {}",
-                                Show(index)
-                            ),
-                        ));
-                    }
-                    indices.push(index.clone());
-                }
-            }
-            indices.sort_by(crate::builtins::standard_order);
-            indices.dedup_by(|a, b| crate::builtins::standard_order(a, b).is_eq());
-            let n = arity - 1;
+            let indices =
+                cut_indices(&self.prog, pred, arity).map_err(|why| err(target.loc, why))?;
             let first = u32::from(target.with_index);
-            let args: Vec<Term> = (first..first + n as u32).map(Term::Var).collect();
-            let indexed = |i: Term| -> Term {
-                let mut a = vec![i];
-                a.extend(args.iter().cloned());
-                Term::app(pred, a)
-            };
-            let head = {
-                let mut a = Vec::new();
-                if target.with_index {
-                    a.push(Term::Var(0));
-                }
-                a.extend(args.iter().cloned());
-                Term::app(target.helper, a)
-            };
-            let mut bodies = Vec::new();
-            if target.with_index {
-                bodies.push(vec![
-                    app("nonvar", vec![Term::Var(0)]),
-                    indexed(Term::Var(0)),
-                ]);
-            }
-            for (k, i) in indices.iter().enumerate() {
-                let mut body = Vec::new();
-                if target.with_index {
-                    body.push(app("var", vec![Term::Var(0)]));
-                }
-                for j in &indices[..k] {
-                    body.push(app("\\+", vec![indexed(j.clone())]));
-                }
-                if target.with_index {
-                    body.push(app("=", vec![Term::Var(0), i.clone()]));
-                }
-                body.push(indexed(i.clone()));
-                bodies.push(body);
-            }
+            let args: Vec<Term> = (first..first + arity as u32 - 1).map(Term::Var).collect();
+            let index = target.with_index.then_some(Term::Var(0));
+            let mut head = index.iter().cloned().collect::<Vec<_>>();
+            head.extend(args.iter().cloned());
+            let head = Term::app(target.helper, head);
             let hid = self.pred_id(target.helper, head.args().len());
             self.prog.preds[hid].defined = true;
-            for body in bodies {
+            for body in cut_bodies(&indices, pred, index.as_ref(), &args) {
                 self.add(ParsedClause {
                     term: app(":-", vec![head.clone(), conj(body)]),
-                    nvars: first + n as u32,
+                    nvars: first + arity as u32 - 1,
                     var_names: Vec::new(),
                     loc: target.loc,
                 })?;
@@ -156,4 +121,73 @@ impl Builder {
         }
         Ok(())
     }
+}
+
+/// For a cut term `cut(r(A…))` or `cut(r(A…), I)`: the call of its helper predicate, the
+/// helper's name and the indexed predicate `r/N+1`; `None` if `r(A…)` is not callable.
+pub(crate) fn cut_helper_call(t: &Term) -> Option<(Term, Sym, (Sym, usize))> {
+    let call = &t.args()[0];
+    let (pred, n) = call.functor()?;
+    let with_index = t.args().len() == 2;
+    let helper = Sym::new(&format!(
+        "$cut{}({pred}/{})",
+        if with_index { "2" } else { "" },
+        n + 1
+    ));
+    let mut args = Vec::with_capacity(n + 1);
+    if with_index {
+        args.push(t.args()[1].clone());
+    }
+    args.extend(call.args().iter().cloned());
+    Some((Term::app(helper, args), helper, (pred, n + 1)))
+}
+
+/// The indices (first arguments) of the clauses of `pred/arity`, in ProbLog's standard order
+/// without duplicates.
+fn cut_indices(prog: &super::Program, pred: Sym, arity: usize) -> Result<Vec<Term>, String> {
+    let mut indices: Vec<Term> = Vec::new();
+    if let Some(&pid) = prog.pred_ids.get(&(pred, arity)) {
+        for &(cid, hi) in &prog.preds[pid].heads {
+            let index = &prog.clauses[cid as usize].heads[hi as usize].atom.args()[0];
+            if !index.is_ground() {
+                return Err(format!(
+                    "unsupported: library(cut) over {pred}/{arity}: a clause's index (first argument) is not ground: {}",
+                    Show(index)
+                ));
+            }
+            indices.push(index.clone());
+        }
+    }
+    indices.sort_by(crate::builtins::standard_order);
+    indices.dedup_by(|a, b| crate::builtins::standard_order(a, b).is_eq());
+    Ok(indices)
+}
+
+/// The bodies of the soft cut over the `indices` of `pred`: with `index` given (`cut/2`), a bound
+/// index calls its clause directly; otherwise index `i_k` is tried when no `i_j`, `j < k`, succeeds.
+fn cut_bodies(indices: &[Term], pred: Sym, index: Option<&Term>, args: &[Term]) -> Vec<Vec<Term>> {
+    let indexed = |i: Term| -> Term {
+        let mut a = vec![i];
+        a.extend(args.iter().cloned());
+        Term::app(pred, a)
+    };
+    let mut bodies = Vec::new();
+    if let Some(i) = index {
+        bodies.push(vec![app("nonvar", vec![i.clone()]), indexed(i.clone())]);
+    }
+    for (k, i) in indices.iter().enumerate() {
+        let mut body = Vec::new();
+        if let Some(v) = index {
+            body.push(app("var", vec![v.clone()]));
+        }
+        for j in &indices[..k] {
+            body.push(app("\\+", vec![indexed(j.clone())]));
+        }
+        if let Some(v) = index {
+            body.push(app("=", vec![v.clone(), i.clone()]));
+        }
+        body.push(indexed(i.clone()));
+        bodies.push(body);
+    }
+    bodies
 }
