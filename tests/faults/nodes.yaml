@@ -368,3 +368,45 @@ nodes:
         type: objsearch_msgs/SaveOctomap
         good: {path: "{tmp}/saved.bt"}
         answer: {expect: "r.success"}
+
+  # Issue #15: the loop mode's tf problems (tests/sensor_faults.py): the good cloud is from the recorded drive
+  # (tests/data/kitchen_sensors.bag, at table_1_south), tf as rgbd_sim and base_sim give it.
+  - node: object_recognition_3d
+    name: object_recognition_3d_loop
+    params: {models: "{share}/models3d/kitchen.json", tf_tolerance: 30}
+    inputs:
+      - topic: points
+        type: sensor_msgs/PointCloud2
+        good_from: sensor_faults:table_cloud
+        before:
+          - topic: /tf_static
+            type: tf2_msgs/TFMessage
+            msg:
+              transforms:
+                - {header: {frame_id: base_link, stamp: $now}, child_frame_id: camera_link,
+                   transform: {translation: {x: 0.1, z: 1.2}, rotation: {y: 0.2231058, w: 0.9747941}}}
+                - {header: {frame_id: camera_link, stamp: $now}, child_frame_id: camera_rgb_optical_frame,
+                   transform: {rotation: {x: -0.5, y: 0.5, z: -0.5, w: 0.5}}}
+          - topic: /tf
+            type: tf2_msgs/TFMessage
+            msg:
+              transforms:
+                - {header: {frame_id: map, stamp: $now}, child_frame_id: base_link,
+                   transform: {translation: {x: 2.0, y: 1.6}, rotation: {z: 0.7071068, w: 0.7071068}}}
+        meaning: sensor_faults:tf_problems
+        case_wait: 0.2
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "m.has_sensor_pose_map and sorted(m.searched) == ['cereal', 'coke'] and abs(m.sensor_pose_map.position.y - 1.7) < 0.01"
+          timeout: 30
+
+  # Issue #15: camera_info whose intrinsics cannot be used (tests/sensor_faults.py): refused with the reason.
+  - node: object_detection_2d
+    name: object_detection_2d_camera_info
+    params: {models: "{share}/models/cereal {share}/models/coke"}
+    inputs:
+      - topic: camera/rgb/camera_info
+        type: sensor_msgs/CameraInfo
+        good: {header: {frame_id: camera_rgb_optical_frame, stamp: $now}, width: 160, height: 120, K: [150, 0, 79.5, 0, 150, 59.5, 0, 0, 1]}
+        meaning: sensor_faults:camera_info_problems
