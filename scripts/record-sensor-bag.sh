@@ -2,8 +2,8 @@
 # Remakes tests/data/kitchen_sensors.bag (played by tests/sensor_bag.test): a short drive of the simulated robot
 # in the kitchen, recorded with real `rosbag record` (bz2-compressed) from rgbd_sim's sensor topics
 # (camera/depth_registered/points, camera/rgb/image_raw, camera/rgb/camera_info, scan, /tf, /tf_static). The robot
-# starts at table_1_south facing table_1 (the cereal box on it), turns and drives to table_2_west, and looks at
-# table_2 (the coke on it). To keep the bag small (< 2 MB) the camera is the Kinect decimated to 320x240 (its
+# starts at table_1_south facing table_1 (the cereal box on it), turns there to 30 degrees, drives to
+# table_2_west, and looks at table_2 (the coke on it). To keep the bag small (< 2 MB) the camera is the Kinect decimated to 320x240 (its
 # 58 x 45 degrees, every second row and column), readings beyond 1.2 m are left out (NaN), the colour image is
 # noise-free (it compresses), and frames come at 0.25 Hz.
 # Usage: scripts/record-sensor-bag.sh [OUT.bag] (after make build).
@@ -39,9 +39,10 @@ rosbag record --bz2 -O "$out" /camera/depth_registered/points /camera/rgb/image_
   /scan /tf /tf_static >> "$log" 2>&1 &
 record=$!
 pids=("$record" "${pids[@]}")
-# A frame at table_1_south facing table_1; the robot turns there to 30 degrees (a frame that sees only a corner
-# of table_1, its centre 66 degrees off the camera's axis, as when the robot leaves); then it drives to table_2_west (frames on the way) and looks at table_2. Each goal
-# goes through the move_base action topics and its result is awaited; 4.2 s at each stop give one frame at 0.25 Hz.
+# A frame at table_1_south facing table_1; the robot turns there to 30 degrees (frames that see only a corner of
+# table_1, its centre about 60 degrees off the camera's axis, as when the robot leaves); then it drives to
+# table_2_west and looks at table_2. Each goal goes through the move_base action topics and its result is
+# awaited; 4.2 s at each stop give at least one frame at 0.25 Hz.
 timeout 120 python3 - <<'PY'
 import math
 import time
