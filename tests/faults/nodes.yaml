@@ -398,6 +398,7 @@ nodes:
                    transform: {translation: {x: 2.0, y: 1.6}, rotation: {z: 0.7071068, w: 0.7071068}}}
         meaning: sensor_faults:tf_problems
         case_wait: 0.2
+        quiet: 3
         answer:
           topic: detections
           type: objsearch_msgs/DetectionArray
