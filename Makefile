@@ -35,7 +35,7 @@ $(VENV)/.stamp:
 ## test: everything `build` does, then every test (the problog crate's against ProbLog 2.3.0).
 test: build venv
 	OBJSEARCH_REQUIRE_PREREQUISITES=1 $(CARGO) test --release --workspace
-	@scripts/run-rostests.sh
+	@OBJSEARCH_REQUIRE_PREREQUISITES=1 scripts/run-rostests.sh
 
 ## demo: the main job: paper A's search loop (semantic map -> POMDP-IR -> move_base -> simulated robot and
 ## detector -> evidence) over ROS in the simulated apartment's kitchen (launch/kitchen_search.launch): first

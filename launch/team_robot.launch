@@ -11,6 +11,7 @@
   <arg name="seed" doc="seed of the robot's simulated detector"/>
   <arg name="speed" doc="base_sim's top speed (m/s)"/>
   <arg name="config" doc="vs_planner's parameter file"/>
+  <arg name="look_period" default="1.0" doc="seconds between grid_camera_sim's readings while the robot stands"/>
   <group ns="$(arg name)">
     <remap from="map" to="/map"/>
     <node pkg="objsearch" type="base_sim" name="base_sim" required="true">
@@ -26,6 +27,7 @@
       <param name="targets" value="$(arg truth)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="frame_id" value="$(arg name)/base_link"/>
+      <param name="look_period" value="$(arg look_period)"/>
     </node>
     <node pkg="objsearch" type="vs_planner" name="vs_planner" required="true" output="screen">
       <rosparam file="$(arg config)" command="load"/>
