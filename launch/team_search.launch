@@ -5,7 +5,7 @@
      host:=1 and host:=2 split a two-robot team over two machines on one master (tests/two_hosts.test): host 1
      (the master's) runs map_server, robot1 and team_relay, host 2 runs robot2, whose map and packets travel
      over the network.
-     roslaunch objsearch team_search.launch [robots:=2] [csr:=0.5] [seed:=1] [speed:=2.0] [host:=all|1|2] -->
+     roslaunch objsearch team_search.launch [robots:=2] [csr:=0.5] [seed:=1] [speed:=2.0] [host:=all|1|2] [rviz:=true] -->
 <launch>
   <arg name="robots" default="2" doc="2 or 3"/>
   <arg name="csr" default="0.5" doc="communication success rate of team_relay"/>
@@ -14,6 +14,7 @@
   <arg name="look_period" default="1.0" doc="seconds between the simulated detector's readings while a robot stands"/>
   <arg name="targets" default="coke cereal" doc="target names"/>
   <arg name="truth" default="coke:40.5,13.0 cereal:12.0,4.5" doc="where the targets are: name:x,y ..."/>
+  <arg name="rviz" default="false" doc="open rviz on the search (launch/team_search.rviz: the map, every robot, heat maps, plans, goals)"/>
   <arg name="host" default="all" doc="all (every node), 1 (map_server, robot1, team_relay) or 2 (robot2)"/>
   <arg name="config" value="$(find objsearch)/config/vs_planner.yaml"/>
   <arg name="first" value="$(eval host in ('all', 1, '1'))"/>
@@ -47,4 +48,5 @@
     <param name="csr" value="$(arg csr)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find objsearch)/launch/team_search.rviz"/>
 </launch>
