@@ -12,6 +12,7 @@
   <arg name="speed" doc="base_sim's top speed (m/s)"/>
   <arg name="config" doc="vs_planner's parameter file"/>
   <arg name="look_period" default="1.0" doc="seconds between grid_camera_sim's readings while the robot stands"/>
+  <arg name="camera_false_positive" default="" doc="the simulated detector's false-positive rate if not the config's (vs_planner keeps the config's)"/>
   <group ns="$(arg name)">
     <remap from="map" to="/map"/>
     <node pkg="objsearch" type="base_sim" name="base_sim" required="true">
@@ -28,6 +29,7 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="frame_id" value="$(arg name)/base_link"/>
       <param name="look_period" value="$(arg look_period)"/>
+      <param if="$(eval camera_false_positive != '')" name="false_positive" value="$(arg camera_false_positive)"/>
     </node>
     <node pkg="objsearch" type="vs_planner" name="vs_planner" required="true" output="screen">
       <rosparam file="$(arg config)" command="load"/>

@@ -12,6 +12,7 @@
   <arg name="seed" default="1" doc="seed of the link and the detectors"/>
   <arg name="speed" default="2.0" doc="base_sim's top speed (m/s)"/>
   <arg name="look_period" default="1.0" doc="seconds between the simulated detector's readings while a robot stands"/>
+  <arg name="camera_false_positive" default="" doc="the simulated detectors' false-positive rate if not config/vs_planner.yaml's (the planners keep the config's)"/>
   <arg name="targets" default="coke cereal" doc="target names"/>
   <arg name="truth" default="coke:40.5,13.0 cereal:12.0,4.5" doc="where the targets are: name:x,y ..."/>
   <arg name="rviz" default="false" doc="open rviz on the search (launch/team_search.rviz: the map, every robot, heat maps, plans, goals)"/>
@@ -27,21 +28,21 @@
     <arg name="preference" value="0"/> <arg name="seed" value="$(eval arg('seed') * 10 + 1)"/>
     <arg name="targets" value="$(arg targets)"/> <arg name="truth" value="$(arg truth)"/>
     <arg name="speed" value="$(arg speed)"/> <arg name="config" value="$(arg config)"/>
-    <arg name="look_period" value="$(arg look_period)"/>
+    <arg name="look_period" value="$(arg look_period)"/> <arg name="camera_false_positive" value="$(arg camera_false_positive)"/>
   </include>
   <include if="$(arg second)" file="$(find objsearch)/launch/team_robot.launch">
     <arg name="name" value="robot2"/> <arg name="x" value="16.0"/> <arg name="y" value="7.0"/>
     <arg name="preference" value="1"/> <arg name="seed" value="$(eval arg('seed') * 10 + 2)"/>
     <arg name="targets" value="$(arg targets)"/> <arg name="truth" value="$(arg truth)"/>
     <arg name="speed" value="$(arg speed)"/> <arg name="config" value="$(arg config)"/>
-    <arg name="look_period" value="$(arg look_period)"/>
+    <arg name="look_period" value="$(arg look_period)"/> <arg name="camera_false_positive" value="$(arg camera_false_positive)"/>
   </include>
   <include if="$(eval robots == 3 and host == 'all')" file="$(find objsearch)/launch/team_robot.launch">
     <arg name="name" value="robot3"/> <arg name="x" value="22.0"/> <arg name="y" value="7.0"/>
     <arg name="preference" value="2"/> <arg name="seed" value="$(eval arg('seed') * 10 + 3)"/>
     <arg name="targets" value="$(arg targets)"/> <arg name="truth" value="$(arg truth)"/>
     <arg name="speed" value="$(arg speed)"/> <arg name="config" value="$(arg config)"/>
-    <arg name="look_period" value="$(arg look_period)"/>
+    <arg name="look_period" value="$(arg look_period)"/> <arg name="camera_false_positive" value="$(arg camera_false_positive)"/>
   </include>
   <node if="$(arg first)" pkg="objsearch" type="team_relay" name="team_relay" required="true" output="screen">
     <param name="robots" value="$(eval 'robot1 robot2 robot3' if robots == 3 else 'robot1 robot2')"/>
