@@ -53,7 +53,10 @@ class TwoHosts:
         self.ip = ["10.200.%d.1" % self.net, "10.200.%d.2" % self.net]
         self.procs = []
         self.created = []
-        self.home = tempfile.mkdtemp(prefix="objsearch-two-hosts-")
+        # Each host's ROS_HOME and the launch logs, kept after the test ($ROS_HOME/two_hosts, replaced each run).
+        self.home = os.path.join(os.environ.get("ROS_HOME", tempfile.gettempdir()), "two_hosts")
+        shutil.rmtree(self.home, ignore_errors=True)
+        os.makedirs(self.home)
 
     def create(self):
         """Makes the namespaces and the link; returns None or what failed."""
