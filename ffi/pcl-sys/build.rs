@@ -19,7 +19,14 @@ const PCL_MODULES: [&str; 10] = [
 
 fn main() {
     // Part of shim/pcl_shim.cpp's translation unit (shim_build watches the .cpp and the .h).
-    println!("cargo:rerun-if-changed=shim/scene_recognition.hpp");
+    for part in [
+        "features",
+        "correspondence_grouping",
+        "segmentation",
+        "scene_recognition",
+    ] {
+        println!("cargo:rerun-if-changed=shim/{part}.hpp");
+    }
     let mut include_paths: Vec<PathBuf> = Vec::new();
     let mut link_paths: Vec<PathBuf> = Vec::new();
     for module in PCL_MODULES {

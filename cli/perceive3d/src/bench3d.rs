@@ -40,6 +40,9 @@ enum Command {
         /// Runs of each pipeline; medians are reported.
         #[arg(long, default_value_t = 5)]
         repeat: usize,
+        /// Leaves PCL's tutorial pipeline out (about 10 s a run): only the segmented pipelines run.
+        #[arg(long)]
+        no_tutorial: bool,
     },
     /// Recall and precision on rendered table-top scenes with clutter and occlusion.
     Rendered {
@@ -67,7 +70,8 @@ fn main() -> ExitCode {
             model,
             scene,
             repeat,
-        } => milk(&model, &scene, repeat.max(1)),
+            no_tutorial,
+        } => milk(&model, &scene, repeat.max(1), !no_tutorial),
         Command::Rendered {
             world,
             models,
@@ -119,12 +123,128 @@ fn pose_error(pose: &[f32; 16], r_true: &Matrix3<f64>, t_true: &Vector3<f64>) ->
     ((t - t_true).norm(), delta.angle().to_degrees())
 }
 
-fn milk(model_path: &Path, scene_path: &Path, repeat: usize) -> Result<(), String> {
-    let segmentation = SegmentationParams::default();
+/// One pipeline's runs on the milk scene: per stage (segmentation stages first) the wall-clock and CPU time
+/// of every run (CPU `None` where the pipeline does not measure it), the whole call's, and the best pose.
+struct MilkRow {
+    name: &'static str,
+    stages: Vec<(&'static str, Vec<f64>, Option<Vec<f64>>)>,
+    walls: Vec<f64>,
+    cpus: Vec<f64>,
+    pose: Option<[f32; 16]>,
+    summary: String,
+}
+
+impl MilkRow {
+    fn new(name: &'static str) -> MilkRow {
+        let mut stages: Vec<(&'static str, Vec<f64>, Option<Vec<f64>>)> = Vec::new();
+        for s in pcl_sys::SceneStage::ALL {
+            stages.push((s.name(), Vec::new(), Some(Vec::new())));
+        }
+        for s in Stage::ALL {
+            stages.push((s.name(), Vec::new(), Some(Vec::new())));
+        }
+        MilkRow {
+            name,
+            stages,
+            walls: Vec::new(),
+            cpus: Vec::new(),
+            pose: None,
+            summary: String::new(),
+        }
+    }
+}
+
+/// Paper A's pipeline on the milk scene with `model` prepared by `model_params`, `repeat` times.
+fn milk_paper_a(
+    name: &'static str,
+    model: &PointCloud,
+    scene: &PointCloud,
+    model_params: &ModelParams,
+    segmentation: &SegmentationParams,
+    repeat: usize,
+) -> Result<MilkRow, String> {
+    let start = Instant::now();
+    let prepared = Model::new(model, model_params).map_err(|e| e.to_string())?;
+    let preparation = start.elapsed().as_secs_f64();
+    let mut row = MilkRow::new(name);
+    let secs = |d: Duration| d.as_secs_f64();
+    for run in 0..repeat {
+        let start = Instant::now();
+        let cpu = cpu_seconds();
+        let found =
+            recognize_scene(&[&prepared], scene, segmentation).map_err(|e| e.to_string())?;
+        row.walls.push(start.elapsed().as_secs_f64());
+        row.cpus.push(cpu_seconds() - cpu);
+        let times = found
+            .segmentation_times
+            .iter()
+            .zip(&found.segmentation_cpu_times)
+            .map(|(w, c)| (secs(w.1), secs(c.1)))
+            .chain(
+                found
+                    .recognition_times
+                    .iter()
+                    .zip(&found.recognition_cpu_times)
+                    .map(|(w, c)| (secs(w.1), secs(c.1))),
+            );
+        for ((_, walls, cpus), (w, c)) in row.stages.iter_mut().zip(times) {
+            walls.push(w);
+            cpus.as_mut().expect("measured").push(c);
+        }
+        if run == 0 {
+            row.pose = found.accepted().next().map(|i| i.instance.pose);
+            row.summary = format!(
+                "{} finite points, {} in the region, {} after the voxel grid, {} on the plane, clusters of {:?} \
+                 points, {} accepted; model prepared once in {preparation:.3} s",
+                found.finite_points,
+                found.region_points,
+                found.downsampled_points,
+                found.plane_points,
+                found.cluster_points,
+                found.accepted().count()
+            );
+        }
+    }
+    Ok(row)
+}
+
+/// PCL's correspondence-grouping tutorial on the whole milk scene, `repeat` times.
+fn milk_tutorial(model: &PointCloud, scene: &PointCloud, repeat: usize) -> Result<MilkRow, String> {
+    let mut row = MilkRow::new("PCL tutorial");
+    for stage in &mut row.stages {
+        stage.2 = None;
+    }
+    let segmentation_stages = pcl_sys::SceneStage::ALL.len();
+    for run in 0..repeat {
+        let start = Instant::now();
+        let cpu = cpu_seconds();
+        let found =
+            recognize(model, scene, &RecognitionParams::default()).map_err(|e| e.to_string())?;
+        row.walls.push(start.elapsed().as_secs_f64());
+        row.cpus.push(cpu_seconds() - cpu);
+        for (stage, (_, t)) in row.stages[segmentation_stages..]
+            .iter_mut()
+            .zip(&found.stage_times)
+        {
+            stage.1.push(t.as_secs_f64());
+        }
+        if run == 0 {
+            row.pose = found.accepted().next().map(|i| i.pose);
+            row.summary = format!("the whole scene, {} accepted", found.accepted().count());
+        }
+    }
+    Ok(row)
+}
+
+fn milk(
+    model_path: &Path,
+    scene_path: &Path,
+    repeat: usize,
+    with_tutorial: bool,
+) -> Result<(), String> {
     let read =
         |p: &Path| PointCloud::read_pcd(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
     let (model, scene) = (read(model_path)?, read(scene_path)?);
-    let (r0, t0) = (Matrix3::identity(), Vector3::zeros());
     println!(
         "bench3d milk: model {} ({} points), scene {} ({} points), {repeat} runs each, {} threads",
         model_path.display(),
@@ -133,67 +253,68 @@ fn milk(model_path: &Path, scene_path: &Path, repeat: usize) -> Result<(), Strin
         scene.len(),
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    let mut rows = Vec::new();
+    if with_tutorial {
+        rows.push(milk_tutorial(&model, &scene, repeat)?);
+    }
+    // Paper A's pipeline as first measured (every point of the clusters), then with the perception notes' 5 mm
+    // voxel grid of the scene and the model (the defaults; same method, fewer points).
+    let full_model = ModelParams {
+        voxel_leaf: 0.0,
+        ..ModelParams::default()
+    };
+    let full_scene = SegmentationParams {
+        voxel_leaf: 0.0,
+        min_cluster_points: 200,
+        ..SegmentationParams::default()
+    };
+    rows.push(milk_paper_a(
+        "paper A, every point",
+        &model,
+        &scene,
+        &full_model,
+        &full_scene,
+        repeat,
+    )?);
+    rows.push(milk_paper_a(
+        "paper A, 5 mm voxels",
+        &model,
+        &scene,
+        &ModelParams::default(),
+        &SegmentationParams::default(),
+        repeat,
+    )?);
 
-    let mut tutorial = Vec::new();
-    let mut tutorial_cpu = Vec::new();
-    for _ in 0..repeat {
-        let cpu = cpu_seconds();
-        tutorial.push(
-            recognize(&model, &scene, &RecognitionParams::default()).map_err(|e| e.to_string())?,
+    println!("stage medians, wall-clock / CPU seconds (CPU: every thread of the process)");
+    print!("  {:<24}", "");
+    for row in &rows {
+        print!(" {:>22}", row.name);
+    }
+    println!();
+    let cell = |wall: f64, cpu: Option<f64>| match cpu {
+        Some(c) => format!("{wall:.3} / {c:.3}"),
+        None if wall.is_nan() => "-".to_string(),
+        None => format!("{wall:.3} / -"),
+    };
+    for k in 0..rows[0].stages.len() {
+        print!("  {:<24}", rows[0].stages[k].0);
+        for row in &rows {
+            let (_, walls, cpus) = &row.stages[k];
+            print!(
+                " {:>22}",
+                cell(median(walls.clone()), cpus.clone().map(median))
+            );
+        }
+        println!();
+    }
+    print!("  {:<24}", "whole call");
+    for row in &rows {
+        print!(
+            " {:>22}",
+            cell(median(row.walls.clone()), Some(median(row.cpus.clone())))
         );
-        tutorial_cpu.push(cpu_seconds() - cpu);
     }
-    let start = Instant::now();
-    let prepared = Model::new(&model, &ModelParams::default()).map_err(|e| e.to_string())?;
-    let preparation = start.elapsed();
-    let mut paper_a = Vec::new();
-    let mut walls = Vec::new();
-    let mut paper_a_cpu = Vec::new();
-    for _ in 0..repeat {
-        let start = Instant::now();
-        let cpu = cpu_seconds();
-        paper_a
-            .push(recognize_scene(&[&prepared], &scene, &segmentation).map_err(|e| e.to_string())?);
-        walls.push(start.elapsed().as_secs_f64());
-        paper_a_cpu.push(cpu_seconds() - cpu);
-    }
-
-    let secs = |d: Duration| d.as_secs_f64();
-    println!("stage medians (s)                 PCL tutorial   paper A (segmented)");
-    for (k, stage) in pcl_sys::SceneStage::ALL.iter().enumerate() {
-        let a = median(
-            paper_a
-                .iter()
-                .map(|r| secs(r.segmentation_times[k].1))
-                .collect(),
-        );
-        println!("  {:<30} {:>12} {:>12.3}", stage.name(), "-", a);
-    }
-    for (k, stage) in Stage::ALL.iter().enumerate() {
-        let t = median(tutorial.iter().map(|r| secs(r.stage_times[k].1)).collect());
-        let a = median(
-            paper_a
-                .iter()
-                .map(|r| secs(r.recognition_times[k].1))
-                .collect(),
-        );
-        println!("  {:<30} {:>12.3} {:>12.3}", stage.name(), t, a);
-    }
-    let total_t = median(tutorial.iter().map(|r| secs(r.total_time())).collect());
-    let total_a = median(paper_a.iter().map(|r| secs(r.total_time())).collect());
-    println!("  {:<30} {:>12.3} {:>12.3}", "total", total_t, total_a);
-    println!(
-        "  {:<30} {:>12} {:>12.3}",
-        "wall clock of the call",
-        "",
-        median(walls)
-    );
-    println!(
-        "  {:<30} {:>12.3} {:>12.3}",
-        "CPU time of the call (all threads)",
-        median(tutorial_cpu),
-        median(paper_a_cpu)
-    );
+    println!();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "  (load average while measuring: {})",
@@ -202,40 +323,21 @@ fn milk(model_path: &Path, scene_path: &Path, repeat: usize) -> Result<(), Strin
             .collect::<Vec<_>>()
             .join(" ")
     );
-    println!(
-        "  (paper A prepares the model once, before any scene: {:.3} s)",
-        secs(preparation)
-    );
-    match tutorial[0].accepted().next() {
-        Some(i) => {
-            let (dt, da) = pose_error(&i.pose, &r0, &t0);
-            println!(
-                "PCL tutorial: pose {:.2} mm, {:.3}° from the truth",
-                dt * 1e3,
-                da
-            );
+    let (r0, t0) = (Matrix3::identity(), Vector3::zeros());
+    for row in &rows {
+        println!("{}: {}", row.name, row.summary);
+        match &row.pose {
+            Some(pose) => {
+                let (dt, da) = pose_error(pose, &r0, &t0);
+                println!(
+                    "{}: pose {:.2} mm, {:.3}° from the truth",
+                    row.name,
+                    dt * 1e3,
+                    da
+                );
+            }
+            None => println!("{}: no instance accepted", row.name),
         }
-        None => println!("PCL tutorial: no instance accepted"),
-    }
-    let found = &paper_a[0];
-    println!(
-        "paper A: {} finite points, {} in the region, {} on the plane, clusters of {:?} points, {} accepted",
-        found.finite_points,
-        found.region_points,
-        found.plane_points,
-        found.cluster_points,
-        found.accepted().count()
-    );
-    match found.accepted().next() {
-        Some(i) => {
-            let (dt, da) = pose_error(&i.instance.pose, &r0, &t0);
-            println!(
-                "paper A: pose {:.2} mm, {:.3}° from the truth",
-                dt * 1e3,
-                da
-            );
-        }
-        None => println!("paper A: no instance accepted"),
     }
     Ok(())
 }

@@ -183,6 +183,10 @@ typedef struct PclShimModelParams {
    * +z axis on the plane's normal, its centroid over the cluster's, turned about the normal in equal steps
    * (objsearch's addition for models with an up axis, such as rendered ones); 0: correspondence grouping only. */
   int32_t plane_aligned_hypotheses;
+  /** When positive, the model's points are replaced by the centroids of its voxels of this edge, and a cluster's
+   * features (normals, keypoints, SHOT, BOARD) are computed on its own voxel grid of this edge (ICP and the
+   * verification use the cluster as segmented); 0: full resolution. */
+  float voxel_leaf;
 } PclShimModelParams;
 
 /** Prepares `cloud` as a model (see PclShimModel). Fails when the cloud has no finite point, a parameter is out
@@ -198,6 +202,9 @@ typedef struct PclShimSegmentationParams {
   /** Region of interest: the box [roi_min, roi_max] of the cloud's frame (min <= max on every axis). */
   float roi_min[3];
   float roi_max[3];
+  /** When positive, the region's points are replaced by the centroids of its voxels of this edge before the
+   * plane is sought (the perception notes' front end: 5 mm); 0: full resolution. */
+  float voxel_leaf;
   /** The scene's up direction in the cloud's frame, or all zero when unknown. When given, the dominant plane
    * must be within plane_max_tilt of perpendicular to it and only points above the plane are kept; when
    * unknown, any plane is taken and the points on the cloud origin's side of it are kept. */
@@ -223,12 +230,14 @@ typedef enum PclShimSceneStage {
   PCL_SHIM_SCENE_STAGE_NAN_REMOVAL = 0,
   /** The region-of-interest box. */
   PCL_SHIM_SCENE_STAGE_REGION = 1,
+  /** The voxel grid of the region (nothing when voxel_leaf is 0). */
+  PCL_SHIM_SCENE_STAGE_DOWNSAMPLING = 2,
   /** RANSAC of the dominant plane and removal of its points (and of those beneath it). */
-  PCL_SHIM_SCENE_STAGE_PLANE = 2,
+  PCL_SHIM_SCENE_STAGE_PLANE = 3,
   /** Euclidean clustering of what is left. */
-  PCL_SHIM_SCENE_STAGE_CLUSTERS = 3,
+  PCL_SHIM_SCENE_STAGE_CLUSTERS = 4,
   /** Number of segmentation stages. */
-  PCL_SHIM_SCENE_STAGE_COUNT = 4
+  PCL_SHIM_SCENE_STAGE_COUNT = 5
 } PclShimSceneStage;
 
 /** One accepted or rejected hypothesis of a model in a cluster. */
@@ -249,17 +258,23 @@ typedef struct PclShimSceneInstance {
 typedef struct PclShimSceneRecognition {
   PclShimSceneInstance *instances;
   size_t num_instances;
-  /** Finite points, points in the region, points of the removed plane, clusters kept. */
+  /** Finite points, points in the region, points after the voxel grid, points of the removed plane, clusters
+   * kept. */
   size_t finite_points;
   size_t region_points;
+  size_t downsampled_points;
   size_t plane_points;
   size_t num_clusters;
   /** Points of every cluster kept (num_clusters of them, largest first; NULL when there are none). */
   size_t *cluster_points;
   /** Wall-clock seconds of each PclShimSceneStage. */
   double seconds[PCL_SHIM_SCENE_STAGE_COUNT];
+  /** CPU seconds (every thread of the process) of each PclShimSceneStage. */
+  double cpu_seconds[PCL_SHIM_SCENE_STAGE_COUNT];
   /** Wall-clock seconds of each PclShimStage, summed over every model and cluster. */
   double recognition_seconds[PCL_SHIM_STAGE_COUNT];
+  /** CPU seconds (every thread of the process) of each PclShimStage, summed over every model and cluster. */
+  double recognition_cpu_seconds[PCL_SHIM_STAGE_COUNT];
 } PclShimSceneRecognition;
 
 /** Paper A's pipeline: NaN removal, region of interest, dominant plane removal (RANSAC), Euclidean clusters,

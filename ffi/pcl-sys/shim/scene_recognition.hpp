@@ -1,33 +1,21 @@
 // scene_recognition.hpp: paper A's pipeline on a whole scene (pcl_shim_recognize_scene and the prepared models
-// of pcl_shim.h). Part of pcl_shim.cpp's translation unit: included once at its end, it uses that file's
-// recognition helpers (finite_cloud, estimate_normals, uniform_keypoints, shot_descriptors, board_frames,
-// group, fraction_near) and keeps its own to the same anonymous namespace.
+// of pcl_shim.h): after segmentation.hpp's clusters, each model in each cluster by correspondence grouping (plus
+// its plane-aligned hypotheses), ICP and a two-sided inlier check. Part of pcl_shim.cpp's translation unit
+// (included once, last).
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Warray-bounds"
-#include <pcl/ModelCoefficients.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/sac_segmentation.h>
-#pragma GCC diagnostic pop
-
-#include <cstdint>
 #include <memory>
-#include <unordered_map>
 
 /// A prepared model (the C header's opaque type): everything about the model that does not depend on a scene.
 struct PclShimModel {
   PclShimModelParams params;
+  /// The finite points (on the voxel grid of params.voxel_leaf when it is positive).
   Cloud::Ptr cloud;
   Cloud::Ptr keypoints;
   Frames::Ptr frames;
-  /// The finite SHOT descriptors, each with the index of its keypoint.
-  Descriptors::Ptr descriptors;
-  std::vector<int> descriptor_keypoint;
-  pcl::KdTreeFLANN<pcl::SHOT352> descriptor_tree;
+  /// The finite SHOT descriptors (indices: the keypoints'), for exact matching.
+  DescriptorMatrix descriptors;
   /// The model's points, for the explained fraction (cluster points moved into the model's frame).
-  pcl::search::KdTree<pcl::PointXYZ> point_tree;
+  Tree point_tree;
   Eigen::Vector3f centroid;
   /// Largest distance of a model point from the centroid.
   float radius;
@@ -38,263 +26,16 @@ struct PclShimModel {
 
 namespace {
 
-using Tree = pcl::search::KdTree<pcl::PointXYZ>;
-
 void check_model_params(const PclShimModelParams &p) {
   check_params(p.recognition);
   if (!(std::isfinite(p.min_explained_fraction) && p.min_explained_fraction > 0 && p.min_explained_fraction <= 1))
     fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
          "model parameter min_explained_fraction must be in (0, 1], got " + number(p.min_explained_fraction));
+  if (!(std::isfinite(p.voxel_leaf) && p.voxel_leaf >= 0))
+    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "model parameter voxel_leaf must be finite and at least 0, got " + number(p.voxel_leaf));
   if (p.plane_aligned_hypotheses < 0 || p.plane_aligned_hypotheses > 360)
     fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "model parameter plane_aligned_hypotheses must be in [0, 360], got " +
                                               std::to_string(p.plane_aligned_hypotheses));
-}
-
-void check_segmentation_params(const PclShimSegmentationParams &p) {
-  for (int k = 0; k < 3; ++k) {
-    if (!(std::isfinite(p.up[k])))
-      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "segmentation parameter up must be finite");
-    if (std::isnan(p.roi_min[k]) || std::isnan(p.roi_max[k]) || !(p.roi_min[k] <= p.roi_max[k]))
-      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "segmentation parameter roi_min must be at most roi_max on every axis, got [" +
-                                                number(p.roi_min[k]) + ", " + number(p.roi_max[k]) + "] on axis " +
-                                                std::to_string(k));
-  }
-  const std::pair<const char *, float> positive[] = {{"plane_max_tilt", p.plane_max_tilt},
-                                                     {"plane_distance", p.plane_distance},
-                                                     {"cluster_tolerance", p.cluster_tolerance}};
-  for (const auto &param : positive)
-    if (!(std::isfinite(param.second) && param.second > 0))
-      fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, std::string("segmentation parameter ") + param.first +
-                                                " must be finite and positive, got " + number(param.second));
-  if (!(p.min_plane_fraction >= 0 && p.min_plane_fraction <= 1))
-    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
-         "segmentation parameter min_plane_fraction must be in [0, 1], got " + number(p.min_plane_fraction));
-  if (p.plane_iterations < 1 || p.min_cluster_points < 1 || p.max_cluster_points < p.min_cluster_points)
-    fail(OBJSEARCH_SHIM_INVALID_ARGUMENT,
-         "segmentation parameters need plane_iterations >= 1 and 1 <= min_cluster_points <= max_cluster_points, got " +
-             std::to_string(p.plane_iterations) + ", " + std::to_string(p.min_cluster_points) + ", " +
-             std::to_string(p.max_cluster_points));
-}
-
-/// The dominant plane: unit normal n (towards `up`, or towards the cloud's origin when up is unknown) and
-/// offset d with n.p + d = 0, fitted by RANSAC on an even subsample of at most 20,000 points.
-struct Plane {
-  bool found = false;
-  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
-  float offset = 0;
-};
-
-Plane dominant_plane(const Cloud &region, const PclShimSegmentationParams &p) {
-  Plane plane;
-  if (region.size() < 3) return plane;
-  Cloud::Ptr sample(new Cloud);
-  const std::size_t step = std::max<std::size_t>(1, region.size() / 20000);
-  for (std::size_t i = 0; i < region.size(); i += step) sample->push_back(region[i]);
-  const Eigen::Vector3f up(p.up[0], p.up[1], p.up[2]);
-  const bool up_known = up.norm() > 0;
-  pcl::SACSegmentation<pcl::PointXYZ> ransac;
-  ransac.setOptimizeCoefficients(true);
-  ransac.setMethodType(pcl::SAC_RANSAC);
-  ransac.setDistanceThreshold(p.plane_distance);
-  ransac.setMaxIterations(p.plane_iterations);
-  if (up_known) {
-    ransac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    ransac.setAxis(up.normalized());
-    ransac.setEpsAngle(p.plane_max_tilt);
-  } else {
-    ransac.setModelType(pcl::SACMODEL_PLANE);
-  }
-  ransac.setInputCloud(sample);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  {
-    ConsoleCapture console;  // "Unable to find a solution" is an answer here, not an error
-    ransac.segment(inliers, coefficients);
-  }
-  if (inliers.indices.empty() || coefficients.values.size() != 4) return plane;
-  Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-  float d = coefficients.values[3];
-  const float length = n.norm();
-  if (!(length > 0) || !std::isfinite(d)) return plane;
-  n /= length;
-  d /= length;
-  if (up_known ? n.dot(up) < 0 : d < 0) {
-    n = -n;
-    d = -d;
-  }
-  plane.found = true;
-  plane.normal = n;
-  plane.offset = d;
-  return plane;
-}
-
-/// The voxel of edge `leaf` that `q` lies in, packed into 3 x 21 bits (unique within 2 km at 1 mm).
-std::uint64_t voxel_key(const pcl::PointXYZ &q, float leaf) {
-  const auto cell = [&](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / leaf)) & 0x1fffff);
-  };
-  return cell(q.x) | (cell(q.y) << 21) | (cell(q.z) << 42);
-}
-
-/// The scene cut into object candidates.
-struct Segmentation {
-  std::size_t finite_points = 0, region_points = 0, plane_points = 0;
-  Plane plane;
-  std::vector<Cloud::Ptr> clusters;
-};
-
-template <typename Clock>
-double seconds_since(const Clock &start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-Segmentation segment(const PclShimCloudView &view, const PclShimSegmentationParams &p, double *seconds) {
-  Segmentation s;
-  auto start = std::chrono::steady_clock::now();
-  const Cloud::ConstPtr finite = finite_cloud(view, "scene");
-  s.finite_points = finite->size();
-  seconds[PCL_SHIM_SCENE_STAGE_NAN_REMOVAL] = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  Cloud region;
-  region.reserve(finite->size());
-  for (const auto &q : *finite)
-    if (q.x >= p.roi_min[0] && q.x <= p.roi_max[0] && q.y >= p.roi_min[1] && q.y <= p.roi_max[1] &&
-        q.z >= p.roi_min[2] && q.z <= p.roi_max[2])
-      region.push_back(q);
-  s.region_points = region.size();
-  seconds[PCL_SHIM_SCENE_STAGE_REGION] = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  Cloud::Ptr objects(new Cloud);
-  s.plane = dominant_plane(region, p);
-  if (s.plane.found) {
-    std::size_t on_plane = 0;
-    for (const auto &q : region) on_plane += std::abs(s.plane.normal.dot(q.getVector3fMap()) + s.plane.offset) <= p.plane_distance;
-    if (static_cast<float>(on_plane) < p.min_plane_fraction * static_cast<float>(region.size())) s.plane.found = false;
-  }
-  if (s.plane.found) {
-    for (const auto &q : region) {
-      const float height = s.plane.normal.dot(q.getVector3fMap()) + s.plane.offset;
-      if (height > p.plane_distance)
-        objects->push_back(q);
-      else if (height >= -p.plane_distance)
-        ++s.plane_points;
-    }
-  } else {
-    *objects = region;
-  }
-  objects->width = static_cast<uint32_t>(objects->size());
-  objects->height = 1;
-  objects->is_dense = true;
-  seconds[PCL_SHIM_SCENE_STAGE_PLANE] = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  if (!objects->empty()) {
-    // Clusters are grown over one point per occupied voxel of a third of the tolerance (a Kinect's points
-    // lie a millimetre apart, so the search would otherwise visit hundreds of neighbours per point), then every
-    // point joins its voxel's cluster.
-    const float leaf = p.cluster_tolerance / 3;
-    std::unordered_map<std::uint64_t, int> voxel_of_key;
-    std::vector<int> voxel_of_point(objects->size());
-    Cloud::Ptr voxels(new Cloud);
-    std::vector<int> voxel_count;
-    for (std::size_t i = 0; i < objects->size(); ++i) {
-      const auto &q = (*objects)[i];
-      const std::uint64_t key = voxel_key(q, leaf);
-      const auto inserted = voxel_of_key.emplace(key, static_cast<int>(voxels->size()));
-      if (inserted.second) {
-        voxels->push_back(q);
-        voxel_count.push_back(0);
-      }
-      voxel_of_point[i] = inserted.first->second;
-      ++voxel_count[inserted.first->second];
-    }
-    voxels->width = static_cast<uint32_t>(voxels->size());
-    voxels->height = 1;
-    voxels->is_dense = true;
-    Tree::Ptr tree(new Tree);
-    tree->setInputCloud(voxels);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
-    extraction.setClusterTolerance(p.cluster_tolerance);
-    extraction.setMinClusterSize(1);
-    extraction.setMaxClusterSize(std::numeric_limits<int>::max());
-    extraction.setSearchMethod(tree);
-    extraction.setInputCloud(voxels);
-    std::vector<pcl::PointIndices> found;
-    extraction.extract(found);
-    std::vector<int> cluster_of_voxel(voxels->size(), -1);
-    std::vector<std::size_t> sizes(found.size(), 0);
-    for (std::size_t c = 0; c < found.size(); ++c)
-      for (const auto v : found[c].indices) {
-        cluster_of_voxel[v] = static_cast<int>(c);
-        sizes[c] += static_cast<std::size_t>(voxel_count[v]);
-      }
-    std::vector<Cloud::Ptr> clusters(found.size());
-    for (std::size_t c = 0; c < found.size(); ++c)
-      if (sizes[c] >= static_cast<std::size_t>(p.min_cluster_points) &&
-          sizes[c] <= static_cast<std::size_t>(p.max_cluster_points)) {
-        clusters[c].reset(new Cloud);
-        clusters[c]->reserve(sizes[c]);
-      }
-    for (std::size_t i = 0; i < objects->size(); ++i) {
-      const int c = cluster_of_voxel[voxel_of_point[i]];
-      if (c >= 0 && clusters[c]) clusters[c]->push_back((*objects)[i]);
-    }
-    for (auto &cluster : clusters)
-      if (cluster) {
-        cluster->width = static_cast<uint32_t>(cluster->size());
-        cluster->height = 1;
-        cluster->is_dense = true;
-        s.clusters.push_back(cluster);
-      }
-    std::stable_sort(s.clusters.begin(), s.clusters.end(),
-                     [](const Cloud::Ptr &a, const Cloud::Ptr &b) { return a->size() > b->size(); });
-  }
-  seconds[PCL_SHIM_SCENE_STAGE_CLUSTERS] = seconds_since(start);
-  return s;
-}
-
-/// ICP's closest-point pairing by a nearest-neighbour query, kept when within the pairing distance. Within a
-/// cluster (small, and the hypotheses over it) this beats the bounded radius search, which visits every point
-/// within the pairing distance: thousands in a Kinect cloud at the coarse pass's 4 cm.
-class NearestClosestPoints : public pcl::registration::CorrespondenceEstimation<pcl::PointXYZ, pcl::PointXYZ> {
- public:
-  void determineCorrespondences(pcl::Correspondences &pairs, double max_distance) override {
-    if (!initCompute()) return;
-    pairs.clear();
-    pairs.reserve(indices_->size());
-    pcl::Indices nearest(1);
-    std::vector<float> squared(1);
-    const double max_squared = max_distance * max_distance;
-    for (const auto i : *indices_)
-      if (tree_->nearestKSearch((*input_)[i], 1, nearest, squared) > 0 && squared[0] <= max_squared)
-        pairs.emplace_back(i, nearest[0], squared[0]);
-    deinitCompute();
-  }
-
-  pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr clone() const override {
-    return pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(
-        new NearestClosestPoints(*this));
-  }
-};
-
-/// ICP of the model's keypoints onto `target` from `pose`, pairing points up to `distance`; the start pose
-/// when ICP does not converge.
-Pose refine(const Cloud::ConstPtr &keypoints, const Cloud::ConstPtr &target, const Tree::Ptr &target_tree,
-            const Pose &pose, float distance, int iterations) {
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-  icp.setCorrespondenceEstimation(
-      pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ>::Ptr(new NearestClosestPoints));
-  icp.setInputSource(keypoints);
-  icp.setInputTarget(target);
-  icp.setSearchMethodTarget(target_tree, true);
-  icp.setMaximumIterations(iterations);
-  icp.setMaxCorrespondenceDistance(distance);
-  icp.setTransformationEpsilon(1e-12);
-  Cloud aligned;
-  icp.align(aligned, pose);
-  return icp.hasConverged() && icp.getFinalTransformation().allFinite() ? Pose(icp.getFinalTransformation()) : pose;
 }
 
 /// Hypotheses that stand the model upright on the plane over the cluster, turned about the normal in `count`
@@ -332,7 +73,7 @@ float explained(const Cloud &cluster, const PclShimModel &model, const Pose &pos
 
 /// The best hypothesis of `model` in `cluster` (accepted first, then by the sum of both fractions), or none.
 bool recognize_in_cluster(const PclShimModel &model, const Cloud::Ptr &cluster, const Plane &plane,
-                          PclShimSceneInstance *best, double *seconds) {
+                          PclShimSceneInstance *best, PclShimSceneRecognition &out) {
   const PclShimRecognitionParams &params = model.params.recognition;
   {
     // A cluster wider than the whole model cannot be (only) this object: not worth a hypothesis.
@@ -343,41 +84,40 @@ bool recognize_in_cluster(const PclShimModel &model, const Cloud::Ptr &cluster, 
     if (radius > 1.25f * model.radius + 0.01f) return false;
   }
   auto timed = [&](PclShimStage stage, auto body) {
-    const auto start = std::chrono::steady_clock::now();
+    const StageTimer timer;
     body();
-    seconds[stage] += seconds_since(start);
+    timer.add_to(out.recognition_seconds[stage], out.recognition_cpu_seconds[stage]);
   };
   std::vector<Hypothesis> hypotheses;
-  if (cluster->size() > static_cast<std::size_t>(params.normal_neighbours)) {
+  // Features on the model's voxel grid (the cluster's own points when the model has none); ICP and the
+  // verification below use the cluster as segmented.
+  Cloud::Ptr surface = cluster;
+  timed(PCL_SHIM_STAGE_KEYPOINTS, [&] {
+    if (model.params.voxel_leaf > 0) surface = voxel_centroids(*cluster, model.params.voxel_leaf);
+  });
+  const Tree::Ptr surface_tree(new Tree);
+  if (surface->size() > static_cast<std::size_t>(params.normal_neighbours)) {
+    surface_tree->setInputCloud(surface);  // one kd-tree for normals, SHOT and BOARD
     Normals::Ptr normals;
-    timed(PCL_SHIM_STAGE_NORMALS, [&] { normals = estimate_normals(cluster, params.normal_neighbours, "cluster"); });
-    Cloud::Ptr keypoints(new Cloud);
-    timed(PCL_SHIM_STAGE_KEYPOINTS, [&] {
-      pcl::UniformSampling<pcl::PointXYZ> sampling;
-      sampling.setInputCloud(cluster);
-      sampling.setRadiusSearch(params.scene_sampling_radius);
-      ConsoleCapture console;
-      sampling.filter(*keypoints);
-    });
+    timed(PCL_SHIM_STAGE_NORMALS,
+          [&] { normals = estimate_normals(surface, params.normal_neighbours, "cluster", surface_tree); });
+    Cloud::Ptr keypoints;
+    timed(PCL_SHIM_STAGE_KEYPOINTS,
+          [&] { keypoints = uniform_keypoints(surface, params.scene_sampling_radius, "cluster", true); });
     if (!keypoints->empty()) {
       Descriptors::Ptr descriptors;
-      timed(PCL_SHIM_STAGE_DESCRIPTORS,
-            [&] { descriptors = shot_descriptors(keypoints, normals, cluster, params.descriptor_radius, "cluster"); });
+      timed(PCL_SHIM_STAGE_DESCRIPTORS, [&] {
+        descriptors = shot_descriptors(keypoints, normals, surface, params.descriptor_radius, "cluster", surface_tree);
+      });
       pcl::Correspondences matches;
       timed(PCL_SHIM_STAGE_MATCHING, [&] {
-        pcl::Indices nearest(1);
-        std::vector<float> squared(1);
-        for (std::size_t i = 0; i < descriptors->size(); ++i) {
-          if (!finite_descriptor((*descriptors)[i])) continue;
-          if (model.descriptor_tree.nearestKSearch((*descriptors)[i], 1, nearest, squared) == 1 &&
-              squared[0] < params.max_descriptor_distance_squared)
-            matches.emplace_back(model.descriptor_keypoint[nearest[0]], static_cast<int>(i), squared[0]);
-        }
+        matches = match_exhaustively(model.descriptors, *descriptors, params.max_descriptor_distance_squared);
       });
       if (!matches.empty()) {
         Frames::Ptr frames;
-        timed(PCL_SHIM_STAGE_REFERENCE_FRAMES,
-              [&] { frames = board_frames(keypoints, normals, cluster, params.reference_frame_radius, "cluster"); });
+        timed(PCL_SHIM_STAGE_REFERENCE_FRAMES, [&] {
+          frames = board_frames(keypoints, normals, surface, params.reference_frame_radius, "cluster", surface_tree);
+        });
         timed(PCL_SHIM_STAGE_GROUPING,
               [&] { hypotheses = group(model.keypoints, model.frames, keypoints, frames, matches, params); });
       }
@@ -392,15 +132,18 @@ bool recognize_in_cluster(const PclShimModel &model, const Cloud::Ptr &cluster, 
 
   bool any = false;
   timed(PCL_SHIM_STAGE_VERIFICATION, [&] {
-    Tree::Ptr tree(new Tree);
-    tree->setInputCloud(cluster);
+    Tree::Ptr tree = surface_tree;
+    if (surface != cluster || surface->size() <= static_cast<std::size_t>(params.normal_neighbours)) {
+      tree.reset(new Tree);
+      tree->setInputCloud(cluster);
+    }
     ConsoleCapture console;  // ICP reports a hypothesis without close pairs as an error; it then keeps its pose
     for (std::size_t h = 0; h < hypotheses.size(); ++h) {
       Pose pose = hypotheses[h].pose;
       if (h >= grouped)  // a plane-aligned start is centimetres off: a coarse pass first
-        pose = refine(model.keypoints, cluster, tree, pose, 4 * params.icp_max_correspondence_distance,
+        pose = refine<NearestClosestPoints>(model.keypoints, cluster, tree, pose, 4 * params.icp_max_correspondence_distance,
                       params.icp_max_iterations);
-      pose = refine(model.keypoints, cluster, tree, pose, params.icp_max_correspondence_distance,
+      pose = refine<NearestClosestPoints>(model.keypoints, cluster, tree, pose, params.icp_max_correspondence_distance,
                     params.icp_max_iterations);
       Cloud moved;
       pcl::transformPointCloud(*model.cloud, moved, pose);
@@ -438,26 +181,15 @@ int32_t pcl_shim_model_new(const PclShimCloudView *cloud, const PclShimModelPara
     model->params = *params;
     const PclShimRecognitionParams &p = params->recognition;
     model->cloud = finite_cloud(*cloud, "model");
+    if (params->voxel_leaf > 0) model->cloud = voxel_centroids(*model->cloud, params->voxel_leaf);
     const Normals::Ptr normals = estimate_normals(model->cloud, p.normal_neighbours, "model");
     model->keypoints = uniform_keypoints(model->cloud, p.model_sampling_radius, "model");
     const Descriptors::Ptr all = shot_descriptors(model->keypoints, normals, model->cloud, p.descriptor_radius, "model");
     model->frames = board_frames(model->keypoints, normals, model->cloud, p.reference_frame_radius, "model");
-    model->descriptors.reset(new Descriptors);
-    for (std::size_t i = 0; i < all->size(); ++i)
-      if (finite_descriptor((*all)[i])) {
-        model->descriptors->push_back((*all)[i]);
-        model->descriptor_keypoint.push_back(static_cast<int>(i));
-      }
-    if (model->descriptors->empty())
+    model->descriptors = descriptor_matrix(*all);
+    if (model->descriptors.index.empty())
       fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "the model has no finite SHOT descriptor (too few points within descriptor_radius " +
                                                 number(p.descriptor_radius) + " of its keypoints)");
-    model->descriptors->width = static_cast<uint32_t>(model->descriptors->size());
-    model->descriptors->height = 1;
-    model->descriptors->is_dense = true;
-    {
-      ConsoleCapture console;
-      model->descriptor_tree.setInputCloud(model->descriptors);
-    }
     model->point_tree.setInputCloud(model->cloud);
     Eigen::Vector4f centroid;
     pcl::compute3DCentroid(*model->cloud, centroid);
@@ -485,14 +217,12 @@ int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_m
       if (models[m] == nullptr) fail(OBJSEARCH_SHIM_INVALID_ARGUMENT, "model " + std::to_string(m) + " is NULL");
     check_segmentation_params(*params);
     check_view(scene);
-    double seconds[PCL_SHIM_SCENE_STAGE_COUNT] = {};
-    double recognition_seconds[PCL_SHIM_STAGE_COUNT] = {};
-    const Segmentation s = segment(*scene, *params, seconds);
+    const Segmentation s = segment(*scene, *params, *out);
     std::vector<PclShimSceneInstance> instances;
     for (std::size_t c = 0; c < s.clusters.size(); ++c)
       for (std::size_t m = 0; m < num_models; ++m) {
         PclShimSceneInstance best{};
-        if (recognize_in_cluster(*models[m], s.clusters[c], s.plane, &best, recognition_seconds)) {
+        if (recognize_in_cluster(*models[m], s.clusters[c], s.plane, &best, *out)) {
           best.model = static_cast<uint32_t>(m);
           best.cluster = static_cast<uint32_t>(c);
           instances.push_back(best);
@@ -509,6 +239,7 @@ int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_m
     out->num_instances = instances.size();
     out->finite_points = s.finite_points;
     out->region_points = s.region_points;
+    out->downsampled_points = s.downsampled_points;
     out->plane_points = s.plane_points;
     out->num_clusters = s.clusters.size();
     if (!s.clusters.empty()) {
@@ -516,8 +247,6 @@ int32_t pcl_shim_recognize_scene(const PclShimModel *const *models, size_t num_m
       if (out->cluster_points == nullptr) throw std::bad_alloc();
       for (std::size_t c = 0; c < s.clusters.size(); ++c) out->cluster_points[c] = s.clusters[c]->size();
     }
-    std::copy(std::begin(seconds), std::end(seconds), out->seconds);
-    std::copy(std::begin(recognition_seconds), std::end(recognition_seconds), out->recognition_seconds);
   });
 }
 

@@ -24,6 +24,11 @@ pub struct ModelParams {
     /// When positive and the scene's plane was found: this many extra hypotheses per cluster that stand the
     /// model's +z on the plane's normal over the cluster, turned in equal steps (0: correspondence grouping only).
     pub plane_aligned_hypotheses: u32,
+    /// When positive: the model's points become the centroids of its voxels of this edge (m), and a cluster's
+    /// features are computed on its own voxel grid of this edge (ICP and verification use the cluster as
+    /// segmented); 0 (the default of older model files): full resolution.
+    #[serde(default)]
+    pub voxel_leaf: f32,
 }
 
 impl ModelParams {
@@ -45,18 +50,21 @@ impl ModelParams {
             },
             min_explained_fraction: 0.8,
             plane_aligned_hypotheses: 8,
+            voxel_leaf: 0.0,
         }
     }
 }
 
 impl Default for ModelParams {
     /// PCL's tutorial parameters (a single-view model such as the milk scan), without plane-aligned
-    /// hypotheses; half the cluster must lie on the model.
+    /// hypotheses; half the cluster must lie on the model; features on a 5 mm voxel grid (the perception
+    /// notes' front end).
     fn default() -> Self {
         ModelParams {
             recognition: RecognitionParams::default(),
             min_explained_fraction: 0.5,
             plane_aligned_hypotheses: 0,
+            voxel_leaf: 0.005,
         }
     }
 }
@@ -80,6 +88,7 @@ impl Model {
             plane_aligned_hypotheses: i32::try_from(params.plane_aligned_hypotheses).map_err(
                 |_| ShimError::invalid_argument("plane_aligned_hypotheses is too large"),
             )?,
+            voxel_leaf: params.voxel_leaf,
         };
         let view = cloud.view();
         let mut raw = std::ptr::null_mut();
@@ -110,6 +119,9 @@ pub struct SegmentationParams {
     pub roi_min: [f32; 3],
     /// The far corner of the region of interest.
     pub roi_max: [f32; 3],
+    /// When positive, the region's points are replaced by the centroids of its voxels of this edge (m) before
+    /// the plane is sought; 0: full resolution.
+    pub voxel_leaf: f32,
     /// The scene's up direction in the cloud's frame, when known: the plane must then be horizontal (within
     /// `plane_max_tilt`) and only what lies above it is kept. Unknown: any plane, the origin's side kept.
     pub up: Option<[f32; 3]>,
@@ -130,19 +142,20 @@ pub struct SegmentationParams {
 }
 
 impl Default for SegmentationParams {
-    /// The whole cloud, up unknown, a 1 cm plane from 200 RANSAC iterations holding at least 10 % of the
-    /// points, clusters of 200 to 100,000 points 1 cm apart.
+    /// The whole cloud on a 5 mm voxel grid (the perception notes' front end), up unknown, a 1 cm plane from
+    /// 200 RANSAC iterations holding at least 10 % of the points, clusters of 40 to 100,000 points 1 cm apart.
     fn default() -> Self {
         SegmentationParams {
             roi_min: [f32::NEG_INFINITY; 3],
             roi_max: [f32::INFINITY; 3],
+            voxel_leaf: 0.005,
             up: None,
             plane_max_tilt: 0.2,
             plane_distance: 0.01,
             plane_iterations: 200,
             min_plane_fraction: 0.1,
             cluster_tolerance: 0.01,
-            min_cluster_points: 200,
+            min_cluster_points: 40,
             max_cluster_points: 100_000,
         }
     }
@@ -150,11 +163,12 @@ impl Default for SegmentationParams {
 
 impl SegmentationParams {
     /// For a cloud in a robot's base frame (+z up): objects on a horizontal surface from 0.2 to 2.5 m ahead,
-    /// 1.5 m to either side, 0.2 to 2 m above the floor; clusters of 100 to 50,000 points.
+    /// 1.5 m to either side, 0.2 to 2 m above the floor, at full resolution; clusters of 100 to 50,000 points.
     pub fn tabletop_in_base() -> SegmentationParams {
         SegmentationParams {
             roi_min: [0.2, -1.5, 0.2],
             roi_max: [2.5, 1.5, 2.0],
+            voxel_leaf: 0.0,
             up: Some([0.0, 0.0, 1.0]),
             plane_max_tilt: 0.15,
             min_plane_fraction: 0.05,
@@ -175,6 +189,7 @@ impl SegmentationParams {
         Ok(sys::PclShimSegmentationParams {
             roi_min: self.roi_min,
             roi_max: self.roi_max,
+            voxel_leaf: self.voxel_leaf,
             up: self.up.unwrap_or([0.0; 3]),
             plane_max_tilt: self.plane_max_tilt,
             plane_distance: self.plane_distance,
@@ -194,6 +209,8 @@ pub enum SceneStage {
     NanRemoval,
     /// The region-of-interest box.
     Region,
+    /// The region's voxel grid.
+    Downsampling,
     /// RANSAC of the dominant plane and removal of its points.
     Plane,
     /// Euclidean clustering.
@@ -202,9 +219,10 @@ pub enum SceneStage {
 
 impl SceneStage {
     /// Every segmentation stage, in order.
-    pub const ALL: [SceneStage; 4] = [
+    pub const ALL: [SceneStage; 5] = [
         SceneStage::NanRemoval,
         SceneStage::Region,
+        SceneStage::Downsampling,
         SceneStage::Plane,
         SceneStage::Clusters,
     ];
@@ -214,6 +232,7 @@ impl SceneStage {
         match self {
             SceneStage::NanRemoval => "NaN removal",
             SceneStage::Region => "region of interest",
+            SceneStage::Downsampling => "voxel grid",
             SceneStage::Plane => "plane removal",
             SceneStage::Clusters => "clustering",
         }
@@ -243,14 +262,21 @@ pub struct SceneRecognition {
     pub finite_points: usize,
     /// Points in the region of interest.
     pub region_points: usize,
+    /// Points after the voxel grid (the region's points without one).
+    pub downsampled_points: usize,
     /// Points of the removed plane (0 when no plane was removed).
     pub plane_points: usize,
     /// Points of every cluster kept, largest first.
     pub cluster_points: Vec<usize>,
     /// Wall-clock time of each segmentation stage.
-    pub segmentation_times: [(SceneStage, Duration); 4],
+    pub segmentation_times: [(SceneStage, Duration); 5],
     /// Wall-clock time of each recognition stage, summed over models and clusters.
     pub recognition_times: [(Stage, Duration); 7],
+    /// CPU time (every thread of the process) of each segmentation stage: beside the wall-clock time, what a
+    /// loaded machine does not inflate.
+    pub segmentation_cpu_times: [(SceneStage, Duration); 5],
+    /// CPU time (every thread of the process) of each recognition stage, summed over models and clusters.
+    pub recognition_cpu_times: [(Stage, Duration); 7],
 }
 
 impl SceneRecognition {
@@ -264,6 +290,16 @@ impl SceneRecognition {
         let seg: Duration = self.segmentation_times.iter().map(|(_, t)| *t).sum();
         seg + self
             .recognition_times
+            .iter()
+            .map(|(_, t)| *t)
+            .sum::<Duration>()
+    }
+
+    /// The CPU time of all stages together.
+    pub fn total_cpu_time(&self) -> Duration {
+        let seg: Duration = self.segmentation_cpu_times.iter().map(|(_, t)| *t).sum();
+        seg + self
+            .recognition_cpu_times
             .iter()
             .map(|(_, t)| *t)
             .sum::<Duration>()
@@ -310,6 +346,7 @@ pub fn recognize_scene(
             .collect(),
         finite_points: raw.finite_points,
         region_points: raw.region_points,
+        downsampled_points: raw.downsampled_points,
         plane_points: raw.plane_points,
         cluster_points: if raw.num_clusters == 0 {
             Vec::new()
@@ -319,6 +356,9 @@ pub fn recognize_scene(
         },
         segmentation_times: SceneStage::ALL.map(|s| (s, secs(raw.seconds[s as usize]))),
         recognition_times: Stage::ALL.map(|s| (s, secs(raw.recognition_seconds[s as usize]))),
+        segmentation_cpu_times: SceneStage::ALL.map(|s| (s, secs(raw.cpu_seconds[s as usize]))),
+        recognition_cpu_times: Stage::ALL
+            .map(|s| (s, secs(raw.recognition_cpu_seconds[s as usize]))),
     })
 }
 

@@ -78,7 +78,19 @@ fn bad_parameters_are_refused_by_name() {
     };
     let err = Model::new(&milk, &p).err().unwrap();
     assert!(err.to_string().contains("min_explained_fraction"), "{err}");
+    let p = ModelParams {
+        voxel_leaf: f32::NAN,
+        ..ModelParams::default()
+    };
+    let err = Model::new(&milk, &p).err().unwrap();
+    assert!(err.to_string().contains("voxel_leaf"), "{err}");
     let model = Model::new(&milk, &ModelParams::default()).unwrap();
+    let s = SegmentationParams {
+        voxel_leaf: -0.005,
+        ..SegmentationParams::default()
+    };
+    let err = recognize_scene(&[&model], &milk, &s).unwrap_err();
+    assert!(err.to_string().contains("voxel_leaf"), "{err}");
     let mut s = SegmentationParams::default();
     s.roi_min[2] = 2.0;
     s.roi_max[2] = 1.0;
