@@ -3,10 +3,14 @@
 //! verification per cluster) measured beside PCL's correspondence-grouping tutorial pipeline with its default
 //! parameters (`pcl_sys::recognize`, on the whole scene).
 //!
-//! `milk`: PCL's milk-carton scene; each pipeline's per-stage median time over `--repeat` runs and the pose's
-//! distance from the truth (the identity: the model is a crop of the scene). `rendered`: recall and precision
-//! over seeded rendered table-top scenes (`train3d::scenes`) with the models of a model file, with and
-//! without objsearch's plane-aligned hypotheses.
+//! `milk`: PCL's milk-carton scene; each pipeline's per-stage median wall-clock and CPU time over `--repeat`
+//! runs and the pose's distance from the truth (the identity: the model is a crop of the scene): PCL's
+//! tutorial, paper A on every point, and paper A on the perception notes' 5 mm voxel grid (the defaults).
+//! `rendered`: recall and precision over seeded rendered table-top scenes (`train3d::scenes`) with the models
+//! of a model file, with and without objsearch's plane-aligned hypotheses; every false positive and every
+//! missed target is described on stderr; `--voxel-leaf`, `--min-inlier-fraction`, `--min-explained-fraction`
+//! and `--inlier-distance` replace the model file's values (tune them on seeds disjoint from the reported
+//! ones, 1001.. against the reported 1..).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -55,13 +59,36 @@ enum Command {
         /// Number of scenes.
         #[arg(long, default_value_t = 60)]
         scenes: u64,
-        /// Seed of the first scene (the reported seeds are 1..; parameters were tuned on 1000..).
+        /// Seed of the first scene (the reported seeds are 1..; parameters are tuned on 1001..).
         #[arg(long, default_value_t = 1)]
         first_seed: u64,
         /// A target must show at least this fraction of itself to count in recall.
         #[arg(long, default_value_t = 0.5)]
         min_visible: f64,
+        #[command(flatten)]
+        overrides: Overrides,
     },
+}
+
+/// Values that replace the model file's and the segmentation's for one run of the rendered benchmark (for
+/// tuning on seeds disjoint from the reported ones).
+#[derive(clap::Args, Clone, Copy)]
+struct Overrides {
+    /// Voxel edge (m) of the scene's and every model's voxel grid (0: full resolution).
+    #[arg(long)]
+    voxel_leaf: Option<f32>,
+    /// Every model's minimum fraction of its points near the cluster.
+    #[arg(long)]
+    min_inlier_fraction: Option<f32>,
+    /// Every model's minimum fraction of the cluster's points near the model.
+    #[arg(long)]
+    min_explained_fraction: Option<f32>,
+    /// Every model's inlier distance (m).
+    #[arg(long)]
+    inlier_distance: Option<f32>,
+    /// Runs only this row (1: correspondence grouping alone, 2: with plane-aligned hypotheses).
+    #[arg(long)]
+    row: Option<usize>,
 }
 
 fn main() -> ExitCode {
@@ -78,7 +105,8 @@ fn main() -> ExitCode {
             scenes,
             first_seed,
             min_visible,
-        } => rendered(&world, &models, scenes, first_seed, min_visible),
+            overrides,
+        } => rendered(&world, &models, scenes, first_seed, min_visible, overrides),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -123,11 +151,14 @@ fn pose_error(pose: &[f32; 16], r_true: &Matrix3<f64>, t_true: &Vector3<f64>) ->
     ((t - t_true).norm(), delta.angle().to_degrees())
 }
 
+/// One stage's name and the wall-clock and (when measured) CPU seconds of every run.
+type StageRuns = (&'static str, Vec<f64>, Option<Vec<f64>>);
+
 /// One pipeline's runs on the milk scene: per stage (segmentation stages first) the wall-clock and CPU time
 /// of every run (CPU `None` where the pipeline does not measure it), the whole call's, and the best pose.
 struct MilkRow {
     name: &'static str,
-    stages: Vec<(&'static str, Vec<f64>, Option<Vec<f64>>)>,
+    stages: Vec<StageRuns>,
     walls: Vec<f64>,
     cpus: Vec<f64>,
     pose: Option<[f32; 16]>,
@@ -136,7 +167,7 @@ struct MilkRow {
 
 impl MilkRow {
     fn new(name: &'static str) -> MilkRow {
-        let mut stages: Vec<(&'static str, Vec<f64>, Option<Vec<f64>>)> = Vec::new();
+        let mut stages: Vec<StageRuns> = Vec::new();
         for s in pcl_sys::SceneStage::ALL {
             stages.push((s.name(), Vec::new(), Some(Vec::new())));
         }
@@ -359,6 +390,7 @@ fn rendered(
     scenes: u64,
     first_seed: u64,
     min_visible: f64,
+    overrides: Overrides,
 ) -> Result<(), String> {
     let world = World::load(world_path).map_err(|e| e.to_string())?;
     let all = world.scene();
@@ -368,10 +400,15 @@ fn rendered(
         .iter()
         .filter_map(|o| all.solids.iter().find(|s| s.name == o.name).cloned())
         .collect();
-    let rows: [(&str, bool); 2] = [
+    let rows: Vec<(&str, bool)> = [
         ("paper A (correspondence grouping)", false),
         ("+ plane-aligned hypotheses (objsearch)", true),
-    ];
+    ]
+    .into_iter()
+    .enumerate()
+    .filter(|(k, _)| overrides.row.is_none_or(|r| r == k + 1))
+    .map(|(_, row)| row)
+    .collect();
     let mut prepared: Vec<Vec<Model>> = Vec::new();
     for &(_, aligned) in &rows {
         let mut models = Vec::new();
@@ -380,12 +417,23 @@ fn rendered(
             if !aligned {
                 m.params.plane_aligned_hypotheses = 0;
             }
+            let p = &mut m.params;
+            p.voxel_leaf = overrides.voxel_leaf.unwrap_or(p.voxel_leaf);
+            let r = &mut p.recognition;
+            r.min_inlier_fraction = overrides
+                .min_inlier_fraction
+                .unwrap_or(r.min_inlier_fraction);
+            r.inlier_distance = overrides.inlier_distance.unwrap_or(r.inlier_distance);
+            p.min_explained_fraction = overrides
+                .min_explained_fraction
+                .unwrap_or(p.min_explained_fraction);
             models.push(m.prepare()?);
         }
         prepared.push(models);
     }
     let names: Vec<&str> = file.models.iter().map(|m| m.instance.as_str()).collect();
-    let segmentation = SegmentationParams::tabletop_in_base();
+    let mut segmentation = SegmentationParams::tabletop_in_base();
+    segmentation.voxel_leaf = overrides.voxel_leaf.unwrap_or(segmentation.voxel_leaf);
     let rig = Rig::default();
     let mut scores: Vec<Score> = rows.iter().map(|_| Score::default()).collect();
     for seed in first_seed..first_seed + scenes {
@@ -404,8 +452,8 @@ fn rendered(
             let score = &mut scores[row];
             score.seconds.push(start.elapsed().as_secs_f64());
             eprintln!(
-                "objsearch-bench3d: scene {seed}, row {}: clusters of {:?} points, {} accepted, {:.2} s",
-                row + 1,
+                "objsearch-bench3d: scene {seed}, {}: clusters of {:?} points, {} accepted, {:.2} s",
+                rows[row].0,
                 found.cluster_points,
                 found.accepted().count(),
                 start.elapsed().as_secs_f64()
@@ -430,13 +478,70 @@ fn rendered(
                             .errors_m
                             .push((truth.pose_in_base.translation.vector - t).norm());
                     }
-                    None => score.false_positives += 1,
+                    None => {
+                        score.false_positives += 1;
+                        let nearest = scene
+                            .targets
+                            .iter()
+                            .map(|truth| {
+                                (
+                                    (truth.pose_in_base.translation.vector - t).norm(),
+                                    truth.name.as_str(),
+                                )
+                            })
+                            .min_by(|a, b| a.0.total_cmp(&b.0));
+                        eprintln!(
+                            "objsearch-bench3d: scene {seed}, {}: false {} in cluster {} ({} points): inliers \
+                             {:.2}, explained {:.2}, {} correspondences; nearest target {:?}",
+                            rows[row].0,
+                            names[i.model],
+                            i.cluster,
+                            found.cluster_points[i.cluster],
+                            i.instance.inlier_fraction,
+                            i.explained_fraction,
+                            i.instance.correspondences,
+                            nearest
+                        );
+                    }
                 }
             }
             for (k, truth) in scene.targets.iter().enumerate() {
                 if truth.visible_fraction >= min_visible {
                     score.required += 1;
                     score.found_required += usize::from(matched[k]);
+                }
+                if !matched[k] {
+                    let position = truth.pose_in_base.translation.vector;
+                    let best = found
+                        .instances
+                        .iter()
+                        .filter(|i| names[i.model] == truth.name)
+                        .map(|i| {
+                            let t = Vector3::new(
+                                f64::from(i.instance.pose[3]),
+                                f64::from(i.instance.pose[7]),
+                                f64::from(i.instance.pose[11]),
+                            );
+                            ((t - position).norm(), i)
+                        })
+                        .min_by(|a, b| a.0.total_cmp(&b.0));
+                    eprintln!(
+                        "objsearch-bench3d: scene {seed}, {}: missed {} ({:.0} % visible, at {:.2} m); nearest \
+                         hypothesis: {}",
+                        rows[row].0,
+                        truth.name,
+                        truth.visible_fraction * 100.0,
+                        position.norm(),
+                        best.map_or("none".to_string(), |(d, i)| format!(
+                            "{:.3} m off in cluster {} ({} points), inliers {:.2}, explained {:.2}, accepted {}",
+                            d,
+                            i.cluster,
+                            found.cluster_points[i.cluster],
+                            i.instance.inlier_fraction,
+                            i.explained_fraction,
+                            i.instance.accepted
+                        ))
+                    );
                 }
             }
         }
