@@ -35,7 +35,9 @@ impl ModelParams {
     /// For a model merged from rendered views all around an object (`train3d`): seen from one side, a fifth
     /// of its points suffices, but 80 % of the cluster must lie on it; keypoints 2 cm apart on both sides and
     /// wider descriptors (3 cm) for small clusters, 20 ICP iterations; 8 plane-aligned hypotheses (the
-    /// model's +z is up).
+    /// model's +z is up); features on the 5 mm voxel grid of the perception notes; inliers within 5 mm
+    /// (tuned on bench3d rendered seeds 1001..1025, against 8 mm: precision 0.90 instead of about 0.55, recall
+    /// 0.76 instead of 0.85: clutter cylinders of a can's size were accepted as the can).
     pub fn rendered() -> ModelParams {
         ModelParams {
             recognition: RecognitionParams {
@@ -44,13 +46,13 @@ impl ModelParams {
                 descriptor_radius: 0.03,
                 reference_frame_radius: 0.03,
                 icp_max_iterations: 20,
-                inlier_distance: 0.008,
+                inlier_distance: 0.005,
                 min_inlier_fraction: 0.2,
                 ..RecognitionParams::default()
             },
             min_explained_fraction: 0.8,
             plane_aligned_hypotheses: 8,
-            voxel_leaf: 0.0,
+            voxel_leaf: 0.005,
         }
     }
 }
@@ -163,12 +165,12 @@ impl Default for SegmentationParams {
 
 impl SegmentationParams {
     /// For a cloud in a robot's base frame (+z up): objects on a horizontal surface from 0.2 to 2.5 m ahead,
-    /// 1.5 m to either side, 0.2 to 2 m above the floor, at full resolution; clusters of 100 to 50,000 points.
+    /// 1.5 m to either side, 0.2 to 2 m above the floor, on a 5 mm voxel grid; clusters of 100 to 50,000 points.
     pub fn tabletop_in_base() -> SegmentationParams {
         SegmentationParams {
             roi_min: [0.2, -1.5, 0.2],
             roi_max: [2.5, 1.5, 2.0],
-            voxel_leaf: 0.0,
+            voxel_leaf: 0.005,
             up: Some([0.0, 0.0, 1.0]),
             plane_max_tilt: 0.15,
             min_plane_fraction: 0.05,
