@@ -22,14 +22,19 @@
 //! - a server that stops publishing status for [`Config::status_timeout`], or that nothing subscribes to the
 //!   goal topic of any more, has vanished: the goal in progress is reported [`Outcome::ServerVanished`];
 //! - a lost result (the status list shows the goal ended, no result follows within [`Config::result_grace`])
-//!   is reported from the status; a goal the server forgets (a restarted server's status list lacks it) or
-//!   never shows within [`Config::ack_timeout`] is reported [`Outcome::NotArrived`].
+//!   is reported from the status; a goal the server forgets (a restarted server's status list lacks it) is
+//!   reported [`Outcome::NotArrived`];
+//! - a goal the server does not show within [`Config::ack_timeout`] is sent once more under the same id
+//!   (actionlib servers ignore a repeated id; a publisher may keep the connection of a server that died and
+//!   came back until a write to it fails), and reported [`Outcome::NotArrived`] when it is not shown within
+//!   another [`Config::ack_timeout`].
 
 #![warn(missing_docs)]
 
 mod dispatcher;
 
 pub use dispatcher::{ActiveGoal, Dispatcher};
+pub use goalstatus::GoalState;
 pub use gridmap::Pose2;
 
 /// The client's timeouts, in seconds; [`Config::default`] holds the documented defaults.
@@ -77,53 +82,6 @@ impl Config {
             }
         }
         Ok(())
-    }
-}
-
-/// actionlib_msgs/GoalStatus codes: where the server says a goal stands.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GoalState {
-    /// Received, not yet processed (0).
-    Pending = 0,
-    /// Being processed (1).
-    Active = 1,
-    /// Ended by a cancel request or a newer goal after it started (2).
-    Preempted = 2,
-    /// Ended at its goal (3).
-    Succeeded = 3,
-    /// Ended because the server could not reach it (4).
-    Aborted = 4,
-    /// Refused without being processed (5).
-    Rejected = 5,
-    /// Being cancelled after it started (6).
-    Preempting = 6,
-    /// Being cancelled before it started (7).
-    Recalling = 7,
-    /// Cancelled before it started (8).
-    Recalled = 8,
-    /// Unknown to the server (9; actionlib clients use it, servers do not send it).
-    Lost = 9,
-}
-
-impl GoalState {
-    /// The state of a GoalStatus code; `None` for a code actionlib does not define.
-    pub fn from_code(code: u8) -> Option<GoalState> {
-        use GoalState::*;
-        [
-            Pending, Active, Preempted, Succeeded, Aborted, Rejected, Preempting, Recalling,
-            Recalled, Lost,
-        ]
-        .get(code as usize)
-        .copied()
-    }
-
-    /// Whether the goal is over.
-    pub fn is_terminal(self) -> bool {
-        use GoalState::*;
-        matches!(
-            self,
-            Preempted | Succeeded | Aborted | Rejected | Recalled | Lost
-        )
     }
 }
 
