@@ -10,9 +10,11 @@
      the target (measured: found in 43 s, 31 m); with the east door closing 8 s after the launch it goes round
      through the west door. base_sim drives at `speed` m/s (the real robot's 0.5 m/s makes a test slow).
      rviz:=true shows the map, the robot, the target's heat map, the hot-spot plan and the goal
-     (launch/office_search.rviz; the heat-map display follows the target named coke).
+     (launch/office_search.rviz; the heat-map display follows the target named coke). map_topic:=revised_map
+     has base_sim and vs_planner plan on the mapper's grid (tests/mapper_reroute.test adds rgbd_sim and the
+     mapper) instead of map_server's; the detector always sees map_server's.
      roslaunch objsearch office_search.launch [target:=coke] [x:=40.5 y:=13.0] [start_x:=28.0 start_y:=7.0]
-       [close_door:=conference_room_door_2] [close_after:=8] [seed:=1] [speed:=2.0] [rviz:=true] -->
+       [close_door:=conference_room_door_2] [close_after:=8] [seed:=1] [speed:=2.0] [rviz:=true] [map_topic:=map] -->
 <launch>
   <arg name="target" default="coke" doc="the target's name"/>
   <arg name="x" default="40.5" doc="where the target is: x in the map frame (m)"/>
@@ -25,12 +27,14 @@
   <arg name="seed" default="1" doc="seed of the simulated detector's noise"/>
   <arg name="speed" default="2.0" doc="base_sim's top speed (m/s)"/>
   <arg name="rviz" default="false" doc="open rviz on the search"/>
+  <arg name="map_topic" default="map" doc="the map base_sim and vs_planner plan on"/>
   <arg name="config" value="$(find objsearch)/config/vs_planner.yaml"/>
 
   <node pkg="objsearch" type="map_server" name="map_server" args="$(find objsearch)/maps/office_floor.yaml" required="true">
     <param name="layout" value="$(find objsearch)/maps/office_floor.layout.yaml"/>
   </node>
   <node pkg="objsearch" type="base_sim" name="base_sim" required="true" output="screen">
+    <remap from="map" to="$(arg map_topic)"/>
     <param name="x" value="$(arg start_x)"/>
     <param name="y" value="$(arg start_y)"/>
     <param name="yaw" value="$(arg start_yaw)"/>
@@ -43,6 +47,7 @@
     <param name="seed" value="$(arg seed)"/>
   </node>
   <node pkg="objsearch" type="vs_planner" name="vs_planner" required="true" output="screen">
+    <remap from="map" to="$(arg map_topic)"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="baseline" value="$(find objsearch)/config/baseline-7x7.json"/>
     <param name="targets" value="$(arg target)"/>

@@ -88,6 +88,37 @@ def agreement(mine, theirs, seen, w, h):
     return hits, total
 
 
+def match_static_map(test, projected, static, name):
+    """How the mapper's projection (-1 where the sensors saw nothing) matches the static map on the cells the
+    sensors saw (a cell within one of a known one): the fraction of its occupied cells within one cell of a static
+    occupied cell (precision) and of the static occupied cells within one cell of one of its (recall); printed,
+    with a sample of the stray occupied cells."""
+    w, h, p = cells(projected)
+    sw, sh, s = cells(static)
+    test.assertEqual((w, h), (sw, sh), "the grid keeps the static map's geometry")
+    occupied = {(k % w, k // w) for k, v in enumerate(p) if v == 100}
+    walls = {(k % w, k // w) for k, v in enumerate(s) if v >= 65}
+    known = {(k % w, k // w) for k, v in enumerate(p) if v != -1}
+
+    def seen(i, j):
+        return any((i + di, j + dj) in known for di in (-1, 0, 1) for dj in (-1, 0, 1))
+
+    hits, total = agreement(occupied, walls, seen, w, h)
+    back, seen_walls = agreement(walls, occupied, seen, w, h)
+    precision = hits / float(max(total, 1))
+    recall = back / float(max(seen_walls, 1))
+    print("%s: %d cells seen, %d occupied: %.1f %% within one cell of the static map's walls and furniture; "
+          "%d static occupied cells seen: %.1f %% within one cell of an occupied cell"
+          % (name, len(known), total, 100 * precision, seen_walls, 100 * recall))
+    r, ox, oy = projected.info.resolution, projected.info.origin.position.x, projected.info.origin.position.y
+    stray = sorted((round(ox + (i + 0.5) * r, 3), round(oy + (j + 0.5) * r, 3)) for (i, j) in occupied
+                   if not any((i + di, j + dj) in walls for di in (-2, -1, 0, 1, 2) for dj in (-2, -1, 0, 1, 2)))
+    print("%s: %d occupied cells more than two cells from the static map's, e.g. %s"
+          % (name, len(stray), stray[::max(1, len(stray) // 25)]))
+    return {"seen": len(known), "occupied": total, "precision": precision, "seen_static": seen_walls,
+            "recall": recall}
+
+
 def door_columns(grid):
     """The cells of the door's opening, column by column across it (x), leaving out the columns at its jambs."""
     r, ox, oy = grid.info.resolution, grid.info.origin.position.x, grid.info.origin.position.y
@@ -126,30 +157,10 @@ class CheckMapper(unittest.TestCase):
             self.drive(x, y, yaw)
             time.sleep(2.0)  # a few integrations at the viewpoint
         projected = self.projected.get(after=time.time() - 0.5, timeout=10.0)
-        w, h, p = cells(projected)
-        sw, sh, s = cells(self.static)
-        self.assertEqual((w, h), (sw, sh), "the grid keeps the static map's geometry")
-        occupied = {(k % w, k // w) for k, v in enumerate(p) if v == 100}
-        walls = {(k % w, k // w) for k, v in enumerate(s) if v >= 65}
-        known = {(k % w, k // w) for k, v in enumerate(p) if v != -1}
-
-        def seen(i, j):
-            return any((i + di, j + dj) in known for di in (-1, 0, 1) for dj in (-1, 0, 1))
-
-        hits, total = agreement(occupied, walls, seen, w, h)
-        back, seen_walls = agreement(walls, occupied, seen, w, h)
-        precision = hits / float(total)
-        recall = back / float(max(seen_walls, 1))
-        print("mapper: %d cells seen, %d occupied: %.1f %% within one cell of the static map's walls and furniture; "
-              "%d static occupied cells seen: %.1f %% within one cell of an occupied cell"
-              % (len(known), total, 100 * precision, seen_walls, 100 * recall))
-        r, ox, oy = projected.info.resolution, projected.info.origin.position.x, projected.info.origin.position.y
-        stray = sorted((round(ox + (i + 0.5) * r, 3), round(oy + (j + 0.5) * r, 3)) for (i, j) in occupied
-                       if not any((i + di, j + dj) in walls for di in (-2, -1, 0, 1, 2) for dj in (-2, -1, 0, 1, 2)))
-        print("mapper: %d occupied cells more than two cells from the static map's, e.g. %s" % (len(stray), stray[::max(1, len(stray) // 25)]))
-        self.assertGreater(total, 300, "the drive saw few occupied cells")
-        self.assertGreaterEqual(precision, 0.95)
-        self.assertGreaterEqual(recall, 0.95)
+        m = match_static_map(self, projected, self.static, "mapper")
+        self.assertGreater(m["occupied"], 300, "the drive saw few occupied cells")
+        self.assertGreaterEqual(m["precision"], 0.95)
+        self.assertGreaterEqual(m["recall"], 0.95)
 
     def test_2_a_closed_door_shows_closed_within_seconds(self):
         self.drive(*FACING_DOOR)

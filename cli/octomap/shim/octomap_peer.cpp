@@ -21,7 +21,7 @@ double thread_cpu_ms() {
 }  // namespace
 
 extern "C" int32_t octomap_peer_insert(const float *xyz, size_t num_points, const double *pose, double resolution,
-                                       double max_range, int32_t discretize, double *wall_ms, double *cpu_ms,
+                                       double max_range, int32_t discretize, int32_t lazy, double *wall_ms, double *cpu_ms,
                                        size_t *leaves, ObjsearchShimError *err) {
   return objsearch_shim::guarded(err, "octomap", [&] {
     if (xyz == nullptr || pose == nullptr || wall_ms == nullptr || cpu_ms == nullptr || leaves == nullptr)
@@ -39,7 +39,11 @@ extern "C" int32_t octomap_peer_insert(const float *xyz, size_t num_points, cons
       const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
       if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) cloud.push_back(x, y, z);
     }
-    tree.insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, max_range, false, discretize != 0);
+    tree.insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, max_range, lazy != 0, discretize != 0);
+    if (lazy != 0) {
+      tree.updateInnerOccupancy();
+      tree.prune();
+    }
     *cpu_ms = thread_cpu_ms() - cpu_start;
     *wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     *leaves = tree.getNumLeafNodes();

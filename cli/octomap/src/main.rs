@@ -97,13 +97,21 @@ struct InsertReport {
     max_range: f64,
     discretize: bool,
     ours: Side,
+    /// octomap's own insertPointCloud as it is called by default (inner nodes updated after every voxel).
     octomap: Side,
+    /// octomap's own insertPointCloud with lazy_eval, then one updateInnerOccupancy and a prune.
+    octomap_lazy: Side,
     /// Ours over octomap's own, median CPU time.
     cpu_ratio: f64,
     /// Ours over octomap's own, median wall time.
     wall_ratio: f64,
+    /// Ours over octomap's own lazy insertion, median CPU time.
+    cpu_ratio_lazy: f64,
+    /// Ours over octomap's own lazy insertion, median wall time.
+    wall_ratio_lazy: f64,
     ours_leaves: usize,
     octomap_leaves: usize,
+    octomap_lazy_leaves: usize,
 }
 
 #[derive(Serialize)]
@@ -169,8 +177,8 @@ fn ours(args: &Args, cloud: &pcd::Cloud) -> Result<(f64, f64, usize), String> {
     Ok((wall, cpu, leaves))
 }
 
-/// The same through the C++ peer, octomap's own call.
-fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(f64, f64, usize), String> {
+/// The same through the C++ peer, octomap's own call, with or without its lazy evaluation.
+fn peer(args: &Args, cloud: &pcd::Cloud, lazy: bool) -> Result<(f64, f64, usize), String> {
     let p = &cloud.pose;
     let pose = [
         p.translation[0],
@@ -190,6 +198,7 @@ fn peer(args: &Args, cloud: &pcd::Cloud) -> Result<(f64, f64, usize), String> {
             args.resolution,
             args.max_range,
             i32::from(args.discretize),
+            i32::from(lazy),
             &mut wall,
             &mut cpu,
             &mut leaves,
@@ -257,24 +266,29 @@ fn run(args: Args) -> Result<(), String> {
     let first = pcd::read(&args.cloud)?;
     // Alternating, so that both sides see the same machine load; one untimed pair first.
     ours(&args, &first)?;
-    peer(&args, &first)?;
-    let (mut o, mut q) = ((vec![], vec![]), (vec![], vec![]));
-    let (mut ours_leaves, mut octomap_leaves) = (0, 0);
+    peer(&args, &first, false)?;
+    peer(&args, &first, true)?;
+    let (mut o, mut q, mut l) = ((vec![], vec![]), (vec![], vec![]), (vec![], vec![]));
+    let (mut ours_leaves, mut octomap_leaves, mut octomap_lazy_leaves) = (0, 0, 0);
     for _ in 0..args.runs {
         let (wall, cpu, leaves) = ours(&args, &first)?;
         o.0.push(wall);
         o.1.push(cpu);
         ours_leaves = leaves;
-        let (wall, cpu, leaves) = peer(&args, &first)?;
+        let (wall, cpu, leaves) = peer(&args, &first, false)?;
         q.0.push(wall);
         q.1.push(cpu);
         octomap_leaves = leaves;
+        let (wall, cpu, leaves) = peer(&args, &first, true)?;
+        l.0.push(wall);
+        l.1.push(cpu);
+        octomap_lazy_leaves = leaves;
     }
     let side = |(wall, cpu): (Vec<f64>, Vec<f64>)| Side {
         wall: Times::of(wall),
         cpu: Times::of(cpu),
     };
-    let (ours, octomap) = (side(o), side(q));
+    let (ours, octomap, octomap_lazy) = (side(o), side(q), side(l));
     let insert = InsertReport {
         cloud: args.cloud.display().to_string(),
         points: first.points,
@@ -288,15 +302,19 @@ fn run(args: Args) -> Result<(), String> {
         discretize: args.discretize,
         cpu_ratio: ours.cpu.median_ms / octomap.cpu.median_ms,
         wall_ratio: ours.wall.median_ms / octomap.wall.median_ms,
+        cpu_ratio_lazy: ours.cpu.median_ms / octomap_lazy.cpu.median_ms,
+        wall_ratio_lazy: ours.wall.median_ms / octomap_lazy.wall.median_ms,
         ours,
         octomap,
+        octomap_lazy,
         ours_leaves,
         octomap_leaves,
+        octomap_lazy_leaves,
     };
     println!(
         "octomap insert: {} points ({} finite) at {} m, max range {} m, discretize {}, medians of {}: octomap-sys \
-         {:.1} ms CPU ({:.1} wall), octomap's own C++ call {:.1} ms CPU ({:.1} wall); ratio {:.2} CPU, {:.2} wall; \
-         leaves {} / {}",
+         {:.1} ms CPU ({:.1} wall), octomap's own C++ call {:.1} ms CPU ({:.1} wall), lazy + one inner update and \
+         prune {:.1} ms CPU ({:.1} wall); ratio {:.2} / {:.2} CPU, {:.2} / {:.2} wall; leaves {} / {} / {}",
         insert.points,
         insert.finite_points,
         insert.resolution,
@@ -307,10 +325,15 @@ fn run(args: Args) -> Result<(), String> {
         insert.ours.wall.median_ms,
         insert.octomap.cpu.median_ms,
         insert.octomap.wall.median_ms,
+        insert.octomap_lazy.cpu.median_ms,
+        insert.octomap_lazy.wall.median_ms,
         insert.cpu_ratio,
+        insert.cpu_ratio_lazy,
         insert.wall_ratio,
+        insert.wall_ratio_lazy,
         insert.ours_leaves,
-        insert.octomap_leaves
+        insert.octomap_leaves,
+        insert.octomap_lazy_leaves
     );
     let project = match &args.grid {
         Some(grid) => {

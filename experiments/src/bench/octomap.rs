@@ -1,10 +1,11 @@
 //! `objsearch bench octomap`: the mapper's OctoMap work on simulated 640 × 480 clouds (rgbdsim). The insertion
 //! of one kitchen cloud at 5 cm through octomap-sys (what the mapper node runs) beside octomap's own
-//! `insertPointCloud` called directly from C++ on the same points, and the cost of projecting the office floor's
-//! tree (one cloud from each of its layout's waypoints) onto its static map's grid. Both run in the program
-//! `objsearch-octomap` (built by `make build`, beside `objsearch`), which links octomap so that `objsearch`
-//! links no C++; this module renders the clouds, writes them as PCD files, runs it and checks the figures
-//! against issue #18's targets (< 50 ms, within 1.5× of octomap's own insertion).
+//! `insertPointCloud` called directly from C++ on the same points (as called by default, and with its lazy
+//! evaluation followed by one update of the inner nodes and a prune), and the cost of projecting the office
+//! floor's tree (one cloud from each of its layout's waypoints) onto its static map's grid. Both run in the
+//! program `objsearch-octomap` (built by `make build`, beside `objsearch`), which links octomap so that
+//! `objsearch` links no C++; this module renders the clouds, writes them as PCD files, runs it and checks the
+//! figures against issue #18's targets (< 50 ms, within 1.5× of octomap's own insertion).
 
 use rgbdsim::{Rig, World};
 use serde::Deserialize;
@@ -56,8 +57,11 @@ struct Side {
 struct Insert {
     ours: Side,
     octomap: Side,
+    octomap_lazy: Side,
     cpu_ratio: f64,
     wall_ratio: f64,
+    cpu_ratio_lazy: f64,
+    wall_ratio_lazy: f64,
 }
 
 #[derive(Deserialize)]
@@ -206,17 +210,33 @@ pub fn run(args: Args) -> Result<(), String> {
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json.display()))?;
     let i = &report.insert;
     let verdict = |ok: bool| if ok { "holds" } else { "FAILS" };
-    for (what, o, q, ratio) in [
-        ("CPU", &i.ours.cpu, &i.octomap.cpu, i.cpu_ratio),
-        ("wall", &i.ours.wall, &i.octomap.wall, i.wall_ratio),
+    for (what, o, q, ratio, lazy, lazy_ratio) in [
+        (
+            "CPU",
+            &i.ours.cpu,
+            &i.octomap.cpu,
+            i.cpu_ratio,
+            &i.octomap_lazy.cpu,
+            i.cpu_ratio_lazy,
+        ),
+        (
+            "wall",
+            &i.ours.wall,
+            &i.octomap.wall,
+            i.wall_ratio,
+            &i.octomap_lazy.wall,
+            i.wall_ratio_lazy,
+        ),
     ] {
         println!(
-            "bench octomap: insertion {:.1} ms {what} beside octomap's own {:.1} ms: < 50 ms {}, ratio {ratio:.2} \
-             <= 1.5 {}",
+            "bench octomap: insertion {:.1} ms {what} beside octomap's own {:.1} ms (lazy + one inner update and \
+             prune: {:.1} ms): < 50 ms {}, ratio {ratio:.2} <= 1.5 {}, ratio to the lazy call {lazy_ratio:.2} <= 1.5 {}",
             o.median_ms,
             q.median_ms,
+            lazy.median_ms,
             verdict(o.median_ms < 50.0),
-            verdict(ratio <= 1.5)
+            verdict(ratio <= 1.5),
+            verdict(lazy_ratio <= 1.5)
         );
     }
     if let Some(p) = &report.project {

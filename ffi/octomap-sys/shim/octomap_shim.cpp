@@ -35,6 +35,13 @@
 struct OctoShimTree {
   explicit OctoShimTree(double resolution) : tree(resolution) {}
   octomap::OcTree tree;
+  // The insertion's working sets, kept between insertions so that their buckets and buffers stay allocated (as
+  // octomap_server keeps its KeyRay): the cloud in the tree's frame, its distinct end voxels, the free and the
+  // occupied voxels of one insertion, and one ray.
+  octomap::Pointcloud cloud;
+  octomap::KeySet end_keys, free_cells, occupied_cells;
+  std::vector<octomap::OcTreeKey> ends;
+  octomap::KeyRay ray;
 };
 
 namespace {
@@ -296,7 +303,9 @@ int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_
     const octomap::pose6d frame = pose_of(*sensor);
     const octomap::point3d origin = frame.trans();
     key_of(tree->tree, origin.x(), origin.y(), origin.z(), "sensor origin");
-    octomap::Pointcloud scan;
+    octomap::OcTree &t = tree->tree;
+    octomap::Pointcloud &scan = tree->cloud;
+    scan.clear();
     scan.reserve(num_points);
     std::vector<std::size_t> index;  // input index of each kept point, for the error message
     index.reserve(num_points);
@@ -307,13 +316,44 @@ int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_
       index.push_back(i);
     }
     scan.transform(frame);
+    // Every end point's key first (a point outside the tree's range fails before the tree changes); with
+    // `discretize` one per end voxel, ending at the voxel's centre (octomap's computeDiscreteUpdate).
+    octomap::KeySet &end_keys = tree->end_keys;
+    std::vector<octomap::OcTreeKey> &ends = tree->ends;
+    end_keys.clear();
+    ends.clear();
     for (std::size_t j = 0; j < scan.size(); ++j) {
       const octomap::point3d &p = scan[j];
-      key_of(tree->tree, p.x(), p.y(), p.z(), "point " + std::to_string(index[j]));
+      const octomap::OcTreeKey key = key_of(t, p.x(), p.y(), p.z(), "point " + std::to_string(index[j]));
+      if (discretize == 0) {
+        ends.push_back(key);
+      } else if (end_keys.insert(key).second) {
+        ends.push_back(key);
+        scan[ends.size() - 1] = t.keyToCoord(key);
+      }
     }
-    ConsoleCapture console;
-    tree->tree.insertPointCloud(scan, origin, max_range, lazy != 0, discretize != 0);
-    *inserted = scan.size();
+    // The rays (octomap's computeUpdate): free voxels along each, the end voxel occupied unless the ray is cut at
+    // max_range; occupied wins over free.
+    octomap::KeySet &free_cells = tree->free_cells, &occupied_cells = tree->occupied_cells;
+    free_cells.clear();
+    occupied_cells.clear();
+    for (std::size_t j = 0; j < ends.size(); ++j) {
+      const octomap::point3d &p = scan[j];
+      const bool within = max_range < 0.0 || (p - origin).norm() <= max_range;
+      const octomap::point3d ray_end = within ? p : origin + (p - origin).normalized() * static_cast<float>(max_range);
+      if (t.computeRayKeys(origin, ray_end, tree->ray)) free_cells.insert(tree->ray.begin(), tree->ray.end());
+      if (within) occupied_cells.insert(ends[j]);
+    }
+    // The leaves only (octomap's lazy_eval), then, unless `lazy`, the inner nodes once for the whole insertion
+    // and a prune instead of after every voxel.
+    for (const octomap::OcTreeKey &key : free_cells)
+      if (occupied_cells.find(key) == occupied_cells.end()) t.updateNode(key, false, true);
+    for (const octomap::OcTreeKey &key : occupied_cells) t.updateNode(key, true, true);
+    if (lazy == 0) {
+      t.updateInnerOccupancy();
+      t.prune();
+    }
+    *inserted = index.size();
   });
 }
 
@@ -417,6 +457,9 @@ int32_t octo_shim_project(const OctoShimTree *tree, const OctoShimGrid *grid, do
     for (auto it = t.begin_leafs_bbx(lo, hi, depth), end = t.end_leafs_bbx(); it != end; ++it) {
       const double half = 0.5 * it.getSize();
       const octomap::point3d c = it.getCoordinate();
+      // octomap's bbx iterator also yields nodes that only touch the box: take only those reaching into the band.
+      const double touch = 1e-3 * t.getResolution();
+      if (c.z() + half <= z_min + touch || c.z() - half >= z_max - touch) continue;
       long i0, i1, j0, j1;
       cell_range(c.x() - half, c.x() + half, g.origin_x, g.resolution, g.width, i0, i1);
       cell_range(c.y() - half, c.y() + half, g.origin_y, g.resolution, g.height, j0, j1);

@@ -101,11 +101,13 @@ int32_t octo_shim_sensor_model(const OctoShimTree *tree, OctoShimSensorModel *ou
 /**
  * octomap::OcTree::insertPointCloud of `num_points` xyz float triples given in the sensor's frame, whose pose in
  * the tree's frame is `sensor` (octomap's Pointcloud::transform moves them, the ray origin is the sensor's
- * position): each ray marks the voxels it crosses free and its end voxel occupied. Non-finite points are
- * skipped; `max_range` < 0 means unlimited; `discretize` != 0 casts one ray per end voxel instead of one per
- * point (octomap's discretize option); `lazy` != 0 leaves the inner nodes stale and the tree unpruned until
- * octo_shim_prune (octomap's lazy_eval). `inserted` receives the number of points used. Fails, leaving the tree
- * unchanged, when a transformed point or the origin lies outside the tree's range.
+ * position): each ray marks the voxels it crosses free and its end voxel occupied (occupied wins). Non-finite
+ * points are skipped; `max_range` < 0 means unlimited; `discretize` != 0 casts one ray per end voxel, to its
+ * centre, instead of one per point (octomap's discretize option). The rays are octomap's computeUpdate into
+ * key sets the tree keeps between insertions; the voxels are updated leaves first (octomap's lazy_eval), then,
+ * unless `lazy` != 0, the inner nodes once (updateInnerOccupancy) and the tree pruned; `lazy` != 0 leaves that to
+ * octo_shim_prune. `inserted` receives the number of points used. Fails, leaving the tree unchanged, when a
+ * transformed point or the origin lies outside the tree's range.
  */
 int32_t octo_shim_insert_point_cloud(OctoShimTree *tree, const float *xyz, size_t num_points, const OctoShimPose *sensor,
                                      double max_range, int32_t discretize, int32_t lazy, size_t *inserted,

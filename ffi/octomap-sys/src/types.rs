@@ -93,8 +93,9 @@ pub struct Insertion {
     /// Cast one ray per end voxel rather than one per point (octomap's `discretize`): much faster for dense
     /// clouds, the same end voxels.
     pub discretize: bool,
-    /// Update only the leaves (octomap's `lazy_eval`): faster, but the inner nodes stay stale and the tree
-    /// unpruned until [`crate::OcTree::prune`]; otherwise octomap prunes as it inserts.
+    /// Update only the leaves (octomap's `lazy_eval`): the inner nodes stay stale and the tree unpruned until
+    /// [`crate::OcTree::prune`] (for several insertions in a row); otherwise the insertion ends with one update
+    /// of the inner nodes and a prune.
     pub lazy: bool,
 }
 

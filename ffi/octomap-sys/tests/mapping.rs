@@ -372,6 +372,40 @@ fn projection_of_a_height_band_onto_a_grid() {
     assert_eq!(cells[(15 * 40) + 30], 100, "x 3.0-3.1, y 1.0-1.1");
     assert_eq!(cells.iter().filter(|&&c| c == 100).count(), 11);
 
+    // A floor just below the band, seen from above, stays out of it also on the coarse grid (whose 10 cm
+    // nodes reach from the floor's voxels up to the band's bottom).
+    let mut floor = OcTree::new(RESOLUTION).unwrap();
+    let mut xyz = Vec::new();
+    for i in 0..20 {
+        for j in 0..20 {
+            xyz.extend([0.525 + 0.05 * i as f32, 0.525 + 0.05 * j as f32, -0.98]);
+        }
+    }
+    floor
+        .insert_point_cloud(&xyz, &Pose::at([1.0, 1.0, 1.0]), Insertion::default())
+        .unwrap();
+    let below = HeightBand {
+        z_min: 0.1,
+        z_max: 2.0,
+    };
+    assert_eq!(
+        floor.occupied_leaves(None).unwrap().len(),
+        400,
+        "the floor is in the tree"
+    );
+    for g in [grid, coarse] {
+        let cells = floor.project(&g, below).unwrap();
+        assert!(
+            cells.iter().all(|&c| c != 100),
+            "no floor cell in the band at {} m",
+            g.resolution
+        );
+        assert!(
+            cells.iter().any(|&c| c == 0),
+            "the rays above the floor are free"
+        );
+    }
+
     let err = tree
         .project(
             &grid,
