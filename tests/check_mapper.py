@@ -2,8 +2,9 @@
 """rostest checker: the mapper's grid in the simulated kitchen.
 
 Drives the simulated base through a few goals with actionlib, then compares the mapper's projection
-(projected_map: -1 where the sensors saw nothing) with the static map (map): on the cells the sensors saw, the
-occupied cells of each must lie within one cell of an occupied cell of the other (>= 95 %). Then faces the
+(projected_map: -1 where the sensors saw nothing) with the static map (map): on the cells the sensors saw, its
+occupied cells must lie within one cell of a static occupied cell, and the static map's occupied surface cells
+(next to a free cell) within one cell of one of its (>= 95 % each). Then faces the
 entrance door, closes it with rgbd_sim's set_door and measures how long the revised grid (revised_map) takes to
 show it closed, and open again after set_door opens it. Last, save_octomap writes .bt and .ot files and refuses
 unusable paths.
@@ -91,8 +92,8 @@ def agreement(mine, theirs, seen, w, h):
 def match_static_map(test, projected, static, name):
     """How the mapper's projection (-1 where the sensors saw nothing) matches the static map on the cells the
     sensors saw (a cell within one of a known one): the fraction of its occupied cells within one cell of a static
-    occupied cell (precision) and of the static occupied cells within one cell of one of its (recall); printed,
-    with a sample of the stray occupied cells."""
+    occupied cell (precision) and of the static map's occupied surface cells (next to a free cell) within one cell
+    of one of its (recall); printed, with samples of the stray occupied and the missed surface cells."""
     w, h, p = cells(projected)
     sw, sh, s = cells(static)
     test.assertEqual((w, h), (sw, sh), "the grid keeps the static map's geometry")
@@ -103,18 +104,28 @@ def match_static_map(test, projected, static, name):
     def seen(i, j):
         return any((i + di, j + dj) in known for di in (-1, 0, 1) for dj in (-1, 0, 1))
 
+    # The static occupied cells a sensor can see: those next to a free one (a thick wall's inside is never seen).
+    surface = {(i, j) for (i, j) in walls
+               if any(0 <= i + di < w and 0 <= j + dj < h and s[(j + dj) * w + i + di] == 0
+                      for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)))}
     hits, total = agreement(occupied, walls, seen, w, h)
-    back, seen_walls = agreement(walls, occupied, seen, w, h)
+    back, seen_walls = agreement(surface, occupied, seen, w, h)
+    back_all, seen_all = agreement(walls, occupied, seen, w, h)
     precision = hits / float(max(total, 1))
     recall = back / float(max(seen_walls, 1))
     print("%s: %d cells seen, %d occupied: %.1f %% within one cell of the static map's walls and furniture; "
-          "%d static occupied cells seen: %.1f %% within one cell of an occupied cell"
-          % (name, len(known), total, 100 * precision, seen_walls, 100 * recall))
+          "%d static occupied surface cells seen: %.1f %% within one cell of an occupied cell (%.1f %% of all %d "
+          "static occupied cells seen, a thick wall's inside too)"
+          % (name, len(known), total, 100 * precision, seen_walls, 100 * recall, 100.0 * back_all / max(seen_all, 1),
+             seen_all))
     r, ox, oy = projected.info.resolution, projected.info.origin.position.x, projected.info.origin.position.y
     stray = sorted((round(ox + (i + 0.5) * r, 3), round(oy + (j + 0.5) * r, 3)) for (i, j) in occupied
                    if not any((i + di, j + dj) in walls for di in (-2, -1, 0, 1, 2) for dj in (-2, -1, 0, 1, 2)))
     print("%s: %d occupied cells more than two cells from the static map's, e.g. %s"
           % (name, len(stray), stray[::max(1, len(stray) // 25)]))
+    missed = sorted((round(ox + (i + 0.5) * r, 3), round(oy + (j + 0.5) * r, 3)) for (i, j) in surface
+                    if seen(i, j) and not any((i + di, j + dj) in occupied for di in (-1, 0, 1) for dj in (-1, 0, 1)))
+    print("%s: %d static occupied surface cells seen and missed, e.g. %s" % (name, len(missed), missed[::max(1, len(missed) // 25)]))
     return {"seen": len(known), "occupied": total, "precision": precision, "seen_static": seen_walls,
             "recall": recall}
 

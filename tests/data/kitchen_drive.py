@@ -8,7 +8,6 @@ import sys
 import threading
 
 import actionlib
-import numpy as np
 import rospy
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
@@ -41,16 +40,17 @@ class Thinner:
             if self.last is not None and t - self.last < PERIOD:
                 return
             self.last = t
-        offsets = {f.name: f.offset for f in msg.fields}
-        raw = np.frombuffer(msg.data, dtype=np.uint8).reshape(-1, msg.point_step)
-        xyz = np.stack([raw[:, offsets[c]:offsets[c] + 4].copy().view("<f4")[:, 0] for c in "xyz"], axis=1)
+        offsets = [next(f.offset for f in msg.fields if f.name == c) for c in "xyz"]
+        data, step = bytes(msg.data), msg.point_step
+        xyz = b"".join(data[k + o:k + o + 4] for k in range(0, len(data), step) for o in offsets)
         out = PointCloud2()
         out.header = msg.header
         out.height, out.width = msg.height, msg.width
         out.fields = [PointField(c, 4 * i, PointField.FLOAT32, 1) for i, c in enumerate("xyz")]
-        out.is_bigendian, out.point_step, out.is_dense = False, 12, False
+        out.point_step, out.is_dense = 12, False
         out.row_step = 12 * msg.width
-        out.data = xyz.astype("<f4").tobytes()
+        out.is_bigendian = msg.is_bigendian
+        out.data = xyz
         self.out.publish(out)
 
 
