@@ -396,14 +396,11 @@ fn projection_of_a_height_band_onto_a_grid() {
     for g in [grid, coarse] {
         let cells = floor.project(&g, below).unwrap();
         assert!(
-            cells.iter().all(|&c| c != 100),
+            !cells.contains(&100),
             "no floor cell in the band at {} m",
             g.resolution
         );
-        assert!(
-            cells.iter().any(|&c| c == 0),
-            "the rays above the floor are free"
-        );
+        assert!(cells.contains(&0), "the rays above the floor are free");
     }
 
     let err = tree
