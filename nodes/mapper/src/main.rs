@@ -4,7 +4,8 @@
 //! organised XYZRGB cloud) and `scan` (sensor_msgs/LaserScan), `/tf` and `/tf_static`. At `~rate` it takes
 //! the newest cloud and the newest scan (older ones that arrived meanwhile are dropped: when the mapper falls
 //! behind it integrates only the newest data), looks up the sensor's pose in `~frame` at the data's stamp, and
-//! integrates them into the octree by octomap's own ray casting. Data that is stale (older than `~max_age`),
+//! integrates them into the octree by octomap's own ray casting (leaves only, then one update of the inner
+//! nodes and one prune for both). Data that is stale (older than `~max_age`),
 //! in a frame tf does not know, without a transform at its stamp, all NaN or with mismatched fields is skipped
 //! with a logged reason. After every change it publishes, latched, `revised_map` (nav_msgs/OccupancyGrid: the
 //! static map with the octree's projection of the height band [`~z_min`, `~z_max`] over it; remap it to `map`
@@ -102,12 +103,12 @@ fn read_params() -> Result<(Params, f64, SensorModel), String> {
         cloud: Insertion {
             max_range: Some(p("~cloud_max_range", 4.0)?),
             discretize,
-            lazy: false,
+            lazy: true,
         },
         scan: Insertion {
             max_range: Some(p("~scan_max_range", 8.0)?),
             discretize,
-            lazy: false,
+            lazy: true,
         },
         band,
         max_age: p("~max_age", 2.0)?,
@@ -466,7 +467,13 @@ fn run() -> Result<(), String> {
             }
         }
         if changed {
-            if let Err(e) = publish(&params, &out, &tree, &geometry, static_map.as_ref()) {
+            // The cloud and the scan went in lazily (leaves only): one update of the inner nodes and one prune
+            // for both, before the projection reads the inner nodes.
+            let pruned = tree.lock().expect("tree lock").prune();
+            if let Err(e) = pruned
+                .map_err(|e| e.to_string())
+                .and_then(|()| publish(&params, &out, &tree, &geometry, static_map.as_ref()))
+            {
                 rosrust::ros_err!("mapper: {e}");
             }
             if (clouds_done + scans_done) % 100 == 0 {
