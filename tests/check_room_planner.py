@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """rostest checker: the POMDP-IR loop over ROS ends with committed answers that are the truth, the robot took
 them from real views, the semantic map, fed the same reports, agrees, the rviz markers show the answers, and the
-planner's result line (its log, /rosout) names every object it committed with the place (issue #20 item 7).
+planner's result line (its log, /rosout) names every object it committed with the place, and every detector
+report is stamped in a frame tf knows (issue #20 item 7).
 
 Private parameter: truth (object -> place).
 """
@@ -13,10 +14,46 @@ import unittest
 import rospy
 import rostest
 from objsearch_msgs.msg import BeliefArray, DetectionArray
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 import watch  # noqa: E402
+
+
+class TfTree:
+    """The frames /tf and /tf_static have named: each child's parent and the times it was published at."""
+
+    def __init__(self):
+        self.parent = {}  # child -> parent
+        self.stamps = {}  # child -> [stamp seconds] (dynamic transforms)
+        self.static = set()
+
+    def add(self, msg, static=False):
+        for t in msg.transforms:
+            child, parent = t.child_frame_id.lstrip("/"), t.header.frame_id.lstrip("/")
+            self.parent[child] = parent
+            if static:
+                self.static.add(child)
+            else:
+                self.stamps.setdefault(child, []).append(t.header.stamp.to_sec())
+
+    def frames(self):
+        return sorted(set(self.parent) | set(self.parent.values()))
+
+    def why_not_in_map(self, frame, when, within=0.5):
+        """None when the chain of transforms from `frame` up to `map` exists, each hop published within `within`
+        seconds of `when` (or static); else what is missing."""
+        frame = frame.lstrip("/")
+        seen = set()
+        while frame != "map":
+            if frame not in self.parent or frame in seen:
+                return "no transform names %r as its child (it is not a frame of tf)" % frame
+            if frame not in self.static and not any(abs(t - when) <= within for t in self.stamps[frame]):
+                return "no transform %s -> %s within %.1f s of the report" % (self.parent[frame], frame, within)
+            seen.add(frame)
+            frame = self.parent[frame]
+        return None
 
 
 class CheckRoomPlanner(unittest.TestCase):
@@ -24,6 +61,9 @@ class CheckRoomPlanner(unittest.TestCase):
     def setUpClass(cls):
         cls.truth = rospy.get_param("~truth")
         cls.rosout = watch.Rosout()
+        cls.tf = TfTree()
+        rospy.Subscriber("/tf", TFMessage, cls.tf.add)
+        rospy.Subscriber("/tf_static", TFMessage, lambda m: cls.tf.add(m, static=True))
         cls.reports = []
         rospy.Subscriber("detections", DetectionArray, cls.reports.append)
         cls.planner = rospy.wait_for_message("planner_beliefs", BeliefArray, timeout=200.0)
@@ -67,6 +107,13 @@ class CheckRoomPlanner(unittest.TestCase):
                 self.assertIn("%s %.2f (answer)" % (b.object, p), labels[b.committed])
                 marked += 1
         self.assertEqual(marked, sum(m.text.count("(answer)") for m in markers))
+
+    def test_every_report_is_in_a_frame_tf_knows(self):
+        self.assertTrue(self.reports, "no detector report was published")
+        unknown = ["%r at %.2f: %s" % (r.header.frame_id, r.header.stamp.to_sec(), why) for r in self.reports
+                   for why in [self.tf.why_not_in_map(r.header.frame_id, r.header.stamp.to_sec())] if why]
+        self.assertEqual(unknown, [], "%d of %d reports are in a frame tf cannot place in map (tf's frames: %s):\n%s"
+                         % (len(unknown), len(self.reports), self.tf.frames(), "\n".join(unknown[:3])))
 
     def test_the_result_line_names_each_committed_object_and_its_place(self):
         committed = [(b.object, b.committed) for b in self.planner.beliefs if b.committed]
