@@ -3,6 +3,8 @@
 topic or service it takes, it sends the good message once, then every malformed variant that tests/faults/cases.py
 generates from the message definition, then the good message again, and asserts that the node is alive, answered
 the good message, and (for a node with persistent state) that its state file holds exactly the good evidence.
+Every topic the node subscribes and every service it offers at the master (but the logger services every node
+has) must be an input of its table entry: a node that gains an input without an entry fails the suite.
 A stateful node is killed with SIGKILL halfway through its first input and restarted; nothing it recorded may be
 lost. Prints (and writes to $ROS_HOME/faults/table.txt) a table node x input x cases x outcome.
 
@@ -18,6 +20,7 @@ import threading
 import time
 import unittest
 
+import rosgraph
 import rospkg
 import rospy
 import rostest
@@ -175,6 +178,20 @@ def state_entries(state):
     return {m if isinstance(m, tuple) else (m,) for m in re.findall(state["pattern"], text)}
 
 
+def uncovered_inputs(spec):
+    """The topics the running node of `spec` subscribes and the services it offers, as the master lists them,
+    that are not inputs of its table entry (the logger services every node offers are not inputs)."""
+    name = "/" + spec.get("name", spec["node"])
+    _, subscribed, served = rosgraph.Master("/check_faults").getSystemState()
+    at_master = {t for t, nodes in subscribed + served if name in nodes}
+    at_master -= {name + "/get_loggers", name + "/set_logger_level"}
+
+    def resolve(n):
+        return n if n.startswith("/") else name + "/" + n[1:] if n.startswith("~") else "/" + n
+    listed = {resolve(i.get("topic") or i["service"]) for i in spec["inputs"]}
+    return sorted(at_master - listed)
+
+
 def good_message(spec, subs):
     """The input's good message: from YAML fields (`good`), or the first message on a topic (`good_from_topic`),
     or a Python factory `module:function` under tests/ (`good_from`)."""
@@ -232,6 +249,9 @@ class Faults(unittest.TestCase):
             for c in companions:
                 c.start()
             node.start()
+            for missing in uncovered_inputs(spec):
+                problems_all.append("%s: the node takes it, the table has no entry for it" % missing)
+                ROWS.append((node.name, missing, 0, 0, 0, "not in the table"))
             for k, spec_in in enumerate(spec["inputs"]):
                 restart = spec.get("state") is not None and k == 0
                 problems = self.run_input(node, spec, spec_in, restart)
@@ -406,7 +426,17 @@ class Faults(unittest.TestCase):
         return []
 
 
+def test_every_node_of_the_package_is_in_the_table(self):
+    """Every executable of lib/objsearch (the installed nodes) has a table entry or a reason in without_inputs."""
+    lib = os.path.join(self.subs["share"], "..", "..", "lib", "objsearch")
+    installed = {f for f in os.listdir(lib) if os.access(os.path.join(lib, f), os.X_OK)}
+    listed = {n["node"] for n in self.table["nodes"]} | set(self.table.get("without_inputs", {}))
+    self.assertTrue(installed, "no node in %s" % lib)
+    self.assertEqual(sorted(installed - listed), [], "nodes of %s with no entry in %s" % (lib, TABLE))
+
+
 def _add_tests():
+    Faults.test_00_every_node_of_the_package_is_in_the_table = test_every_node_of_the_package_is_in_the_table
     with open(TABLE) as f:
         table = yaml.safe_load(f)
     for i, spec in enumerate(table["nodes"]):
@@ -414,7 +444,7 @@ def _add_tests():
 
         def test(self, i=i):
             self.run_node(self.table["nodes"][i])
-        setattr(Faults, "test_%02d_%s" % (i, name), test)
+        setattr(Faults, "test_%02d_%s" % (i + 1, name), test)
 
 
 _add_tests()

@@ -17,7 +17,7 @@
 #     topic: NAME, type: pkg/Msg   or   service: NAME, type: pkg/Srv
 #     good: the good message's fields (YAML; "$now" in a time field = now; the string "$unique" = a new name per
 #           message sent); or good_from_topic: TOPIC (the first message on it); or good_from: module:function
-#           (a Python function under tests/ returning the message)
+#           (a Python function under tests/ or tests/faults/ returning the message)
 #     before: [{topic, type, msg}] sent before each good message (to put the node in the state the good one needs)
 #     after: [{topic, type, msg}] sent after each good message (a probe whose answer shows the good one was taken)
 #     answer: topic inputs {topic, type, expect, timeout}: the good message is answered when a message on `topic`
@@ -39,7 +39,10 @@
 #         type: nav_msgs/Odometry
 #         good: {header: {frame_id: map, stamp: $now}, pose: {pose: {position: {x: 2.0, y: 1.6}, orientation: {w: 1}}}}
 #         answer: {topic: detections, type: objsearch_msgs/DetectionArray}
-# detection_replay takes no topic or service (only its script file, checked by its own tests): not listed.
+# Every node executable of the package (build/ws/lib/objsearch) has an entry, or is listed in `without_inputs` with
+# the reason: the suite fails on a node in neither.
+without_inputs:
+  detection_replay: it takes no topic or service (only its script file, checked by its own tests)
 nodes:
   - node: semantic_map
     args: ["{share}/maps/kitchen.pl"]
@@ -164,6 +167,25 @@ nodes:
           topic: goal_dispatch/report
           type: objsearch_msgs/GoalReport
           expect: "m.outcome == m.CANCELLED"
+      - topic: move_base/result
+        type: move_base_msgs/MoveBaseActionResult
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 3, text: "a result for a goal the node never sent"}
+        case_wait: 0.02
+      - topic: move_base/status
+        type: actionlib_msgs/GoalStatusArray
+        good:
+          header: {stamp: $now}
+          status_list: [{goal_id: {id: $unique, stamp: $now}, status: 1}]
+        case_wait: 0.02
+      - topic: move_base/feedback
+        type: move_base_msgs/MoveBaseActionFeedback
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 1}
+          feedback: {base_position: {header: {frame_id: map, stamp: $now}, pose: {position: {x: 1.05, y: 0.6}, orientation: {w: 1.0}}}}
+        case_wait: 0.02
 
   - node: camera_sim
     args: ["{share}/maps/kitchen.pl"]
@@ -185,6 +207,31 @@ nodes:
           topic: detections
           type: objsearch_msgs/DetectionArray
           expect: "m.has_sensor_pose_map and m.header.frame_id == 'base_link' and all(d.object_class for d in m.detections)"
+
+  - node: grid_camera_sim
+    params: {targets: "coke:28.5,7.0", seed: 1, look_period: 0.5}
+    companions:
+      - {node: map_server, args: ["{share}/maps/office_floor.yaml"], ready: {service: static_map}}
+    inputs:
+      - topic: base_pose_ground_truth
+        type: nav_msgs/Odometry
+        good:
+          header: {frame_id: map, stamp: $now}
+          child_frame_id: base_link
+          pose: {pose: {position: {x: 28.0, y: 7.0}, orientation: {w: 1.0}}}
+        case_wait: 0.2
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "m.searched == ['coke'] and m.has_sensor_pose_map and abs(m.sensor_pose_map.position.x - 28.0) < 1e-6"
+      - topic: map
+        type: nav_msgs/OccupancyGrid
+        good_from_topic: map
+        case_wait: 0.2
+        answer:
+          topic: detections
+          type: objsearch_msgs/DetectionArray
+          expect: "m.searched == ['coke']"
 
   - node: belief_markers
     inputs:
@@ -235,6 +282,31 @@ nodes:
           type: objsearch_msgs/DetectionArray
           expect: "sorted(m.searched) == ['cereal', 'coke'] and len(m.detections) == 0"
           timeout: 30
+      - topic: camera/rgb/camera_info
+        type: sensor_msgs/CameraInfo
+        good: {header: {frame_id: camera_rgb_optical_frame, stamp: $now}, width: 160, height: 120, K: [150, 0, 79.5, 0, 150, 59.5, 0, 0, 1]}
+        case_wait: 0.02
+      - topic: camera/depth/image_raw
+        type: sensor_msgs/Image
+        good: {header: {frame_id: camera_depth_optical_frame, stamp: $now}, width: 2, height: 2, encoding: 32FC1, step: 8,
+               data: [0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 128, 63]}
+        case_wait: 0.02
+      - topic: /tf
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: map, stamp: $now}
+              child_frame_id: camera_rgb_optical_frame
+              transform: {translation: {x: 0.1, z: 0.5}, rotation: {w: 1.0}}
+        case_wait: 0.02
+      - topic: /tf_static
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: base_link, stamp: $now}
+              child_frame_id: camera_depth_optical_frame
+              transform: {translation: {x: 0.1, z: 0.5}, rotation: {w: 1.0}}
+        case_wait: 0.02
 
   - node: room_planner
     args: ["{share}/maps/kitchen.pl"]
@@ -260,6 +332,13 @@ nodes:
         good:
           header: {stamp: $now}
           status_list: [{goal_id: {id: $unique, stamp: $now}, status: 1}]
+      - topic: move_base/feedback
+        type: move_base_msgs/MoveBaseActionFeedback
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 1}
+          feedback: {base_position: {header: {frame_id: map, stamp: $now}, pose: {position: {x: 1.05, y: 0.6}, orientation: {w: 1.0}}}}
+        case_wait: 0.02
       - topic: detections
         type: objsearch_msgs/DetectionArray
         good:
@@ -325,6 +404,36 @@ nodes:
         type: nav_msgs/OccupancyGrid
         good_from_topic: map
         answer: {topic: belief_map/coke, type: nav_msgs/OccupancyGrid, expect: "len(m.data) == 48 * 15"}
+      - topic: base_pose_ground_truth
+        type: nav_msgs/Odometry
+        good:
+          header: {frame_id: map, stamp: $now}
+          child_frame_id: base_link
+          pose: {pose: {position: {x: 28.0, y: 7.0}, orientation: {w: 1.0}}}
+        case_wait: 0.02
+      - topic: teammate_beliefs
+        type: objsearch_msgs/TeamBelief
+        good_from: teams:teammate_belief
+        case_wait: 0.02
+      - topic: move_base/result
+        type: move_base_msgs/MoveBaseActionResult
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 3, text: "a result for a goal the node never sent"}
+        case_wait: 0.02
+      - topic: move_base/status
+        type: actionlib_msgs/GoalStatusArray
+        good:
+          header: {stamp: $now}
+          status_list: [{goal_id: {id: $unique, stamp: $now}, status: 1}]
+        case_wait: 0.02
+      - topic: move_base/feedback
+        type: move_base_msgs/MoveBaseActionFeedback
+        good:
+          header: {stamp: $now}
+          status: {goal_id: {id: $unique, stamp: $now}, status: 1}
+          feedback: {base_position: {header: {frame_id: map, stamp: $now}, pose: {position: {x: 1.05, y: 0.6}, orientation: {w: 1.0}}}}
+        case_wait: 0.02
 
   - node: team_relay
     params: {robots: "robot1 robot2", csr: 1.0, seed: 1}
@@ -336,6 +445,13 @@ nodes:
           topic: /robot2/teammate_beliefs
           type: objsearch_msgs/TeamBelief
           expect: "m.robot_id == 'robot1'"
+      - topic: /robot2/team_belief
+        type: objsearch_msgs/TeamBelief
+        good: {header: {frame_id: map, stamp: $now}, robot_id: robot2, sequence: 1}
+        answer:
+          topic: /robot1/teammate_beliefs
+          type: objsearch_msgs/TeamBelief
+          expect: "m.robot_id == 'robot2'"
 
   - node: mapper
     params: {static_map_service: "", file: "{tmp}/mapper.ot", grid_origin_x: -2.0, grid_origin_y: -2.0, grid_width: 4.0, grid_height: 4.0}
@@ -368,3 +484,19 @@ nodes:
         type: objsearch_msgs/SaveOctomap
         good: {path: "{tmp}/saved.bt"}
         answer: {expect: "r.success"}
+      - topic: /tf
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: map, stamp: $now}
+              child_frame_id: camera_depth_optical_frame
+              transform: {translation: {x: 0.1, z: 0.5}, rotation: {w: 1.0}}
+        case_wait: 0.02
+      - topic: /tf_static
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: base_link, stamp: $now}
+              child_frame_id: camera_link
+              transform: {translation: {x: 0.1, z: 0.5}, rotation: {w: 1.0}}
+        case_wait: 0.02
