@@ -260,6 +260,9 @@ class Faults(unittest.TestCase):
                 problems_all.append("no result on %s matching %s (last: %s)"
                                     % (result["topic"], result.get("expect"), results.last))
                 ROWS.append((node.name, result["topic"] + " (result)", 0, 0, 0, "no answer"))
+        except Exception as e:  # the table shows a node whose run broke off (the test fails with the traceback)
+            ROWS.append((node.name, "(run broke off)", 0, 0, 0, "error: %s" % type(e).__name__))
+            raise
         finally:
             SHUTDOWN.append((node.name, node.stop()))
             for c in reversed(companions):

@@ -219,7 +219,7 @@ nodes:
           header: {frame_id: map, stamp: $now}
           child_frame_id: base_link
           pose: {pose: {position: {x: 28.0, y: 7.0}, orientation: {w: 1.0}}}
-        case_wait: 0.2
+        case_wait: 0.05
         answer:
           topic: detections
           type: objsearch_msgs/DetectionArray
@@ -227,7 +227,7 @@ nodes:
       - topic: map
         type: nav_msgs/OccupancyGrid
         good_from_topic: map
-        case_wait: 0.2
+        case_wait: 0.05
         answer:
           topic: detections
           type: objsearch_msgs/DetectionArray
