@@ -14,7 +14,7 @@ if ! command -v import >/dev/null && ! { command -v xwd >/dev/null && command -v
   missing+=("import (imagemagick) or xwd + convert")
 fi
 if [ "${#missing[@]}" -gt 0 ]; then
-  echo "screenshot-team-search: missing: ${missing[*]} (apt-get install xvfb ros-rviz imagemagick x11-apps)" >&2
+  echo "screenshot-team-search: missing: ${missing[*]} (apt-get install xvfb rviz imagemagick x11-apps)" >&2
   exit 1
 fi
 export PATH="/usr/bin:$PATH"
@@ -24,7 +24,7 @@ export ROS_HOME="${ROS_HOME:-$root/build/ros_home}"
 port=$((20000 + RANDOM % 20000))
 export ROS_MASTER_URI="http://localhost:$port"
 grab='if command -v import >/dev/null; then import -window root "$0"; else xwd -root -silent | convert xwd:- "$0"; fi'
-xvfb-run -a -s "-screen 0 1300x600x24" bash -c '
+xvfb-run -a -s "-screen 0 1700x640x24" bash -c '
   roscore -p "$1" >/dev/null 2>&1 & core=$!
   sleep 3
   roslaunch objsearch team_search.launch rviz:=true >"$ROS_HOME/screenshot-team-search.log" 2>&1 & launch=$!
