@@ -48,8 +48,24 @@ pub enum Answer {
     Err(String),
 }
 
-/// Runs the oracle on every file in one Python process.
+/// Runs the oracle on every file, the files split in order between as many Python processes as there are
+/// cores (at most two), each running its share in one process; the answers come back in the files' order.
 pub fn run_oracle(python: &Path, files: &[PathBuf]) -> Vec<Answer> {
+    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+    let share = files.len().div_ceil(jobs).max(1);
+    std::thread::scope(|s| {
+        let runs: Vec<_> = files
+            .chunks(share)
+            .map(|part| s.spawn(move || run_oracle_process(python, part)))
+            .collect();
+        runs.into_iter()
+            .flat_map(|run| run.join().expect("an oracle process's thread"))
+            .collect()
+    })
+}
+
+/// Runs the oracle on every file in one Python process.
+fn run_oracle_process(python: &Path, files: &[PathBuf]) -> Vec<Answer> {
     let driver = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/oracle/problog_batch.py");
     let mut child = Command::new(python)
         .arg(&driver)
