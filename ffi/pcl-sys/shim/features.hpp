@@ -155,22 +155,33 @@ Cloud::Ptr uniform_keypoints(const Cloud::ConstPtr &cloud, float radius, const c
   return keypoints;
 }
 
+/// Runs a PCL feature estimator that describes each of `keypoints` from its neighbourhood in `surface` within
+/// `radius` (and `surface`'s search tree when given, see estimate_normals): one output per keypoint, or an error
+/// naming `what` of the `which` cloud.
+template <typename Estimator, typename Output>
+typename Output::Ptr at_keypoints(Estimator &estimator, const Cloud::ConstPtr &keypoints,
+                                  const Normals::ConstPtr &normals, const Cloud::ConstPtr &surface, float radius,
+                                  const char *what, const char *which, const Tree::Ptr &tree) {
+  if (tree) estimator.setSearchMethod(tree);
+  estimator.setRadiusSearch(radius);
+  estimator.setInputCloud(keypoints);
+  estimator.setInputNormals(normals);
+  estimator.setSearchSurface(surface);
+  typename Output::Ptr out(new Output);
+  ConsoleCapture console;
+  estimator.compute(*out);
+  if (out->size() != keypoints->size())
+    fail_library(std::string(what) + " of the " + which + " failed", console);
+  return out;
+}
+
 /// SHOT descriptors at `keypoints` over `surface` (and its search tree when given, see estimate_normals).
 Descriptors::Ptr shot_descriptors(const Cloud::ConstPtr &keypoints, const Normals::ConstPtr &normals,
                                   const Cloud::ConstPtr &surface, float radius, const char *which,
                                   const Tree::Ptr &tree = nullptr) {
   pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot;
-  if (tree) shot.setSearchMethod(tree);
-  shot.setRadiusSearch(radius);
-  shot.setInputCloud(keypoints);
-  shot.setInputNormals(normals);
-  shot.setSearchSurface(surface);
-  Descriptors::Ptr descriptors(new Descriptors);
-  ConsoleCapture console;
-  shot.compute(*descriptors);
-  if (descriptors->size() != keypoints->size())
-    fail_library(std::string("SHOT estimation of the ") + which + " failed", console);
-  return descriptors;
+  return at_keypoints<decltype(shot), Descriptors>(shot, keypoints, normals, surface, radius, "SHOT estimation",
+                                                   which, tree);
 }
 
 /// BOARD reference frames at `keypoints` over `surface` (and its search tree when given, see estimate_normals).
@@ -178,18 +189,9 @@ Frames::Ptr board_frames(const Cloud::ConstPtr &keypoints, const Normals::ConstP
                          const Cloud::ConstPtr &surface, float radius, const char *which,
                          const Tree::Ptr &tree = nullptr) {
   pcl::BOARDLocalReferenceFrameEstimation<pcl::PointXYZ, pcl::Normal, pcl::ReferenceFrame> board;
-  if (tree) board.setSearchMethod(tree);
   board.setFindHoles(true);
-  board.setRadiusSearch(radius);
-  board.setInputCloud(keypoints);
-  board.setInputNormals(normals);
-  board.setSearchSurface(surface);
-  Frames::Ptr frames(new Frames);
-  ConsoleCapture console;
-  board.compute(*frames);
-  if (frames->size() != keypoints->size())
-    fail_library(std::string("BOARD reference frames of the ") + which + " failed", console);
-  return frames;
+  return at_keypoints<decltype(board), Frames>(board, keypoints, normals, surface, radius, "BOARD reference frames",
+                                               which, tree);
 }
 
 bool finite_descriptor(const pcl::SHOT352 &d) {

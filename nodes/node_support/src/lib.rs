@@ -238,8 +238,9 @@ pub fn occupancy_grid(msg: &nav_msgs::OccupancyGrid) -> Result<gridmap::Occupanc
     })
 }
 
-/// A ROS pose in the plane: its position and the yaw of its orientation, which must be a unit quaternion.
-pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
+/// Why `p` cannot be read as a pose in the plane: an orientation that is not a unit quaternion, or a position
+/// that is not finite.
+fn check_planar_pose(p: &geometry_msgs::Pose) -> Result<(), String> {
     let q = &p.orientation;
     let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
     if !(norm.is_finite() && (norm - 1.0).abs() < 1e-2) {
@@ -251,6 +252,13 @@ pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
     if !(p.position.x.is_finite() && p.position.y.is_finite()) {
         return Err("position is not finite".to_string());
     }
+    Ok(())
+}
+
+/// A ROS pose in the plane: its position and the yaw of its orientation, which must be a unit quaternion.
+pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
+    check_planar_pose(p)?;
+    let q = &p.orientation;
     let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
     Ok(Pose2 {
         x: p.position.x,
@@ -263,17 +271,8 @@ pub fn pose2(p: &geometry_msgs::Pose) -> Result<Pose2, String> {
 /// +z in an optical frame (REP 103: a frame id ending in `_optical_frame`) and +x in any other frame. The
 /// orientation must be a unit quaternion, and the axis must not point straight up or down.
 pub fn viewing_pose(frame_id: &str, p: &geometry_msgs::Pose) -> Result<Pose2, String> {
+    check_planar_pose(p)?;
     let q = &p.orientation;
-    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
-    if !(norm.is_finite() && (norm - 1.0).abs() < 1e-2) {
-        return Err(format!(
-            "orientation ({}, {}, {}, {}) is not a unit quaternion",
-            q.x, q.y, q.z, q.w
-        ));
-    }
-    if !(p.position.x.is_finite() && p.position.y.is_finite()) {
-        return Err("position is not finite".to_string());
-    }
     let rotation =
         nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
     let axis = if frame_id.ends_with("_optical_frame") {
