@@ -4,9 +4,8 @@
 //!
 //! Usage: `vs_planner [_baseline:=BASELINE.json] [_targets:="coke"] …` (parameters: README and
 //! `config/vs_planner.yaml`). Subscribes `map` (nav_msgs/OccupancyGrid, latched; a new one replans),
-//! `detections` (objsearch_msgs/DetectionArray: every reading updates every target's belief; the robot
-//! replans when it has no goal in progress or the reading discovered a target: a goal is kept until it ends),
-//! `base_pose_ground_truth` (nav_msgs/Odometry in the map frame: where the robot is),
+//! `detections` (objsearch_msgs/DetectionArray: every reading updates every target's belief, then the robot
+//! replans), `base_pose_ground_truth` (nav_msgs/Odometry in the map frame: where the robot is),
 //! `teammate_beliefs` (objsearch_msgs/TeamBelief from teammates: merged, bad packets logged and ignored).
 //! Publishes `belief_map/<target>` (latched nav_msgs/OccupancyGrid heat maps, 0–100 = belief / max), `plan`
 //! (latched nav_msgs/Path: the robot, then the hot spots in visiting order), `current_goal` (latched
@@ -47,8 +46,6 @@ struct Search {
     goal: Option<(String, usize)>,
     /// Replan at the next turn of the main loop.
     replan: bool,
-    /// The cell of the last reading since the goal in progress was sent.
-    last_view: Option<usize>,
     /// Metres travelled since the search started.
     distance: f64,
     started: Option<Instant>,
@@ -79,7 +76,6 @@ fn run() -> Result<(), String> {
         pose: None,
         goal: None,
         replan: false,
-        last_view: None,
         distance: 0.0,
         started: None,
         done: false,
@@ -165,13 +161,7 @@ fn run() -> Result<(), String> {
                         let pose = s.pose.unwrap_or(msg_pose(&msg));
                         let live = s.live.as_mut().expect("checked above");
                         out.beliefs(live, pose);
-                        // A reading on the way to a goal updates the beliefs but does not re-target the
-                        // robot: replanning from the edge of the cell it just entered sent it back across
-                        // that edge, into the cell it came from, whose reading sent it forth again (robot2
-                        // went back and forth between two cells). The goal in progress is kept unless the
-                        // reading discovered a target.
-                        s.replan |= s.goal.is_none() || !o.discovered.is_empty();
-                        s.last_view = Some(o.view);
+                        s.replan = true;
                     }
                     Err(why) => {
                         rosrust::ros_warn!("vs_planner: reading ignored: {why}");
@@ -228,9 +218,6 @@ fn run() -> Result<(), String> {
             }
             let (_, cell) = s.goal.take().expect("checked");
             match report.outcome {
-                // At the goal: plan at once when a reading from the goal cell came in since the goal
-                // was sent, else after the next reading (or ~look_wait).
-                Outcome::Arrived if s.last_view == Some(cell) => s.replan = true,
                 Outcome::Arrived => look_until = Some(Instant::now() + secs(look_wait)),
                 Outcome::Cancelled | Outcome::Replaced => {}
                 Outcome::ServerVanished => {
@@ -357,7 +344,6 @@ fn plan(s: &mut Search, client: &MoveBaseClient, out: &Outputs) {
         (y - pose.y).atan2(x - pose.x)
     };
     let id = client.send(Pose2 { x, y, yaw });
-    s.last_view = None;
     out.plan(live, &plan, pose, Pose2 { x, y, yaw });
     s.goal = Some((id, plan.goal));
 }
