@@ -80,8 +80,8 @@ class Readings(unittest.TestCase):
 
     def send(self, viewpoint, searched, detections, stamp=None, turn=0.0, optical=False):
         """Sends one reading from `viewpoint` facing its table (turned by `turn` rad; stamped now unless `stamp` is
-        given; in base_link, or in an optical frame); the evidence from there, once the file changed (or after
-        5 s)."""
+        given; in base_link, or in an optical frame); the evidence from there at the newest time recorded there,
+        once the file changed (or after 5 s)."""
         before = self.evidence()
         msg = DetectionArray(searched=searched, detections=detections, has_sensor_pose_map=True)
         msg.header.stamp = rospy.Time.now() if stamp is None else stamp
@@ -94,7 +94,12 @@ class Readings(unittest.TestCase):
         self.pub.publish(msg)
         watch.wait_until(lambda: self.evidence() != before, 5.0)
         time.sleep(0.3)  # the log lines of the reading
-        got = sorted((o, seen) for o, w, seen in self.evidence() if w == viewpoint)
+        # What the file holds from `viewpoint` at the newest time recorded there: this reading. (An earlier
+        # test's reading from the same viewpoint stays beside it when the two fall in different time units.)
+        with open(self.kb) if os.path.exists(self.kb) else open(os.devnull) as f:
+            here = [(o, int(t), seen) for o, w, t, seen in TIMED.findall(f.read()) if w == viewpoint]
+        newest = max((t for _, t, _ in here), default=None)
+        got = sorted((o, seen) for o, t, seen in here if t == newest)
         return got, t0
 
     def said(self, name, t0):
