@@ -536,6 +536,22 @@ nodes:
           type: objsearch_msgs/DetectionArray
           expect: "m.has_sensor_pose_map and sorted(m.searched) == ['cereal', 'coke'] and abs(m.sensor_pose_map.position.y - 1.7) < 0.01"
           timeout: 30
+      - topic: /tf
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: map, stamp: $now}
+              child_frame_id: base_link
+              transform: {translation: {x: 2.0, y: 1.6}, rotation: {z: 0.7071068, w: 0.7071068}}
+        case_wait: 0.02
+      - topic: /tf_static
+        type: tf2_msgs/TFMessage
+        good:
+          transforms:
+            - header: {frame_id: base_link, stamp: $now}
+              child_frame_id: camera_link
+              transform: {translation: {x: 0.1, z: 1.2}, rotation: {y: 0.2231058, w: 0.9747941}}
+        case_wait: 0.02
 
   # Issue #15: camera_info whose intrinsics cannot be used (tests/sensor_faults.py): refused with the reason.
   - node: object_detection_2d
