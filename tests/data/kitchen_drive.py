@@ -4,6 +4,7 @@ the mapper's rostest (tests/check_mapper.py's DRIVE) through actionlib, pausing 
 republishes rgbd_sim's clouds (camera/depth_registered/points_all) on camera/depth_registered/points thinned to
 one a second and to the x, y, z fields (organised, NaN where no return), so that the bag stays small."""
 import math
+import os
 import sys
 import threading
 
@@ -13,16 +14,9 @@ from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from sensor_msgs.msg import PointCloud2, PointField
 
-DRIVE = [
-    (1.05, 1.2, math.pi / 2),
-    (2.0, 1.6, math.pi / 2),
-    (3.5, 1.8, 0.0),
-    (5.5, 1.8, math.pi),
-    (5.5, 1.8, math.pi / 2),
-    (2.0, 3.4, -math.pi / 2),
-    (2.0, 3.4, math.pi),
-    (1.05, 1.2, -math.pi / 2),
-]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), ".."))
+from check_mapper import DRIVE  # noqa: E402  (the mapper rostest's viewpoints: one list for both)
+
 PERIOD = 1.0  # s between kept clouds
 
 
